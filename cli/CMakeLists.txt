@@ -1,0 +1,8 @@
+add_executable(edgebench
+  main.cpp
+  cmd_tokenize.cpp
+  cmd_detokenize.cpp
+  cmd_stats.cpp
+)
+target_link_libraries(edgebench PRIVATE edgebench_metrics edgebench_tokenizer edgebench_core
+  CLI11::CLI11 nlohmann_json::nlohmann_json)

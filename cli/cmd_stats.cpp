@@ -1,0 +1,99 @@
+// edgebench stats --tokenizer LIST --input DIR_OR_FILES... --json OUT.json
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "edgebench/metrics/tokenizer_stats.h"
+
+namespace edgebench::cli {
+namespace {
+
+nlohmann::json to_json(const TokenizerStats& s) {
+  nlohmann::json j = {
+      {"meshes", s.meshes},
+      {"faces_total", s.faces_total},
+      {"tokens_total", s.tokens_total},
+      {"compression_ratio_mean", s.compression_ratio_mean},
+      {"compression_ratio_total", s.compression_ratio_total},
+      {"subsequences_mean", s.subsequences_mean},
+      {"tokens_per_face_mean", s.tokens_per_face_mean},
+      {"meshes_per_second", s.meshes_per_second},
+      {"faces_per_second", s.faces_per_second},
+      {"roundtrip_exact_rate", s.roundtrip_exact_rate},
+      {"orientation_preserved_rate", nullptr},
+      {"roundtrip_failures", s.roundtrip_failures},
+  };
+  if (s.orientation_preserved_rate) j["orientation_preserved_rate"] = *s.orientation_preserved_rate;
+  return j;
+}
+
+}  // namespace
+
+void add_stats(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> tokenizers{"amt", "edgerunner", "meto", "naive"};
+    std::vector<std::string> inputs;
+    std::string json;
+    size_t min_faces = 1, max_faces = 4000;
+    int bins = token::kDefaultBins, threads = 0;
+    double bound = 0.95, timing = 0.25;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("stats", "Tokenizer statistics (paper Table 1) over meshes");
+  cmd->add_option("--tokenizer", args->tokenizers, "comma-separated tokenizers")->delimiter(',')->capture_default_str();
+  cmd->add_option("--input", args->inputs, "mesh files and folders (searched recursively)")->required();
+  cmd->add_option("--json", args->json, "write the statistics as JSON");
+  cmd->add_option("--min-faces", args->min_faces, "skip meshes with fewer faces after cleaning")->capture_default_str();
+  cmd->add_option("--max-faces", args->max_faces, "skip meshes with more faces after cleaning")->capture_default_str();
+  cmd->add_option("--bins", args->bins, "quantization bins")->capture_default_str();
+  cmd->add_option("--bound", args->bound, "normalization bound")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "threads for loading (encoding is timed on one thread; 0 = all)");
+  cmd->add_option("--timing-seconds", args->timing, "minimum time per tokenizer's timed passes")->capture_default_str();
+  cmd->callback([args] {
+    std::vector<TokenizerKind> kinds;
+    for (const auto& name : args->tokenizers) {
+      auto k = parse_tokenizer_name(name);
+      if (!k) throw CLI::ValidationError("--tokenizer", "unknown tokenizer '" + name + "'");
+      kinds.push_back(*k);
+    }
+    const auto files = collect_mesh_files(args->inputs);
+    std::fprintf(stderr, "edgebench stats: loading %zu files...\n", files.size());
+    CorpusOptions options{{args->bound, args->bins}, args->min_faces, args->max_faces, args->threads};
+    const Corpus corpus = load_corpus(files, options);
+
+    std::vector<TokenizerStats> stats;
+    for (TokenizerKind k : kinds) {
+      std::fprintf(stderr, "edgebench stats: %s on %zu meshes...\n", std::string(tokenizer_name(k)).c_str(),
+                   corpus.meshes.size());
+      stats.push_back(measure_tokenizer(k, corpus, {args->timing}));
+    }
+    std::map<std::string, size_t> reasons;
+    for (const auto& s : corpus.skipped) {
+      std::string r = s.reason.substr(0, s.reason.find(" ("));
+      ++reasons[r.substr(0, r.find(':'))];
+    }
+    std::printf("inputs: %zu files, %zu meshes tokenized, %zu skipped\n", files.size(), corpus.meshes.size(),
+                corpus.skipped.size());
+    for (const auto& [reason, count] : reasons) std::printf("  skipped %4zu: %s\n", count, reason.c_str());
+    std::printf("%s", format_stats_table(stats).c_str());
+    std::printf("ratio = mean of per-mesh tokens/(9F); ratio_tot = all tokens/(9 * all F); speed = encode alone, 1 thread\n");
+
+    if (args->json.empty()) return;
+    nlohmann::json j;
+    j["inputs"] = files.size();
+    j["meshes"] = corpus.meshes.size();
+    j["preparation"] = {{"bound", args->bound}, {"bins", args->bins}, {"min_faces", args->min_faces},
+                        {"max_faces", args->max_faces}};
+    j["skipped"] = nlohmann::json::array();
+    for (const auto& s : corpus.skipped) j["skipped"].push_back({{"path", s.path}, {"reason", s.reason}});
+    j["skipped_by_reason"] = reasons;
+    for (const auto& s : stats) j["tokenizers"][std::string(tokenizer_name(s.kind))] = to_json(s);
+    std::ofstream out(args->json);
+    out << j.dump(2) << "\n";
+    if (!out.flush()) throw std::runtime_error(args->json + ": write failed");
+  });
+}
+
+}  // namespace edgebench::cli

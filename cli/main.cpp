@@ -1,0 +1,23 @@
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"edgebench: tokenize, prepare and evaluate artistic meshes (EdgeRunner family)"};
+  app.require_subcommand(1);
+  edgebench::cli::add_tokenize(app);
+  edgebench::cli::add_detokenize(app);
+  edgebench::cli::add_stats(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const edgebench::cli::Exit& e) {
+    return e.code;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "edgebench: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,9 @@
+add_library(edgebench_core
+  src/load_assimp.cpp
+  src/write_mesh.cpp
+  src/clean_mesh.cpp
+  src/quantize_mesh.cpp
+  src/npy.cpp
+)
+target_include_directories(edgebench_core PUBLIC include)
+target_link_libraries(edgebench_core PRIVATE assimp::assimp)

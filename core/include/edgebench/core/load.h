@@ -1,0 +1,23 @@
+// Loading meshes through assimp: every format it reads (GLB/glTF, OBJ, PLY, STL, OFF, FBX, DAE,
+// 3DS, AC, B3D, ASE, ...). The node hierarchy is flattened with each node's transform applied,
+// polygons are triangulated, points and lines are dropped.
+#pragma once
+#include <string>
+
+#include "edgebench/core/mesh.h"
+
+namespace edgebench {
+
+struct LoadOptions {
+  bool keep_attributes = true;  // normals, UVs, vertex colours, materials
+};
+
+// Loads every triangle of the scene in `path`. Vertices are not welded (see weld_positions).
+// Throws MeshError("<path>: <reason>") for a missing, unreadable or unsupported file, or a scene
+// without triangles. Cost: one assimp import plus O(V + F) copying.
+Mesh load_mesh(const std::string& path, const LoadOptions& options = {});
+
+// True when assimp has an importer for the file's extension.
+bool is_supported_mesh_file(const std::string& path);
+
+}  // namespace edgebench

@@ -1,0 +1,47 @@
+// Mesh types shared by every edgebench library: flat arrays, no hidden structure.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace edgebench {
+
+// Material data kept from the source file for later rendering.
+struct Material {
+  float base_color[4] = {0.8f, 0.8f, 0.8f, 1.0f};  // linear RGBA (glTF baseColorFactor, diffuse)
+  std::string base_color_texture;                   // path relative to the source file, may be empty
+};
+
+// Triangle mesh with float positions. Attribute arrays are either empty or sized per vertex.
+struct Mesh {
+  std::vector<float> positions;      // 3 per vertex
+  std::vector<uint32_t> faces;       // 3 per triangle, counter-clockwise
+  std::vector<float> normals;        // 3 per vertex, or empty
+  std::vector<float> uvs;            // 2 per vertex, or empty
+  std::vector<float> colors;         // 4 per vertex (RGBA), or empty
+  std::vector<uint32_t> face_material;  // 1 per triangle, or empty
+  std::vector<Material> materials;
+
+  size_t vertex_count() const { return positions.size() / 3; }
+  size_t face_count() const { return faces.size() / 3; }
+};
+
+// Mesh on the integer grid: coordinates are quantization bins 0..bins-1.
+struct QuantizedMesh {
+  std::vector<uint16_t> coords;  // 3 per vertex (x, y, z)
+  std::vector<uint32_t> faces;   // 3 per triangle
+  int bins = 512;
+
+  size_t vertex_count() const { return coords.size() / 3; }
+  size_t face_count() const { return faces.size() / 3; }
+};
+
+// Error about one input (a file, a mesh): the message names what and why.
+class MeshError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace edgebench

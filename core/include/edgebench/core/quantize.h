@@ -1,0 +1,46 @@
+// EdgeRunner normalization and quantization (SPEC 1).
+#pragma once
+#include "edgebench/core/clean.h"
+#include "edgebench/core/mesh.h"
+
+namespace edgebench {
+
+struct Normalization {
+  double center[3] = {0, 0, 0};  // bounding-box centre before scaling
+  double scale = 1;              // multiply (p - center) by this
+};
+
+// Centres on the bounding-box centre and scales so the longest side is 2 * bound.
+// A mesh of zero extent is only centred. Cost: two passes over the positions.
+Normalization normalize_mesh(Mesh& mesh, double bound = 0.95);
+
+// q = min(int((x + 1) * bins / 2), bins - 1) in float32 (SPEC 1). Throws MeshError when a
+// coordinate lies below -1 (a negative bin is an error, never clamped).
+int quantize_coordinate(float x, int bins);
+float dequantize_coordinate(int q, int bins);
+
+// Quantizes positions in [-1, 1], merges vertices that share a bin, drops faces that collapse
+// and faces that become duplicates, and unreferenced vertices. Vertex order is first occurrence.
+QuantizedMesh quantize_mesh(const Mesh& mesh, int bins, CleanReport* report = nullptr);
+
+// Bin centres back to float positions.
+Mesh dequantize_mesh(const QuantizedMesh& mesh);
+
+struct PrepareOptions {
+  double bound = 0.95;
+  int bins = 512;
+};
+
+struct PreparedMesh {
+  QuantizedMesh quantized;
+  Mesh welded;               // cleaned float mesh before normalization (AMT's input)
+  Normalization normalization;
+  CleanReport clean;         // before quantization
+  CleanReport requantize;    // what quantization collapsed
+};
+
+// The reference preparation (SPEC 1): weld identical positions, drop degenerate and duplicate
+// faces, normalize, quantize, merge equal bins, drop collapsed and duplicate faces.
+PreparedMesh prepare_mesh(Mesh mesh, const PrepareOptions& options = {});
+
+}  // namespace edgebench

@@ -1,0 +1,107 @@
+// Mesh loading through assimp: flatten the node tree, keep triangles only.
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
+#include <filesystem>
+
+#include "edgebench/core/load.h"
+
+namespace edgebench {
+namespace {
+
+struct Flattener {
+  const aiScene* scene;
+  const LoadOptions& options;
+  Mesh& out;
+
+  void append_mesh(const aiMesh* m, const aiMatrix4x4& transform) {
+    if (!m->HasPositions()) return;
+    const auto base = static_cast<uint32_t>(out.vertex_count());
+    aiMatrix3x3 normal_transform(transform);
+    normal_transform.Inverse().Transpose();
+    for (unsigned i = 0; i < m->mNumVertices; ++i) {
+      aiVector3D p = transform * m->mVertices[i];
+      out.positions.insert(out.positions.end(), {p.x, p.y, p.z});
+    }
+    if (options.keep_attributes) append_attributes(m, normal_transform);
+    for (unsigned i = 0; i < m->mNumFaces; ++i) {
+      const aiFace& f = m->mFaces[i];
+      if (f.mNumIndices != 3) continue;  // points and lines; polygons were triangulated
+      for (int k = 0; k < 3; ++k) out.faces.push_back(base + f.mIndices[k]);
+      if (options.keep_attributes) out.face_material.push_back(m->mMaterialIndex);
+    }
+  }
+
+  // Attribute arrays stay aligned with positions: a mesh without an attribute gets defaults
+  // (zero normal, zero UV, white), so one scene's meshes share one layout.
+  void append_attributes(const aiMesh* m, const aiMatrix3x3& normal_transform) {
+    for (unsigned i = 0; i < m->mNumVertices; ++i) {
+      aiVector3D n = m->HasNormals() ? (normal_transform * m->mNormals[i]).NormalizeSafe()
+                                     : aiVector3D(0, 0, 0);
+      out.normals.insert(out.normals.end(), {n.x, n.y, n.z});
+      aiVector3D uv = m->HasTextureCoords(0) ? m->mTextureCoords[0][i] : aiVector3D(0, 0, 0);
+      out.uvs.insert(out.uvs.end(), {uv.x, uv.y});
+      aiColor4D c = m->HasVertexColors(0) ? m->mColors[0][i] : aiColor4D(1, 1, 1, 1);
+      out.colors.insert(out.colors.end(), {c.r, c.g, c.b, c.a});
+    }
+  }
+
+  void visit(const aiNode* node, const aiMatrix4x4& parent) {
+    const aiMatrix4x4 transform = parent * node->mTransformation;
+    for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+      unsigned index = node->mMeshes[i];
+      if (index < scene->mNumMeshes) append_mesh(scene->mMeshes[index], transform);
+    }
+    for (unsigned i = 0; i < node->mNumChildren; ++i) visit(node->mChildren[i], transform);
+  }
+};
+
+Material convert_material(const aiMaterial* m) {
+  Material out;
+  aiColor4D c;
+  if (m->Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS || m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) {
+    out.base_color[0] = c.r, out.base_color[1] = c.g, out.base_color[2] = c.b, out.base_color[3] = c.a;
+  }
+  aiString tex;
+  if (m->GetTexture(aiTextureType_BASE_COLOR, 0, &tex) == AI_SUCCESS ||
+      m->GetTexture(aiTextureType_DIFFUSE, 0, &tex) == AI_SUCCESS) {
+    out.base_color_texture = tex.C_Str();
+  }
+  return out;
+}
+
+}  // namespace
+
+bool is_supported_mesh_file(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  if (ext.size() < 2) return false;
+  Assimp::Importer importer;
+  return importer.IsExtensionSupported(ext);
+}
+
+Mesh load_mesh(const std::string& path, const LoadOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw MeshError(path + ": no such file");
+  if (!is_supported_mesh_file(path)) throw MeshError(path + ": unsupported format");
+
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+  const aiScene* scene = importer.ReadFile(path, flags);
+  if (!scene || !scene->mRootNode) {
+    std::string reason = importer.GetErrorString();
+    throw MeshError(path + ": cannot read: " + (reason.empty() ? "unknown assimp error" : reason));
+  }
+  Mesh mesh;
+  Flattener{scene, options, mesh}.visit(scene->mRootNode, aiMatrix4x4());
+  if (mesh.face_count() == 0) throw MeshError(path + ": no triangles in the file");
+  if (options.keep_attributes) {
+    for (unsigned i = 0; i < scene->mNumMaterials; ++i)
+      mesh.materials.push_back(convert_material(scene->mMaterials[i]));
+  }
+  return mesh;
+}
+
+}  // namespace edgebench

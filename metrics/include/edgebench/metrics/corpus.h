@@ -1,0 +1,40 @@
+// A corpus of prepared meshes: files found, loaded and prepared in parallel, in a fixed order.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "edgebench/core/quantize.h"
+
+namespace edgebench {
+
+// Expands directories (recursively, files assimp can read, sorted by path) and keeps files
+// as given. Throws MeshError for an input that does not exist.
+std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inputs);
+
+struct CorpusOptions {
+  PrepareOptions prepare;
+  size_t min_faces = 1;     // after cleaning and quantization
+  size_t max_faces = 4000;
+  int threads = 0;          // 0 = all cores
+};
+
+struct CorpusMesh {
+  std::string path;
+  PreparedMesh mesh;
+};
+
+struct SkippedInput {
+  std::string path;
+  std::string reason;
+};
+
+struct Corpus {
+  std::vector<CorpusMesh> meshes;      // in input order
+  std::vector<SkippedInput> skipped;   // in input order; meshes + skipped = inputs
+};
+
+// Loads and prepares every file (SPEC 1). A file that fails, or falls outside the face range,
+// is recorded in `skipped` with the reason; nothing is dropped silently.
+Corpus load_corpus(const std::vector<std::string>& files, const CorpusOptions& options);
+
+}  // namespace edgebench

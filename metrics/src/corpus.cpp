@@ -1,0 +1,70 @@
+#include "edgebench/metrics/corpus.h"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "edgebench/core/load.h"
+
+namespace edgebench {
+namespace fs = std::filesystem;
+
+std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inputs) {
+  std::vector<std::string> files;
+  for (const std::string& input : inputs) {
+    std::error_code ec;
+    if (fs::is_directory(input, ec)) {
+      std::vector<std::string> found;
+      for (auto it = fs::recursive_directory_iterator(input, fs::directory_options::skip_permission_denied, ec);
+           it != fs::recursive_directory_iterator(); it.increment(ec)) {
+        if (ec) break;
+        if (it->is_regular_file(ec) && is_supported_mesh_file(it->path().string())) found.push_back(it->path().string());
+      }
+      std::sort(found.begin(), found.end());
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::exists(input, ec)) {
+      files.push_back(input);
+    } else {
+      throw MeshError(input + ": no such file or directory");
+    }
+  }
+  return files;
+}
+
+Corpus load_corpus(const std::vector<std::string>& files, const CorpusOptions& options) {
+  struct Slot {
+    std::optional<PreparedMesh> mesh;
+    std::string error;
+  };
+  std::vector<Slot> slots(files.size());
+  std::unique_ptr<tbb::global_control> limit;
+  if (options.threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, options.threads);
+  tbb::parallel_for(size_t(0), files.size(), [&](size_t i) {
+    try {
+      PreparedMesh m = prepare_mesh(load_mesh(files[i], {.keep_attributes = false}), options.prepare);
+      const size_t f = m.quantized.face_count();
+      if (f < options.min_faces)
+        slots[i].error = "too few faces after cleaning (" + std::to_string(f) + " < " + std::to_string(options.min_faces) + ")";
+      else if (f > options.max_faces)
+        slots[i].error = "too many faces after cleaning (" + std::to_string(f) + " > " + std::to_string(options.max_faces) + ")";
+      else
+        slots[i].mesh = std::move(m);
+    } catch (const std::exception& e) {
+      std::string what = e.what();
+      slots[i].error = what.rfind(files[i], 0) == 0 ? what.substr(files[i].size() + 2) : what;
+    }
+  });
+  Corpus corpus;
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (slots[i].mesh) corpus.meshes.push_back({files[i], std::move(*slots[i].mesh)});
+    else corpus.skipped.push_back({files[i], slots[i].error});
+  }
+  return corpus;
+}
+
+}  // namespace edgebench

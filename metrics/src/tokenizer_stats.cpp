@@ -1,0 +1,105 @@
+// Table 1 statistics: one encode pass for the figures and the round trip, then timed passes.
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <memory>
+
+#include "edgebench/metrics/tokenizer_stats.h"
+
+namespace edgebench {
+namespace {
+
+using Encoder = std::function<size_t(const QuantizedMesh&, Tokens&)>;
+
+Encoder make_encoder(TokenizerKind kind) {
+  switch (kind) {
+    case TokenizerKind::EdgeRunner:
+    case TokenizerKind::Meto: {
+      auto encoder = std::make_shared<HalfEdgeEncoder>(kind == TokenizerKind::Meto ? TraversalPolicy::meto()
+                                                                                   : TraversalPolicy::edgerunner());
+      return [encoder](const QuantizedMesh& m, Tokens& t) { return encoder->encode(m, t); };
+    }
+    case TokenizerKind::Amt: return [](const QuantizedMesh& m, Tokens& t) { return amt_encode(m, t); };
+    case TokenizerKind::Naive:
+      return [](const QuantizedMesh& m, Tokens& t) { return naive_encode(m, t), m.face_count(); };
+  }
+  return {};
+}
+
+}  // namespace
+
+TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const StatsOptions& options) {
+  TokenizerStats s;
+  s.kind = kind;
+  std::vector<QuantizedMesh> amt_inputs;
+  std::vector<const QuantizedMesh*> inputs;
+  if (kind == TokenizerKind::Amt) {
+    for (const auto& m : corpus.meshes) amt_inputs.push_back(amt_prepare(m.mesh.welded));
+    for (const auto& m : amt_inputs) inputs.push_back(&m);
+  } else {
+    for (const auto& m : corpus.meshes) inputs.push_back(&m.mesh.quantized);
+  }
+  Encoder encode = make_encoder(kind);
+  Tokens tokens;
+  size_t exact = 0, oriented = 0, subsequences_total = 0;
+  double ratio_sum = 0, tokens_per_face_sum = 0;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const QuantizedMesh& m = *inputs[i];
+    const size_t subsequences = encode(m, tokens);
+    const size_t f = m.face_count();
+    if (f == 0) continue;  // AMT's own cleaning can empty a mesh
+    ++s.meshes;
+    s.faces_total += f;
+    s.tokens_total += tokens.size();
+    subsequences_total += subsequences;
+    ratio_sum += double(tokens.size()) / (9.0 * double(f));
+    tokens_per_face_sum += double(tokens.size()) / double(f);
+    DecodeResult d = detokenize(kind, tokens, m.bins);
+    const bool same = d.ok() && same_triangles(d.mesh, m, false);
+    exact += same;
+    oriented += same && same_triangles(d.mesh, m, true);
+    if (!same) s.roundtrip_failures.push_back(corpus.meshes[i].path);
+  }
+  if (s.meshes == 0) return s;
+  const double n = double(s.meshes);
+  s.compression_ratio_mean = ratio_sum / n;
+  s.compression_ratio_total = double(s.tokens_total) / (9.0 * double(s.faces_total));
+  s.subsequences_mean = double(subsequences_total) / n;
+  s.tokens_per_face_mean = tokens_per_face_sum / n;
+  s.roundtrip_exact_rate = double(exact) / n;
+  if (kind != TokenizerKind::Amt) s.orientation_preserved_rate = double(oriented) / n;
+
+  using Clock = std::chrono::steady_clock;
+  size_t passes = 0;
+  const auto start = Clock::now();
+  double elapsed = 0;
+  do {
+    for (const QuantizedMesh* m : inputs) encode(*m, tokens);
+    ++passes;
+    elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  } while (elapsed < options.min_timing_seconds);
+  s.meshes_per_second = double(passes * inputs.size()) / elapsed;
+  s.faces_per_second = double(passes) * double(s.faces_total) / elapsed;
+  return s;
+}
+
+std::string format_stats_table(const std::vector<TokenizerStats>& stats) {
+  std::string out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-11s %7s %9s %9s %9s %8s %8s %11s %12s %9s %9s\n", "tokenizer", "meshes",
+                "faces", "ratio", "ratio_tot", "sub_seq", "tok/face", "meshes/s", "faces/s", "roundtrip",
+                "oriented");
+  out += line;
+  for (const auto& s : stats) {
+    char orient[32] = "-";
+    if (s.orientation_preserved_rate) std::snprintf(orient, sizeof orient, "%.4f", *s.orientation_preserved_rate);
+    std::snprintf(line, sizeof line, "%-11s %7zu %9zu %8.2f%% %8.2f%% %8.2f %8.3f %11.0f %12.0f %9.4f %9s\n",
+                  std::string(tokenizer_name(s.kind)).c_str(), s.meshes, s.faces_total,
+                  100 * s.compression_ratio_mean, 100 * s.compression_ratio_total, s.subsequences_mean,
+                  s.tokens_per_face_mean, s.meshes_per_second, s.faces_per_second, s.roundtrip_exact_rate, orient);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace edgebench

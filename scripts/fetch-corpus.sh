@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Fetches the development corpus (../shared/CORPUS.md): twelve Debian data packages of
+# artist-made game and simulator meshes, unpacked (not installed) into DIR
+# (default .cache/corpus). Reused when already complete. Prints the corpus folder.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+DIR="${1:-.cache/corpus}"
+PACKAGES=(opencity-data minetest-mod-homedecor minetest-mod-pipeworks minetest-data gl-117-data
+          s3d-data stormbaancoureur-data crrcsim-data neverball-common bouncy brutalchess scorched3d-data)
+
+mkdir -p "$DIR/debs"
+DIR="$(cd "$DIR" && pwd)"
+for p in "${PACKAGES[@]}"; do
+  [ -f "$DIR/$p/.complete" ] && continue
+  ls "$DIR/debs/${p}"_*.deb >/dev/null 2>&1 || {
+    (cd "$DIR/debs" && apt-get download "$p" >/dev/null 2>&1) || {
+      # A fresh machine may have no package lists yet.
+      SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+      $SUDO apt-get update -qq
+      (cd "$DIR/debs" && apt-get download "$p" 2>&1 | grep -v -i "unsandboxed" >&2 || true)
+    }
+  }
+  deb=$(ls "$DIR/debs/${p}"_*.deb | head -n 1)
+  rm -rf "$DIR/$p"
+  dpkg-deb -x "$deb" "$DIR/$p"
+  touch "$DIR/$p/.complete"
+done
+echo "$DIR"

@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+find_package(ZLIB REQUIRED)
+include(GoogleTest)
+
+set(EDGEBENCH_GOLDEN "${PROJECT_SOURCE_DIR}/../shared/golden/dev-reference.jsonl.gz" CACHE FILEPATH
+    "Reference token vectors of the public meto and AMT code (../shared/golden)")
+set(EDGEBENCH_CORPUS "${PROJECT_SOURCE_DIR}/.cache/corpus" CACHE PATH "Development corpus (scripts/fetch-corpus.sh)")
+
+add_library(edgebench_testing STATIC support/test_meshes.cpp)
+target_include_directories(edgebench_testing PUBLIC support)
+target_link_libraries(edgebench_testing PUBLIC edgebench_tokenizer edgebench_core GTest::gtest)
+
+function(edgebench_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE edgebench_testing GTest::gtest_main ${ARGN})
+  target_compile_definitions(${name} PRIVATE
+    EDGEBENCH_GOLDEN="${EDGEBENCH_GOLDEN}" EDGEBENCH_CORPUS="${EDGEBENCH_CORPUS}"
+    EDGEBENCH_CLI="$<TARGET_FILE:edgebench>" EDGEBENCH_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+edgebench_test(test_core)
+edgebench_test(test_tokenizer)
+edgebench_test(test_grammar)
+edgebench_test(test_properties rapidcheck)
+edgebench_test(test_golden ZLIB::ZLIB nlohmann_json::nlohmann_json)
+edgebench_test(test_corpus edgebench_metrics)
+edgebench_test(test_cli nlohmann_json::nlohmann_json)
+add_dependencies(test_cli edgebench)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)

@@ -1,0 +1,13 @@
+add_library(edgebench_tokenizer
+  src/halfedge_mesh.cpp
+  src/traversal.cpp
+  src/detokenize_edgerunner.cpp
+  src/amt.cpp
+  src/naive.cpp
+  src/grammar.cpp
+  src/tokenizer.cpp
+  src/triangle_set.cpp
+  src/token_file.cpp
+)
+target_include_directories(edgebench_tokenizer PUBLIC include PRIVATE src)
+target_link_libraries(edgebench_tokenizer PUBLIC edgebench_core PRIVATE nlohmann_json::nlohmann_json)

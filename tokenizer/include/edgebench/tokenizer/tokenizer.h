@@ -1,0 +1,130 @@
+// The four tokenizers and their detokenizers, all writing EdgeRunner model ids (SPEC 2-4).
+//
+//   edgerunner  the paper's half-edge traversal: S case continues on the N side; twins pair only
+//               half-edges that run in opposite directions, so no face is ever flipped.
+//   meto        bit-exact with the public EdgeRunner release (Engine_LR_ABSCO).
+//   amt         MeshAnythingV2's adjacent mesh tokenization, 128 bins, O(F) traversal.
+//   naive       9 coordinates per face, PolyGen ordering.
+#pragma once
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "edgebench/core/mesh.h"
+#include "edgebench/core/quantize.h"
+#include "edgebench/tokenizer/vocabulary.h"
+
+namespace edgebench {
+
+enum class TokenizerKind { EdgeRunner, Meto, Amt, Naive };
+
+std::string_view tokenizer_name(TokenizerKind kind);
+std::optional<TokenizerKind> parse_tokenizer_name(std::string_view name);
+const std::vector<TokenizerKind>& all_tokenizers();
+
+// --- half-edge traversal (edgerunner, meto) -------------------------------------------------
+
+enum class TwinRule {
+  FirstTwoAnyWinding,     // meto: the first two faces on an undirected edge, flipped if needed
+  OppositeDirectionOnly,  // edgerunner: pair only half-edges (s, e) and (e, s)
+};
+
+struct TraversalPolicy {
+  TwinRule twins = TwinRule::OppositeDirectionOnly;
+  bool shorter_loop_first = false;  // meto: at S, continue on the side with the shorter border loop
+
+  static TraversalPolicy edgerunner() { return {TwinRule::OppositeDirectionOnly, false}; }
+  static TraversalPolicy meto() { return {TwinRule::FirstTwoAnyWinding, true}; }
+};
+
+// Reusable encoder: keeps its buffers between calls, so encoding many meshes allocates only
+// when a mesh is larger than every earlier one. Cost: O(V + F log F) (two face sorts).
+// The mesh must be clean (no face with a repeated vertex, no duplicate face); indices must be
+// in range. Throws MeshError otherwise.
+class HalfEdgeEncoder {
+ public:
+  explicit HalfEdgeEncoder(TraversalPolicy policy = TraversalPolicy::edgerunner()) : policy_(policy) {}
+  // Appends nothing else: `out` is cleared first. Returns the number of sub-sequences.
+  size_t encode(const QuantizedMesh& mesh, Tokens& out);
+
+ private:
+  struct Scratch {
+    std::vector<int32_t> twin;
+    std::vector<uint32_t> order, tmp, count;
+    std::vector<uint64_t> key;
+    std::vector<int32_t> component;
+    std::vector<uint8_t> face_visited, vertex_visited, flipped;
+    std::vector<int32_t> stack;
+  };
+  TraversalPolicy policy_;
+  Scratch s_;
+};
+
+// --- decoding --------------------------------------------------------------------------------
+
+struct DecodeError {
+  size_t index = 0;     // position of the first bad token in the given sequence
+  std::string reason;
+};
+
+struct DecodeResult {
+  QuantizedMesh mesh;                // what decoded before the first error, vertices merged
+  std::optional<DecodeError> error;  // empty when the whole sequence is valid
+  size_t subsequences = 0;
+  size_t dropped_degenerate = 0;     // decoded faces with two equal corners (never from our encoders)
+  bool ok() const { return !error.has_value(); }
+};
+
+// EdgeRunner detokenizer (edgerunner and meto). Accepts any int sequence: a leading BOS and a
+// trailing EOS (plus PAD after it) are optional. Never throws on bad tokens.
+// Cost: O(tokens) with one hash insertion per emitted vertex.
+DecodeResult decode_edgerunner(std::span<const int32_t> tokens, int bins = token::kDefaultBins);
+
+// --- AMT (MeshAnythingV2) ----------------------------------------------------------------------
+
+constexpr int kAmtBins = 128;
+
+// AMT's own preparation of a welded float mesh: normalize into [-0.5, 0.5] by the longest side,
+// quantize to 128 bins (round half to even, as numpy), merge, drop zero-area and duplicate faces,
+// sort vertices by z, y, x, sort each face's indices and the faces. Orientation is lost.
+// The double overload exists because AMT's reference runs in float64 on float64 inputs.
+QuantizedMesh amt_prepare(const Mesh& welded);
+QuantizedMesh amt_prepare(std::span<const double> positions, std::span<const uint32_t> faces);
+
+// Strips of adjacent faces; coordinate q -> id 6 + q, separator -> B (5).
+// Cost: O(F) after an O(F) adjacency build. Returns the number of strips.
+size_t amt_encode(const QuantizedMesh& amt_mesh, Tokens& out);
+DecodeResult amt_decode(std::span<const int32_t> tokens);
+// MeshAnythingV2's own numbering: coordinates 0..127, separator 128.
+std::vector<int32_t> amt_to_raw(std::span<const int32_t> tokens);
+
+// --- naive (PolyGen) ---------------------------------------------------------------------------
+
+// Vertices sorted by z, y, x; each face rotated to start at its lowest index (winding kept);
+// faces sorted lexicographically; 9 coordinates per face. Cost: O(F log F).
+void naive_encode(const QuantizedMesh& mesh, Tokens& out);
+DecodeResult naive_decode(std::span<const int32_t> tokens, int bins = token::kDefaultBins);
+
+// --- one entry point for all four ----------------------------------------------------------------
+
+struct TokenizedMesh {
+  Tokens tokens;
+  size_t faces = 0;          // faces of the mesh that was tokenized (AMT: after its own cleaning)
+  size_t subsequences = 0;   // B tokens; AMT: separators + 1; naive: one per face
+};
+
+// Tokenizes a prepared mesh (quantized for edgerunner/meto/naive, welded float mesh for AMT).
+TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh);
+// The mesh the tokenizer actually encodes (what a round trip must give back).
+QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh);
+DecodeResult detokenize(TokenizerKind kind, std::span<const int32_t> tokens, int bins = token::kDefaultBins);
+
+// --- comparing meshes ---------------------------------------------------------------------------
+
+// True when both meshes hold the same multiset of triangles by vertex coordinates.
+// `oriented`: each triangle's cyclic vertex order must match too. Cost: O(F log F).
+bool same_triangles(const QuantizedMesh& a, const QuantizedMesh& b, bool oriented);
+
+}  // namespace edgebench

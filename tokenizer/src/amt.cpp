@@ -1,0 +1,203 @@
+// MeshAnythingV2's adjacent mesh tokenization (SPEC 4) in O(F log F) instead of O(F^2).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <tuple>
+#include <unordered_map>
+
+#include "edgebench/tokenizer/tokenizer.h"
+#include "vertex_merger.h"
+
+namespace edgebench {
+namespace {
+
+// AMT's normalization and quantization, in float64 as numpy does it.
+std::vector<std::array<int32_t, 3>> amt_quantize(std::span<const double> p) {
+  const size_t n = p.size() / 3;
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = n ? p[a] : 0.0;
+  for (size_t i = 0; i < 3 * n; ++i) {
+    lo[i % 3] = std::min(lo[i % 3], p[i]);
+    hi[i % 3] = std::max(hi[i % 3], p[i]);
+  }
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  std::vector<std::array<int32_t, 3>> q(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      double x = p[3 * i + a] - (lo[a] + hi[a]) / 2;
+      if (extent > 0) x /= extent;
+      x = std::clamp(x, -0.5, 0.5);
+      double scaled = (x + 0.5) * kAmtBins - 0.5;
+      q[i][a] = int32_t(std::clamp(std::nearbyint(scaled), 0.0, double(kAmtBins - 1)));  // half to even
+    }
+  }
+  return q;
+}
+
+bool zero_area(const std::array<int32_t, 3>& a, const std::array<int32_t, 3>& b, const std::array<int32_t, 3>& c) {
+  const int64_t u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const int64_t v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  return u[1] * v[2] - u[2] * v[1] == 0 && u[2] * v[0] - u[0] * v[2] == 0 && u[0] * v[1] - u[1] * v[0] == 0;
+}
+
+struct EdgeEntry {
+  uint32_t lo, hi, third, face;
+  bool operator<(const EdgeEntry& o) const {
+    return lo != o.lo ? lo < o.lo : hi != o.hi ? hi < o.hi : third < o.third;
+  }
+};
+
+}  // namespace
+
+QuantizedMesh amt_prepare(const Mesh& welded) {
+  const std::vector<double> positions(welded.positions.begin(), welded.positions.end());
+  return amt_prepare(positions, welded.faces);
+}
+
+QuantizedMesh amt_prepare(std::span<const double> positions, std::span<const uint32_t> input_faces) {
+  const auto q = amt_quantize(positions);
+  // Merge equal bins, drop zero-area faces; duplicates go after sorting (the order is canonical).
+  std::unordered_map<uint64_t, uint32_t> bin_to_vertex;
+  std::vector<uint32_t> target(q.size());
+  std::vector<std::array<int32_t, 3>> unique;
+  for (size_t i = 0; i < q.size(); ++i) {
+    const uint64_t key = uint64_t(q[i][0]) << 32 | uint64_t(q[i][1]) << 16 | uint64_t(q[i][2]);
+    auto [it, inserted] = bin_to_vertex.try_emplace(key, uint32_t(unique.size()));
+    if (inserted) unique.push_back(q[i]);
+    target[i] = it->second;
+  }
+  std::vector<std::array<uint32_t, 3>> faces;
+  for (size_t f = 0; f + 2 < input_faces.size(); f += 3) {
+    if (input_faces[f] >= q.size() || input_faces[f + 1] >= q.size() || input_faces[f + 2] >= q.size())
+      throw MeshError("face " + std::to_string(f / 3) + " indexes a vertex out of range");
+    std::array<uint32_t, 3> t{target[input_faces[f]], target[input_faces[f + 1]], target[input_faces[f + 2]]};
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || zero_area(unique[t[0]], unique[t[1]], unique[t[2]])) continue;
+    faces.push_back(t);
+  }
+  // Referenced vertices sorted by z, then y, then x (np.lexsort of the vertex columns).
+  std::vector<uint32_t> used;
+  std::vector<uint8_t> referenced(unique.size(), 0);
+  for (auto& t : faces)
+    for (uint32_t v : t) referenced[v] = 1;
+  for (uint32_t v = 0; v < unique.size(); ++v)
+    if (referenced[v]) used.push_back(v);
+  std::sort(used.begin(), used.end(), [&](uint32_t a, uint32_t b) {
+    const auto &p = unique[a], &r = unique[b];
+    return std::tie(p[2], p[1], p[0]) < std::tie(r[2], r[1], r[0]);
+  });
+  std::vector<uint32_t> rank(unique.size());
+  QuantizedMesh out;
+  out.bins = kAmtBins;
+  for (uint32_t i = 0; i < used.size(); ++i) {
+    rank[used[i]] = i;
+    for (int a = 0; a < 3; ++a) out.coords.push_back(uint16_t(unique[used[i]][a]));
+  }
+  for (auto& t : faces) {
+    for (auto& v : t) v = rank[v];
+    std::sort(t.begin(), t.end());
+  }
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());  // duplicate vertex sets
+  for (auto& t : faces) out.faces.insert(out.faces.end(), t.begin(), t.end());
+  return out;
+}
+
+size_t amt_encode(const QuantizedMesh& m, Tokens& out) {
+  out.clear();
+  const uint32_t F = uint32_t(m.face_count());
+  if (F == 0) return 0;
+  // For every edge (lo < hi): the faces on it, by their third vertex.
+  std::vector<EdgeEntry> edges;
+  edges.reserve(3 * size_t(F));
+  for (uint32_t f = 0; f < F; ++f) {
+    const uint32_t a = m.faces[3 * f], b = m.faces[3 * f + 1], c = m.faces[3 * f + 2];  // a < b < c
+    edges.push_back({a, b, c, f});
+    edges.push_back({a, c, b, f});
+    edges.push_back({b, c, a, f});
+  }
+  std::sort(edges.begin(), edges.end());
+  std::vector<uint32_t> first_edge(m.vertex_count() + 1, 0);
+  for (const auto& e : edges) ++first_edge[e.lo + 1];
+  std::partial_sum(first_edge.begin(), first_edge.end(), first_edge.begin());
+
+  std::vector<uint8_t> visited(F, 0);
+  auto emit = [&](uint32_t v) {
+    for (int a = 0; a < 3; ++a) out.push_back(token::kCoord0 + m.coords[3 * size_t(v) + a]);
+  };
+  // The lowest unvisited face on edge {x, y}, by third vertex; F when there is none.
+  auto next_face = [&](uint32_t x, uint32_t y, uint32_t& third) -> uint32_t {
+    const uint32_t lo = std::min(x, y), hi = std::max(x, y);
+    auto it = std::lower_bound(edges.begin() + first_edge[lo], edges.begin() + first_edge[lo + 1], EdgeEntry{lo, hi, 0, 0});
+    for (; it != edges.begin() + first_edge[lo + 1] && it->hi == hi; ++it)
+      if (!visited[it->face]) return third = it->third, it->face;
+    return F;
+  };
+
+  out.reserve(3 * size_t(F) + 16);
+  size_t strips = 0;
+  uint32_t lowest = 0, remaining = F;
+  while (remaining > 0) {
+    while (visited[lowest]) ++lowest;
+    if (strips++ > 0) out.push_back(token::kB);
+    visited[lowest] = 1;
+    --remaining;
+    uint32_t prev = m.faces[3 * lowest + 1], last = m.faces[3 * lowest + 2], third = 0;
+    for (int k = 0; k < 3; ++k) emit(m.faces[3 * lowest + k]);
+    for (uint32_t f; remaining > 0 && (f = next_face(prev, last, third)) < F;) {
+      visited[f] = 1;
+      --remaining;
+      emit(third);
+      prev = last;
+      last = third;
+    }
+  }
+  return strips;
+}
+
+std::vector<int32_t> amt_to_raw(std::span<const int32_t> tokens) {
+  std::vector<int32_t> raw;
+  raw.reserve(tokens.size());
+  for (int32_t t : tokens) {
+    if (t == token::kB) raw.push_back(kAmtBins);
+    else if (token::is_coordinate(t, kAmtBins)) raw.push_back(t - token::kCoord0);
+  }
+  return raw;
+}
+
+DecodeResult amt_decode(std::span<const int32_t> tokens) {
+  DecodeResult r;
+  r.mesh.bins = kAmtBins;
+  detail::VertexMerger merger(tokens.size() / 3 + 8);
+  size_t i = !tokens.empty() && tokens[0] == token::kBos ? 1 : 0;
+  uint16_t group[3];
+  int filled = 0;
+  size_t strip_vertices = 0;
+  uint32_t a = 0, b = 0;
+  auto fail = [&](size_t at, std::string why) { r.error = DecodeError{at, std::move(why)}; return r; };
+  for (; i < tokens.size(); ++i) {
+    const int32_t t = tokens[i];
+    if (t == token::kEos) break;
+    if (t == token::kB) {
+      if (filled != 0 || strip_vertices < 3) return fail(i, "separator inside an incomplete strip");
+      strip_vertices = 0;
+      continue;
+    }
+    if (!token::is_coordinate(t, kAmtBins))
+      return fail(i, "token " + std::to_string(t) + " is neither an AMT coordinate (6..133) nor the separator (5)");
+    group[filled++] = uint16_t(t - token::kCoord0);
+    if (filled < 3) continue;
+    filled = 0;
+    const uint32_t w = merger.index_of(group, r.mesh.coords);
+    if (strip_vertices == 0) ++r.subsequences;
+    if (++strip_vertices >= 3) r.dropped_degenerate += !detail::add_face(r.mesh.faces, a, b, w);
+    a = b;
+    b = w;
+  }
+  for (size_t j = i + (i < tokens.size() ? 1 : 0); j < tokens.size(); ++j)
+    if (tokens[j] != token::kPad) return fail(j, "only PAD may follow EOS");
+  if (filled != 0 || (strip_vertices > 0 && strip_vertices < 3)) return fail(i, "sequence ends inside a strip (truncated)");
+  return r;
+}
+
+}  // namespace edgebench

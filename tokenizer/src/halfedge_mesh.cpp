@@ -1,0 +1,63 @@
+#include "halfedge_mesh.h"
+
+#include <algorithm>
+#include <string>
+
+namespace edgebench::detail {
+namespace {
+
+// Stable counting sort of `in` by key(h) in [0, key_count).
+template <typename Key>
+void counting_sort(const std::vector<uint32_t>& in, std::vector<uint32_t>& out, std::vector<uint32_t>& count,
+                   size_t key_count, Key key) {
+  count.assign(key_count + 1, 0);
+  for (uint32_t h : in) ++count[key(h) + 1];
+  for (size_t k = 1; k <= key_count; ++k) count[k] += count[k - 1];
+  out.resize(in.size());
+  for (uint32_t h : in) out[count[key(h)]++] = h;
+}
+
+}  // namespace
+
+void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule rule, std::vector<int32_t>& twin,
+                 std::vector<uint32_t>& order, std::vector<uint32_t>& tmp, std::vector<uint32_t>& count) {
+  const size_t n = faces.size();
+  auto start = [&](uint32_t h) { return faces[next_of(h)]; };
+  auto end = [&](uint32_t h) { return faces[prev_of(h)]; };
+  auto lo = [&](uint32_t h) { return std::min(start(h), end(h)); };
+  auto hi = [&](uint32_t h) { return std::max(start(h), end(h)); };
+
+  order.resize(n);
+  for (uint32_t h = 0; h < n; ++h) order[h] = h;
+  counting_sort(order, tmp, count, vertex_count, hi);
+  counting_sort(tmp, order, count, vertex_count, lo);  // now by (lo, hi, h): h = order of first sight
+
+  twin.assign(n, -1);
+  for (size_t i = 0; i < n;) {
+    size_t j = i + 1;
+    while (j < n && lo(order[j]) == lo(order[i]) && hi(order[j]) == hi(order[i])) ++j;
+    if (j - i >= 2) {
+      const uint32_t a = order[i], b = order[i + 1];  // the first two faces seen on this edge
+      const bool opposite = start(a) == end(b);
+      if (rule == TwinRule::FirstTwoAnyWinding || opposite) {
+        twin[a] = int32_t(b);
+        twin[b] = int32_t(a);
+      }
+    }
+    i = j;
+  }
+}
+
+void check_tokenizer_input(const QuantizedMesh& mesh) {
+  const size_t v = mesh.vertex_count();
+  if (mesh.faces.size() % 3) throw MeshError("face array size is not a multiple of 3");
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    const uint32_t* t = &mesh.faces[3 * f];
+    if (t[0] >= v || t[1] >= v || t[2] >= v)
+      throw MeshError("face " + std::to_string(f) + " indexes a vertex out of range");
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+      throw MeshError("face " + std::to_string(f) + " repeats a vertex (clean the mesh first)");
+  }
+}
+
+}  // namespace edgebench::detail

@@ -1,0 +1,29 @@
+// Half-edge arrays over a triangle index buffer (SPEC 3). Half-edge h = 3f + j of face f has
+// tip faces[h], start faces[3f + (j+1)%3], end faces[3f + (j+2)%3]; next = j+1, previous = j+2.
+// Only the twins are stored: everything else is arithmetic on h.
+#pragma once
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "edgebench/tokenizer/tokenizer.h"
+
+namespace edgebench::detail {
+
+constexpr uint32_t kNextInFace[3] = {1, 2, 0};
+constexpr uint32_t kPrevInFace[3] = {2, 0, 1};
+
+inline uint32_t face_of(uint32_t h) { return h / 3; }
+inline uint32_t next_of(uint32_t h) { return h - h % 3 + kNextInFace[h % 3]; }
+inline uint32_t prev_of(uint32_t h) { return h - h % 3 + kPrevInFace[h % 3]; }
+
+// twin[h] = paired half-edge or -1 (border). Linear time: two stable counting sorts of the
+// half-edges by (min vertex, max vertex), then one scan. The buffers are scratch space.
+void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule rule,
+                 std::vector<int32_t>& twin, std::vector<uint32_t>& order, std::vector<uint32_t>& tmp,
+                 std::vector<uint32_t>& count);
+
+// Throws MeshError unless every index is in range and no face repeats a vertex.
+void check_tokenizer_input(const QuantizedMesh& mesh);
+
+}  // namespace edgebench::detail
