@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config git ca-certificates
+  build-essential cmake ninja-build pkg-config git ca-certificates ccache
   libassimp-dev assimp-utils        # mesh loading (GLB/glTF, OBJ, PLY, FBX, ...) + GLB fixtures in tests
   libeigen3-dev libtbb-dev           # linear algebra, parallel loops
   nlohmann-json3-dev libcli11-dev    # JSON I/O, command line

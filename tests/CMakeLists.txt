@@ -7,9 +7,6 @@ set(EDGEBENCH_GOLDEN "${PROJECT_SOURCE_DIR}/../shared/golden/dev-reference.jsonl
     "Reference token vectors of the public meto and AMT code (../shared/golden)")
 set(EDGEBENCH_CORPUS "${PROJECT_SOURCE_DIR}/.cache/corpus" CACHE PATH "Development corpus (scripts/fetch-corpus.sh)")
 
-add_library(edgebench_testing STATIC support/test_meshes.cpp)
-target_include_directories(edgebench_testing PUBLIC support)
-target_link_libraries(edgebench_testing PUBLIC edgebench_tokenizer edgebench_core GTest::gtest)
 
 function(edgebench_test name)
   add_executable(${name} ${name}.cpp)
@@ -17,7 +14,7 @@ function(edgebench_test name)
   target_compile_definitions(${name} PRIVATE
     EDGEBENCH_GOLDEN="${EDGEBENCH_GOLDEN}" EDGEBENCH_CORPUS="${EDGEBENCH_CORPUS}"
     EDGEBENCH_CLI="$<TARGET_FILE:edgebench>" EDGEBENCH_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT "RC_PARAMS=max_success=500")
 endfunction()
 
 edgebench_test(test_core)

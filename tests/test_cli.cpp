@@ -1,1 +1,149 @@
+// The edgebench command line, run as a user would.
 #include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "edgebench/core/load.h"
+#include "edgebench/core/npy.h"
+#include "edgebench/core/quantize.h"
+#include "edgebench/core/write.h"
+#include "test_meshes.h"
+
+namespace edgebench {
+namespace {
+namespace fs = std::filesystem;
+
+const std::vector<int32_t> kCubeMetoRaw = {
+    2, 502, 15, 502, 502, 15, 15, 15, 15, 15, 0, 15, 15, 502, 0, 15, 502, 15, 0, 502, 502, 15, 0, 502, 15, 15, 1,
+    502, 502, 502, 0, 502, 15, 502, 1, 15, 15, 502, 1, 15, 502, 502, 0, 15, 502, 15, 1, 502, 502, 15, 1, 502, 502, 502};
+
+std::string tmp(const std::string& name) {
+  const std::string dir = std::string(EDGEBENCH_TEST_TMP) + "/cli";
+  fs::create_directories(dir);
+  return dir + "/" + name;
+}
+
+struct CliRun {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(EDGEBENCH_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  CliRun r{-1, {}};
+  std::array<char, 4096> buf;
+  for (size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+std::string cube_obj() {
+  const std::string path = tmp("cube.obj");
+  write_obj(path, testing::unit_cube());
+  return path;
+}
+
+TEST(Cli, TokenizeMetoCubeGivesTheSpecVector) {
+  const std::string out = tmp("cube_meto.json");
+  const CliRun r = run("tokenize --tokenizer meto " + cube_obj() + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = read_json(out);
+  std::vector<int32_t> want = kCubeMetoRaw;
+  for (auto& t : want) t += 3;
+  EXPECT_EQ(j["tokens"].get<std::vector<int32_t>>(), want);
+  EXPECT_EQ(j["stats"]["faces"], 12);
+  EXPECT_EQ(j["stats"]["subsequences"], 1);
+  EXPECT_EQ(j["tokenizer"], "meto");
+
+  ASSERT_EQ(run("tokenize --tokenizer meto --raw " + cube_obj() + " --out " + tmp("raw.json")).code, 0);
+  EXPECT_EQ(read_json(tmp("raw.json"))["tokens"].get<std::vector<int32_t>>(), kCubeMetoRaw);
+
+  ASSERT_EQ(run("tokenize --tokenizer meto " + cube_obj() + " --out " + tmp("cube.npy")).code, 0);
+  const auto npy = read_npy_integers(tmp("cube.npy"));
+  EXPECT_EQ(std::vector<int32_t>(npy.begin(), npy.end()), want);
+}
+
+TEST(Cli, DetokenizeWritesTheDecodedMesh) {
+  for (const std::string tokenizer : {"edgerunner", "meto", "naive", "amt"}) {
+    const std::string tokens = tmp("cube_" + tokenizer + ".json"), mesh = tmp("cube_" + tokenizer + ".ply");
+    ASSERT_EQ(run("tokenize --tokenizer " + tokenizer + " " + cube_obj() + " --out " + tokens).code, 0);
+    const CliRun r = run("detokenize " + tokens + " --out " + mesh);
+    ASSERT_EQ(r.code, 0) << r.output;
+    const Mesh m = load_mesh(mesh);
+    EXPECT_EQ(m.face_count(), 12u) << tokenizer;
+    const int bins = tokenizer == "amt" ? 128 : 512;
+    for (float x : m.positions) {
+      const int q = int(std::lround((x + 1) * bins / 2 - 0.5));
+      EXPECT_FLOAT_EQ(x, dequantize_coordinate(q, bins)) << tokenizer << ": positions are bin centres";
+    }
+  }
+}
+
+TEST(Cli, InvalidSequenceFailsWithAClearMessage) {
+  const std::string bad = tmp("bad.json");
+  std::ofstream(bad) << R"({"tokenizer":"edgerunner","tokens":[5,6,7,8,9,10,11,12,13,14,3,6,7,999]})";
+  const std::string mesh = tmp("bad.obj");
+  fs::remove(mesh);
+  CliRun r = run("detokenize " + bad + " --out " + mesh);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("invalid sequence at token 13"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("999"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(mesh));
+  r = run("detokenize " + bad + " --out " + mesh + " --partial");
+  EXPECT_EQ(r.code, 2);
+  ASSERT_TRUE(fs::exists(mesh));
+  EXPECT_EQ(load_mesh(mesh).face_count(), 1u);
+
+  std::ofstream(tmp("notjson.json")) << "{ nope";
+  r = run("detokenize " + tmp("notjson.json") + " --out " + mesh);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("notjson.json"), std::string::npos) << r.output;
+}
+
+TEST(Cli, TokenizeReportsBadInput) {
+  const CliRun r = run("tokenize --tokenizer edgerunner " + tmp("does-not-exist.obj") + " --out " + tmp("x.json"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("does-not-exist.obj: no such file"), std::string::npos) << r.output;
+  EXPECT_NE(run("tokenize --tokenizer bogus " + cube_obj() + " --out " + tmp("x.json")).code, 0);
+}
+
+TEST(Cli, StatsCountsEveryInputAndWritesJson) {
+  const std::string dir = tmp("stats_in");
+  fs::create_directories(dir);
+  write_obj(dir + "/cube.obj", testing::unit_cube());
+  std::ofstream(dir + "/broken.obj") << "v 0 0 0\nl 1 1\n";
+  const std::string json = tmp("stats.json");
+  const CliRun r = run("stats --tokenizer amt,edgerunner,meto,naive --input " + dir + " --json " + json +
+                    " --timing-seconds 0.01");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("edgerunner"), std::string::npos);
+  const auto j = read_json(json);
+  EXPECT_EQ(j["inputs"], 2);
+  EXPECT_EQ(j["meshes"], 1);
+  ASSERT_EQ(j["skipped"].size(), 1u);
+  EXPECT_NE(j["skipped"][0]["path"].get<std::string>().find("broken.obj"), std::string::npos);
+  for (const char* k : {"amt", "edgerunner", "meto", "naive"}) {
+    const auto& s = j["tokenizers"][k];
+    for (const char* field : {"meshes", "faces_total", "compression_ratio_mean", "compression_ratio_total",
+                              "subsequences_mean", "tokens_per_face_mean", "meshes_per_second", "faces_per_second",
+                              "roundtrip_exact_rate", "orientation_preserved_rate"})
+      EXPECT_TRUE(s.contains(field)) << k << " " << field;
+    EXPECT_EQ(s["roundtrip_exact_rate"], 1.0) << k;
+  }
+  EXPECT_EQ(j["tokenizers"]["edgerunner"]["compression_ratio_mean"], (10.0 + 4 * 11) / (9 * 12));
+  EXPECT_TRUE(j["tokenizers"]["amt"]["orientation_preserved_rate"].is_null());
+}
+
+}  // namespace
+}  // namespace edgebench

@@ -1,1 +1,142 @@
+// The decoding grammar: masks, validation, and agreement with the detokenizer.
 #include <gtest/gtest.h>
+
+#include <random>
+
+#include "edgebench/tokenizer/grammar.h"
+#include "edgebench/tokenizer/tokenizer.h"
+#include "test_meshes.h"
+
+namespace edgebench {
+namespace {
+
+std::vector<uint8_t> mask_of(const Grammar& g) {
+  std::vector<uint8_t> m(size_t(g.vocabulary_size()));
+  g.allowed_mask(m);
+  return m;
+}
+
+size_t count(const std::vector<uint8_t>& m) { return size_t(std::count(m.begin(), m.end(), uint8_t(1))); }
+
+TEST(Grammar, MasksFollowTheSequenceShape) {
+  Grammar g;
+  EXPECT_EQ(g.vocabulary_size(), 518);
+  auto m = mask_of(g);
+  EXPECT_EQ(count(m), 1u);
+  EXPECT_EQ(m[token::kBos], 1);
+  ASSERT_TRUE(g.step(token::kBos));
+  m = mask_of(g);  // B or EOS; no N/P before the first B
+  EXPECT_EQ(count(m), 2u);
+  EXPECT_EQ(m[token::kB], 1);
+  EXPECT_EQ(m[token::kEos], 1);
+  ASSERT_TRUE(g.step(token::kB));
+  for (int i = 0; i < 9; ++i) {
+    m = mask_of(g);
+    EXPECT_EQ(count(m), 512u) << i;
+    EXPECT_EQ(m[token::kCoord0], 1);
+    EXPECT_EQ(m[token::kN], 0);
+    ASSERT_TRUE(g.step(token::kCoord0 + i));
+  }
+  m = mask_of(g);
+  EXPECT_EQ(count(m), 4u);  // N, P, B, EOS
+  EXPECT_TRUE(m[token::kN] && m[token::kP] && m[token::kB] && m[token::kEos]);
+  ASSERT_TRUE(g.step(token::kP));
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(g.step(token::kCoord0 + 100));
+  ASSERT_TRUE(g.step(token::kEos));
+  EXPECT_TRUE(g.finished());
+  m = mask_of(g);
+  EXPECT_EQ(count(m), 1u);
+  EXPECT_EQ(m[token::kPad], 1);
+}
+
+TEST(Grammar, RejectedTokensLeaveTheStateAndSayWhy) {
+  Grammar g;
+  EXPECT_FALSE(g.step(token::kB));
+  EXPECT_NE(g.reject_reason(token::kB).find("expected BOS"), std::string::npos);
+  EXPECT_FALSE(g.step(-1));
+  EXPECT_NE(g.reject_reason(-1).find("out of range"), std::string::npos);
+  EXPECT_FALSE(g.step(518));
+  EXPECT_TRUE(g.step(token::kBos));
+  EXPECT_NE(g.reject_reason(token::kN).find("before any B"), std::string::npos);
+  EXPECT_TRUE(g.reject_reason(token::kB).empty());
+}
+
+TEST(Grammar, SmallerVocabularyForFewerBins) {
+  Grammar g(128);
+  EXPECT_EQ(g.vocabulary_size(), 134);
+  g.step(token::kBos);
+  g.step(token::kB);
+  EXPECT_TRUE(g.is_allowed(token::kCoord0 + 127));
+  EXPECT_FALSE(g.is_allowed(token::kCoord0 + 128));
+}
+
+TEST(Validate, StrictAndLenientForms) {
+  HalfEdgeEncoder enc;
+  Tokens t;
+  enc.encode(testing::cube_quantized(), t);
+  const auto lenient = validate_sequence(t);
+  EXPECT_TRUE(lenient.valid) << lenient.reason;
+  EXPECT_EQ(lenient.faces, 12u);
+  EXPECT_FALSE(validate_sequence(t, 512, true).valid);
+  Tokens strict = t;
+  strict.insert(strict.begin(), token::kBos);
+  strict.push_back(token::kEos);
+  EXPECT_TRUE(validate_sequence(strict, 512, true).valid);
+  EXPECT_FALSE(validate_sequence(Tokens{}, 512, true).valid);
+  const auto truncated = validate_sequence(std::span<const int32_t>(t.data(), t.size() - 1));
+  EXPECT_FALSE(truncated.valid);
+  EXPECT_EQ(truncated.error_index, t.size() - 1);
+}
+
+// Random token soup: the decoder and the validator must agree on validity and on the position
+// of the first error, and never crash.
+TEST(Grammar, DecoderAndValidatorAgreeOnRandomSequences) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int len = int(rng() % 40);
+    Tokens t;
+    const bool well_formed_start = rng() % 2;
+    if (well_formed_start) {
+      t = {token::kBos, token::kB};
+      for (int i = 0; i < 9; ++i) t.push_back(token::kCoord0 + int(rng() % 512));
+    }
+    for (int i = 0; i < len; ++i) {
+      switch (rng() % 6) {
+        case 0: t.push_back(int32_t(rng() % 7)); break;
+        case 1: t.push_back(int32_t(rng()) - (1 << 30)); break;
+        default: t.push_back(token::kCoord0 + int32_t(rng() % 520)); break;
+      }
+    }
+    const ValidationResult v = validate_sequence(t);
+    const DecodeResult d = decode_edgerunner(t);
+    ASSERT_EQ(v.valid, d.ok()) << trial;
+    if (!v.valid) ASSERT_EQ(v.error_index, d.error->index) << trial;
+  }
+}
+
+// Walking the masks: sampling only allowed tokens always gives a valid, decodable sequence.
+TEST(Grammar, SamplingFromTheMaskAlwaysDecodes) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 500; ++trial) {
+    Grammar g;
+    Tokens t;
+    std::vector<uint8_t> m(518);
+    while (!g.finished() && t.size() < 400) {
+      g.allowed_mask(m);
+      std::vector<int32_t> allowed;
+      for (int i = 0; i < 518; ++i)
+        if (m[i]) allowed.push_back(i);
+      ASSERT_FALSE(allowed.empty());
+      int32_t next = allowed[rng() % allowed.size()];
+      if (t.size() > 300 && g.is_allowed(token::kEos)) next = token::kEos;
+      ASSERT_TRUE(g.step(next));
+      t.push_back(next);
+    }
+    if (!g.finished()) continue;
+    EXPECT_TRUE(validate_sequence(t, 512, true).valid);
+    EXPECT_TRUE(decode_edgerunner(t).ok());
+  }
+}
+
+}  // namespace
+}  // namespace edgebench

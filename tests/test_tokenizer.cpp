@@ -1,1 +1,202 @@
+// Tokenizers on hand-made meshes: reference vectors, token counts, round trips, orientation.
 #include <gtest/gtest.h>
+
+#include "edgebench/tokenizer/grammar.h"
+#include "edgebench/tokenizer/tokenizer.h"
+#include "test_meshes.h"
+
+namespace edgebench {
+namespace {
+using namespace testing;
+
+// SPEC 3's reference vector for meto's cube, raw meto ids.
+const std::vector<int32_t> kCubeMetoRaw = {
+    2, 502, 15, 502, 502, 15, 15, 15, 15, 15, 0, 15, 15, 502, 0, 15, 502, 15, 0, 502, 502, 15, 0, 502, 15, 15, 1,
+    502, 502, 502, 0, 502, 15, 502, 1, 15, 15, 502, 1, 15, 502, 502, 0, 15, 502, 15, 1, 502, 502, 15, 1, 502, 502, 502};
+
+Tokens encode(TraversalPolicy policy, const QuantizedMesh& m, size_t* subsequences = nullptr) {
+  HalfEdgeEncoder encoder(policy);
+  Tokens t;
+  const size_t s = encoder.encode(m, t);
+  if (subsequences) *subsequences = s;
+  return t;
+}
+
+TEST(Quantize, CubeCornersLandOnTheSpecBins) {
+  const QuantizedMesh q = cube_quantized();
+  ASSERT_EQ(q.vertex_count(), 8u);
+  // bound 0.95: x = -0.95 -> int(0.05 * 256) = 12; x = 0.95 -> int(1.95 * 256) = 499.
+  for (uint16_t c : q.coords) EXPECT_TRUE(c == 12 || c == 499) << c;
+}
+
+TEST(Meto, CubeGivesTheSpecReferenceVector) {
+  Tokens want = kCubeMetoRaw;
+  for (auto& t : want) t += token::kMetoRawOffset;
+  EXPECT_EQ(encode(TraversalPolicy::meto(), cube_quantized()), want);
+}
+
+struct Case {
+  std::string name;
+  QuantizedMesh mesh;
+};
+
+std::vector<Case> shapes() {
+  std::vector<Case> cases;
+  cases.push_back({"cube", cube_quantized()});
+  cases.push_back({"single triangle", single_triangle()});
+  cases.push_back({"open grid", grid(7)});
+  cases.push_back({"4000-face grid", grid(40, 50, 512)});
+  cases.push_back({"closed sphere", lattice_sphere(9, 14)});
+  QuantizedMesh several = grid(3);
+  append(several, lattice_sphere(5, 7), 100);
+  append(several, single_triangle(), 200);
+  cases.push_back({"three components", several});
+  QuantizedMesh holes = grid(9);
+  for (int f : {40, 41, 42, 90, 91, 130}) holes.faces.erase(holes.faces.begin() + 3 * f, holes.faces.begin() + 3 * f + 3);
+  cases.push_back({"grid with holes", holes});
+  QuantizedMesh fin = grid(4);  // a third face on an interior edge
+  fin.coords.insert(fin.coords.end(), {100, 100, 300});
+  fin.faces.insert(fin.faces.end(), {fin.faces[3], fin.faces[4], uint32_t(fin.vertex_count() - 1)});
+  cases.push_back({"non-manifold edge", fin});
+  QuantizedMesh bowtie;  // two fans that share only their centre vertex
+  bowtie.coords = {200, 200, 7, 100, 200, 7, 100, 100, 7, 200, 100, 7, 300, 200, 7, 300, 300, 7, 200, 300, 7};
+  bowtie.faces = {0, 1, 2, 0, 2, 3, 0, 4, 5, 0, 5, 6};
+  cases.push_back({"non-manifold vertex (bowtie)", bowtie});
+  QuantizedMesh flipped = lattice_sphere(6, 8);
+  for (size_t f = 0; f < flipped.face_count(); f += 3) std::swap(flipped.faces[3 * f + 1], flipped.faces[3 * f + 2]);
+  cases.push_back({"inconsistent orientation", flipped});
+  return cases;
+}
+
+TEST(EdgeRunner, TokenCountIs4FPlus6S) {
+  for (const auto& c : shapes()) {
+    size_t s = 0;
+    const Tokens t = encode(TraversalPolicy::edgerunner(), c.mesh, &s);
+    EXPECT_EQ(t.size(), 4 * c.mesh.face_count() + 6 * s) << c.name;
+    EXPECT_EQ(size_t(std::count(t.begin(), t.end(), token::kB)), s) << c.name;
+  }
+}
+
+TEST(RoundTrip, EveryTokenizerGivesBackTheTriangleSet) {
+  for (const auto& c : shapes()) {
+    for (auto policy : {TraversalPolicy::edgerunner(), TraversalPolicy::meto()}) {
+      const Tokens t = encode(policy, c.mesh);
+      const DecodeResult d = decode_edgerunner(t);
+      ASSERT_TRUE(d.ok()) << c.name << ": " << d.error->reason;
+      EXPECT_TRUE(same_triangles(d.mesh, c.mesh, false)) << c.name << " " << to_string(d.mesh);
+      EXPECT_TRUE(validate_sequence(t).valid) << c.name;
+    }
+    Tokens naive;
+    naive_encode(c.mesh, naive);
+    const DecodeResult n = naive_decode(naive);
+    ASSERT_TRUE(n.ok()) << c.name;
+    EXPECT_TRUE(same_triangles(n.mesh, c.mesh, true)) << c.name;
+  }
+}
+
+TEST(EdgeRunner, EveryFaceKeepsItsOrientation) {
+  for (const auto& c : shapes()) {
+    const DecodeResult d = decode_edgerunner(encode(TraversalPolicy::edgerunner(), c.mesh));
+    EXPECT_TRUE(same_triangles(d.mesh, c.mesh, true)) << c.name;
+  }
+}
+
+TEST(Meto, FlipsInconsistentlyOrientedFacesLikeTheRelease) {
+  const auto cases = shapes();
+  const auto& flipped = cases.back();
+  ASSERT_EQ(flipped.name, "inconsistent orientation");
+  const DecodeResult d = decode_edgerunner(encode(TraversalPolicy::meto(), flipped.mesh));
+  EXPECT_TRUE(same_triangles(d.mesh, flipped.mesh, false));
+  EXPECT_FALSE(same_triangles(d.mesh, flipped.mesh, true)) << "meto writes each sub-sequence consistently oriented";
+}
+
+TEST(Meto, TakesTheShorterLoopWhereEdgeRunnerTakesN) {
+  // On a closed mesh the two policies differ only in S cases; the sphere has some.
+  const QuantizedMesh sphere = lattice_sphere(9, 14);
+  EXPECT_NE(encode(TraversalPolicy::meto(), sphere), encode(TraversalPolicy::edgerunner(), sphere));
+}
+
+TEST(Amt, TokenCountIs3FPlus7SMinus1AndRoundTrips) {
+  for (const auto& c : shapes()) {
+    Mesh m = dequantize_mesh(c.mesh);
+    const QuantizedMesh amt = amt_prepare(m);
+    Tokens t;
+    const size_t strips = amt_encode(amt, t);
+    EXPECT_EQ(t.size(), 3 * amt.face_count() + 7 * strips - 1) << c.name;
+    const DecodeResult d = amt_decode(t);
+    ASSERT_TRUE(d.ok()) << c.name << ": " << d.error->reason;
+    EXPECT_TRUE(same_triangles(d.mesh, amt, false)) << c.name;
+    EXPECT_EQ(d.subsequences, strips) << c.name;
+  }
+}
+
+TEST(Amt, RawIdsMatchMeshAnythingNumbering) {
+  const Tokens t = {token::kCoord0 + 0, token::kCoord0 + 127, token::kCoord0 + 5, token::kB, token::kCoord0 + 1};
+  EXPECT_EQ(amt_to_raw(t), (std::vector<int32_t>{0, 127, 5, 128, 1}));
+}
+
+TEST(Naive, OrdersVerticesZYXAndFacesLexicographically) {
+  QuantizedMesh m;
+  m.coords = {5, 5, 9, 1, 1, 1, 7, 2, 1};  // sorted by z, y, x: v1 (z=1,y=1), v2 (z=1,y=2), v0 (z=9)
+  m.faces = {0, 1, 2};
+  Tokens t;
+  naive_encode(m, t);
+  // Ranks: v1 -> 0, v2 -> 1, v0 -> 2; face (2, 0, 1) rotates to (0, 1, 2): v1, v2, v0.
+  const Tokens want = {7, 7, 7, 13, 8, 7, 11, 11, 15};
+  EXPECT_EQ(t, want);
+}
+
+TEST(Encoder, RejectsDirtyInputWithAClearError) {
+  QuantizedMesh m = single_triangle();
+  m.faces = {0, 1, 1};
+  HalfEdgeEncoder e;
+  Tokens t;
+  EXPECT_THROW(e.encode(m, t), MeshError);
+  m.faces = {0, 1, 9};
+  EXPECT_THROW(e.encode(m, t), MeshError);
+}
+
+TEST(Encoder, EmptyMeshGivesNoTokens) {
+  QuantizedMesh m;
+  Tokens t{1, 2, 3};
+  EXPECT_EQ(HalfEdgeEncoder().encode(m, t), 0u);
+  EXPECT_TRUE(t.empty());
+}
+
+TEST(Decoder, ReportsTheFirstErrorAndKeepsWhatDecoded) {
+  const QuantizedMesh sphere = lattice_sphere(5, 6);
+  Tokens t = encode(TraversalPolicy::edgerunner(), sphere);
+  const size_t faces = sphere.face_count();
+  Tokens bad = t;
+  bad.insert(bad.begin() + 10 + 4 * 3, 999);  // after the first face and three N/P faces
+  const DecodeResult d = decode_edgerunner(bad);
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error->index, 22u);
+  EXPECT_NE(d.error->reason.find("999"), std::string::npos) << d.error->reason;
+  EXPECT_EQ(d.mesh.face_count(), 4u);
+  EXPECT_LT(d.mesh.face_count(), faces);
+}
+
+TEST(Decoder, AdversarialSequencesGiveErrorsNotCrashes) {
+  const std::vector<std::pair<std::string, Tokens>> cases = {
+      {"only coordinates", {6, 7, 8, 9}},
+      {"N before B", {token::kN, 6, 6, 6}},
+      {"truncated after B", {token::kB}},
+      {"truncated inside a vertex", {token::kB, 6, 7, 8, 9, 10}},
+      {"out of range", {token::kB, 600}},
+      {"negative", {-5}},
+      {"EOS then junk", {token::kEos, 6}},
+      {"BOS twice", {token::kBos, token::kBos}},
+  };
+  for (const auto& [name, t] : cases) {
+    const DecodeResult d = decode_edgerunner(t);
+    ASSERT_FALSE(d.ok()) << name;
+    EXPECT_FALSE(d.error->reason.empty()) << name;
+    EXPECT_LE(d.error->index, t.size()) << name;
+  }
+  EXPECT_TRUE(decode_edgerunner(Tokens{}).ok());
+  EXPECT_TRUE(decode_edgerunner(Tokens{token::kBos, token::kEos, token::kPad}).ok());
+}
+
+}  // namespace
+}  // namespace edgebench

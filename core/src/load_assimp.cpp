@@ -4,6 +4,7 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <filesystem>
 
 #include "edgebench/core/load.h"
@@ -29,7 +30,10 @@ struct Flattener {
     for (unsigned i = 0; i < m->mNumFaces; ++i) {
       const aiFace& f = m->mFaces[i];
       if (f.mNumIndices != 3) continue;  // points and lines; polygons were triangulated
-      for (int k = 0; k < 3; ++k) out.faces.push_back(base + f.mIndices[k]);
+      for (int k = 0; k < 3; ++k) {
+        if (f.mIndices[k] >= m->mNumVertices) throw MeshError("face index out of range in mesh '" + std::string(m->mName.C_Str()) + "'");
+        out.faces.push_back(base + f.mIndices[k]);
+      }
       if (options.keep_attributes) out.face_material.push_back(m->mMaterialIndex);
     }
   }
@@ -81,14 +85,22 @@ bool is_supported_mesh_file(const std::string& path) {
   return importer.IsExtensionSupported(ext);
 }
 
-Mesh load_mesh(const std::string& path, const LoadOptions& options) {
+bool is_mesh_file_for_scan(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext != ".xml" && is_supported_mesh_file(path);
+}
+
+Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw MeshError(path + ": no such file");
   if (!is_supported_mesh_file(path)) throw MeshError(path + ": unsupported format");
 
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+  // No aiProcess_ValidateDataStructure: it rejects whole files for animation-key quirks the
+  // suite never reads; the geometry we do read is checked here and by validate_mesh.
+  const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType;
   const aiScene* scene = importer.ReadFile(path, flags);
   if (!scene || !scene->mRootNode) {
     std::string reason = importer.GetErrorString();
@@ -102,6 +114,10 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) {
       mesh.materials.push_back(convert_material(scene->mMaterials[i]));
   }
   return mesh;
+} catch (const MeshError& e) {
+  const std::string what = e.what();
+  if (what.rfind(path, 0) == 0) throw;
+  throw MeshError(path + ": " + what);
 }
 
 }  // namespace edgebench

@@ -22,7 +22,7 @@ std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inpu
       for (auto it = fs::recursive_directory_iterator(input, fs::directory_options::skip_permission_denied, ec);
            it != fs::recursive_directory_iterator(); it.increment(ec)) {
         if (ec) break;
-        if (it->is_regular_file(ec) && is_supported_mesh_file(it->path().string())) found.push_back(it->path().string());
+        if (it->is_regular_file(ec) && is_mesh_file_for_scan(it->path().string())) found.push_back(it->path().string());
       }
       std::sort(found.begin(), found.end());
       files.insert(files.end(), found.begin(), found.end());

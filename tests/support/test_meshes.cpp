@@ -15,21 +15,25 @@ namespace edgebench::testing {
 Mesh unit_cube() {
   Mesh m;
   m.positions = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
-  m.faces = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 2, 3, 7, 2, 7, 6, 1, 2, 6, 1, 6, 5, 0, 4, 7, 0, 7, 3};
+  // The faces of meto's own test (test.py), which produced SPEC 3's reference vector. SPEC 3
+  // lists another triangulation; see docs/SPEC-NOTES.md.
+  m.faces = {0, 1, 2, 0, 2, 3, 0, 4, 5, 0, 5, 1, 1, 5, 6, 1, 6, 2, 2, 6, 7, 2, 7, 3, 3, 7, 4, 3, 4, 0, 4, 7, 6, 4, 6, 5};
   return m;
 }
 
 QuantizedMesh cube_quantized() { return prepare_mesh(unit_cube()).quantized; }
 
-QuantizedMesh grid(int n, int bins) {
+QuantizedMesh grid(int n, int bins) { return grid(n, n, bins); }
+
+QuantizedMesh grid(int nx, int ny, int bins) {
   QuantizedMesh m;
   m.bins = bins;
-  const int step = std::max(1, (bins - 1) / std::max(1, n));
-  for (int y = 0; y <= n; ++y)
-    for (int x = 0; x <= n; ++x) m.coords.insert(m.coords.end(), {uint16_t(x * step), uint16_t(y * step), 7});
-  auto id = [&](int x, int y) { return uint32_t(y * (n + 1) + x); };
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
+  const int step = std::max(1, (bins - 1) / std::max(1, std::max(nx, ny)));
+  for (int y = 0; y <= ny; ++y)
+    for (int x = 0; x <= nx; ++x) m.coords.insert(m.coords.end(), {uint16_t(x * step), uint16_t(y * step), 7});
+  auto id = [&](int x, int y) { return uint32_t(y * (nx + 1) + x); };
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
       m.faces.insert(m.faces.end(), {id(x, y), id(x + 1, y), id(x + 1, y + 1)});
       m.faces.insert(m.faces.end(), {id(x, y), id(x + 1, y + 1), id(x, y + 1)});
     }

@@ -8,12 +8,13 @@
 
 namespace edgebench::testing {
 
-// meto's unit cube (SPEC 3): 8 vertices, 12 faces.
+// meto's unit cube (SPEC 3's vertices, meto test.py's faces): 8 vertices, 12 faces.
 Mesh unit_cube();
 QuantizedMesh cube_quantized();  // the cube through the standard preparation
 
 // n x n quad grid split into 2 n^2 triangles on the integer lattice (coords < bins).
 QuantizedMesh grid(int n, int bins = 512);
+QuantizedMesh grid(int nx, int ny, int bins);  // 2 nx ny triangles
 // Closed UV sphere-like polyhedron on the lattice.
 QuantizedMesh lattice_sphere(int rings, int segments);
 QuantizedMesh single_triangle();

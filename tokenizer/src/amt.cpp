@@ -110,8 +110,12 @@ size_t amt_encode(const QuantizedMesh& m, Tokens& out) {
   // For every edge (lo < hi): the faces on it, by their third vertex.
   std::vector<EdgeEntry> edges;
   edges.reserve(3 * size_t(F));
+  for (uint16_t c : m.coords)
+    if (c >= kAmtBins) throw MeshError("AMT coordinate " + std::to_string(c) + " outside 0..127 (use amt_prepare)");
   for (uint32_t f = 0; f < F; ++f) {
-    const uint32_t a = m.faces[3 * f], b = m.faces[3 * f + 1], c = m.faces[3 * f + 2];  // a < b < c
+    const uint32_t a = m.faces[3 * f], b = m.faces[3 * f + 1], c = m.faces[3 * f + 2];
+    if (!(a < b && b < c && c < m.vertex_count()))
+      throw MeshError("AMT face " + std::to_string(f) + " is not sorted or out of range (use amt_prepare)");
     edges.push_back({a, b, c, f});
     edges.push_back({a, c, b, f});
     edges.push_back({b, c, a, f});

@@ -50,6 +50,9 @@ void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule 
 
 void check_tokenizer_input(const QuantizedMesh& mesh) {
   const size_t v = mesh.vertex_count();
+  for (uint16_t c : mesh.coords)
+    if (int(c) >= mesh.bins)
+      throw MeshError("coordinate " + std::to_string(c) + " outside 0.." + std::to_string(mesh.bins - 1));
   if (mesh.faces.size() % 3) throw MeshError("face array size is not a multiple of 3");
   for (size_t f = 0; f < mesh.face_count(); ++f) {
     const uint32_t* t = &mesh.faces[3 * f];

@@ -23,7 +23,8 @@ void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule 
                  std::vector<int32_t>& twin, std::vector<uint32_t>& order, std::vector<uint32_t>& tmp,
                  std::vector<uint32_t>& count);
 
-// Throws MeshError unless every index is in range and no face repeats a vertex.
+// Throws MeshError unless every coordinate is below bins, every index is in range and no
+// face repeats a vertex.
 void check_tokenizer_input(const QuantizedMesh& mesh);
 
 }  // namespace edgebench::detail

@@ -20,4 +20,8 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options = {});
 // True when assimp has an importer for the file's extension.
 bool is_supported_mesh_file(const std::string& path);
 
+// What a folder scan picks up: supported extensions except generic ones (.xml, which assimp
+// claims for Ogre and Irrlicht scenes but which game folders use for configuration).
+bool is_mesh_file_for_scan(const std::string& path);
+
 }  // namespace edgebench

@@ -1,0 +1,115 @@
+// Tokenizer speed (docs/BENCHMARKS.md). Corpus benchmarks encode or decode every development
+// corpus mesh once per iteration on one thread, meshes already loaded and quantized.
+// Run: build/bin/bench_tokenizer [--benchmark_filter=...]   (EDGEBENCH_CORPUS overrides the corpus)
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "edgebench/metrics/corpus.h"
+#include "edgebench/tokenizer/tokenizer.h"
+#include "test_meshes.h"
+
+namespace edgebench {
+namespace {
+
+const Corpus& corpus() {
+  static const Corpus c = [] {
+    const char* env = std::getenv("EDGEBENCH_CORPUS");
+    const std::string dir = env ? env : EDGEBENCH_CORPUS;
+    if (!std::filesystem::is_directory(dir)) return Corpus{};
+    return load_corpus(collect_mesh_files({dir}), CorpusOptions{});
+  }();
+  return c;
+}
+
+size_t corpus_faces() {
+  size_t f = 0;
+  for (const auto& m : corpus().meshes) f += m.mesh.quantized.face_count();
+  return f;
+}
+
+void set_rates(benchmark::State& state, size_t meshes, size_t faces) {
+  state.SetItemsProcessed(int64_t(state.iterations() * faces));
+  state.counters["faces_per_s"] = benchmark::Counter(double(faces), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["meshes_per_s"] = benchmark::Counter(double(meshes), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void encode_corpus(benchmark::State& state, TraversalPolicy policy) {
+  if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
+  HalfEdgeEncoder encoder(policy);
+  Tokens tokens;
+  for (auto _ : state)
+    for (const auto& m : corpus().meshes) {
+      encoder.encode(m.mesh.quantized, tokens);
+      benchmark::DoNotOptimize(tokens.data());
+    }
+  set_rates(state, corpus().meshes.size(), corpus_faces());
+}
+
+void BM_EdgeRunnerEncodeCorpus(benchmark::State& state) { encode_corpus(state, TraversalPolicy::edgerunner()); }
+void BM_MetoEncodeCorpus(benchmark::State& state) { encode_corpus(state, TraversalPolicy::meto()); }
+
+void BM_EdgeRunnerDecodeCorpus(benchmark::State& state) {
+  if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
+  HalfEdgeEncoder encoder;
+  std::vector<Tokens> sequences(corpus().meshes.size());
+  for (size_t i = 0; i < sequences.size(); ++i) encoder.encode(corpus().meshes[i].mesh.quantized, sequences[i]);
+  for (auto _ : state)
+    for (const auto& t : sequences) {
+      DecodeResult d = decode_edgerunner(t);
+      benchmark::DoNotOptimize(d.mesh.faces.data());
+    }
+  set_rates(state, sequences.size(), corpus_faces());
+}
+
+void BM_AmtEncodeCorpus(benchmark::State& state) {
+  if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
+  std::vector<QuantizedMesh> meshes;
+  size_t faces = 0;
+  for (const auto& m : corpus().meshes) faces += meshes.emplace_back(amt_prepare(m.mesh.welded)).face_count();
+  Tokens tokens;
+  for (auto _ : state)
+    for (const auto& m : meshes) {
+      amt_encode(m, tokens);
+      benchmark::DoNotOptimize(tokens.data());
+    }
+  set_rates(state, meshes.size(), faces);
+}
+
+void BM_NaiveEncodeCorpus(benchmark::State& state) {
+  if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
+  Tokens tokens;
+  for (auto _ : state)
+    for (const auto& m : corpus().meshes) {
+      naive_encode(m.mesh.quantized, tokens);
+      benchmark::DoNotOptimize(tokens.data());
+    }
+  set_rates(state, corpus().meshes.size(), corpus_faces());
+}
+
+// AMT on growing grids: faces_per_s stays flat if the traversal is linear.
+void BM_AmtEncodeGrid(benchmark::State& state) {
+  const int faces = int(state.range(0));
+  const int nx = int(std::sqrt(faces / 2.0));
+  const QuantizedMesh grid = testing::grid(nx, faces / (2 * nx), 128);
+  Tokens tokens;
+  for (auto _ : state) {
+    amt_encode(grid, tokens);
+    benchmark::DoNotOptimize(tokens.data());
+  }
+  set_rates(state, 1, grid.face_count());
+}
+
+BENCHMARK(BM_EdgeRunnerEncodeCorpus)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MetoEncodeCorpus)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EdgeRunnerDecodeCorpus)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AmtEncodeCorpus)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NaiveEncodeCorpus)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AmtEncodeGrid)->Arg(1000)->Arg(4000)->Arg(16000)->Arg(64000)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace edgebench
+
+BENCHMARK_MAIN();
