@@ -91,15 +91,19 @@ void BM_NaiveEncodeCorpus(benchmark::State& state) {
 
 // AMT on growing grids: faces_per_s stays flat if the traversal is linear.
 void BM_AmtEncodeGrid(benchmark::State& state) {
-  const int faces = int(state.range(0));
-  const int nx = int(std::sqrt(faces / 2.0));
-  const QuantizedMesh grid = testing::grid(nx, faces / (2 * nx), 128);
+  // Stacked 128-bin grid layers of at most ~20k faces each, so AMT's quantization keeps them.
+  const int faces = int(state.range(0)), layers = (faces + 19999) / 20000;
+  const int n = int(std::sqrt(faces / (2.0 * layers)));
+  QuantizedMesh stack = testing::grid(n, n, kAmtBins);
+  for (int l = 1; l < layers; ++l) testing::append(stack, testing::grid(n, n, kAmtBins), 8 * l);
+  const QuantizedMesh grid = amt_prepare(dequantize_mesh(stack));
   Tokens tokens;
   for (auto _ : state) {
     amt_encode(grid, tokens);
     benchmark::DoNotOptimize(tokens.data());
   }
   set_rates(state, 1, grid.face_count());
+  state.counters["faces"] = double(grid.face_count());
 }
 
 BENCHMARK(BM_EdgeRunnerEncodeCorpus)->Unit(benchmark::kMillisecond);

@@ -103,7 +103,7 @@ TEST(Grammar, DecoderAndValidatorAgreeOnRandomSequences) {
     for (int i = 0; i < len; ++i) {
       switch (rng() % 6) {
         case 0: t.push_back(int32_t(rng() % 7)); break;
-        case 1: t.push_back(int32_t(rng()) - (1 << 30)); break;
+        case 1: t.push_back(int32_t(int64_t(rng()) - (int64_t(1) << 31))); break;
         default: t.push_back(token::kCoord0 + int32_t(rng() % 520)); break;
       }
     }

@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "edgebench/tokenizer/tokenizer.h"
+#include "halfedge_mesh.h"
 #include "vertex_merger.h"
 
 namespace edgebench {
@@ -41,12 +42,8 @@ bool zero_area(const std::array<int32_t, 3>& a, const std::array<int32_t, 3>& b,
   return u[1] * v[2] - u[2] * v[1] == 0 && u[2] * v[0] - u[0] * v[2] == 0 && u[0] * v[1] - u[1] * v[0] == 0;
 }
 
-struct EdgeEntry {
-  uint32_t lo, hi, third, face;
-  bool operator<(const EdgeEntry& o) const {
-    return lo != o.lo ? lo < o.lo : hi != o.hi ? hi < o.hi : third < o.third;
-  }
-};
+// Half-edge h = 3f + k of a sorted face (a < b < c) stands for edge k: {a, b}, {a, c}, {b, c}.
+constexpr int kEdgeLo[3] = {0, 0, 1}, kEdgeHi[3] = {1, 2, 2}, kEdgeThird[3] = {2, 1, 0};
 
 }  // namespace
 
@@ -107,34 +104,34 @@ size_t amt_encode(const QuantizedMesh& m, Tokens& out) {
   out.clear();
   const uint32_t F = uint32_t(m.face_count());
   if (F == 0) return 0;
-  // For every edge (lo < hi): the faces on it, by their third vertex.
-  std::vector<EdgeEntry> edges;
-  edges.reserve(3 * size_t(F));
-  for (uint16_t c : m.coords)
-    if (c >= kAmtBins) throw MeshError("AMT coordinate " + std::to_string(c) + " outside 0..127 (use amt_prepare)");
-  for (uint32_t f = 0; f < F; ++f) {
-    const uint32_t a = m.faces[3 * f], b = m.faces[3 * f + 1], c = m.faces[3 * f + 2];
-    if (!(a < b && b < c && c < m.vertex_count()))
-      throw MeshError("AMT face " + std::to_string(f) + " is not sorted or out of range (use amt_prepare)");
-    edges.push_back({a, b, c, f});
-    edges.push_back({a, c, b, f});
-    edges.push_back({b, c, a, f});
-  }
-  std::sort(edges.begin(), edges.end());
-  std::vector<uint32_t> first_edge(m.vertex_count() + 1, 0);
-  for (const auto& e : edges) ++first_edge[e.lo + 1];
+  // Every edge (lo < hi) with the faces on it by third vertex: three stable counting sorts
+  // (by third, then hi, then lo) give the order (lo, hi, third) in linear time.
+  const uint32_t* tri = m.faces.data();
+  auto lo_of = [tri](uint32_t h) { return tri[h - h % 3 + kEdgeLo[h % 3]]; };
+  auto hi_of = [tri](uint32_t h) { return tri[h - h % 3 + kEdgeHi[h % 3]]; };
+  auto third_of = [tri](uint32_t h) { return tri[h - h % 3 + kEdgeThird[h % 3]]; };
+  const size_t V = m.vertex_count();
+  std::vector<uint32_t> edges(3 * size_t(F)), tmp, count;
+  for (uint32_t h = 0; h < edges.size(); ++h) edges[h] = h;
+  detail::counting_sort(edges, tmp, count, V, third_of);
+  detail::counting_sort(tmp, edges, count, V, hi_of);
+  detail::counting_sort(edges, tmp, count, V, lo_of);
+  edges.swap(tmp);
+  std::vector<uint32_t> first_edge(V + 1, 0);  // edges of lo = v: [first_edge[v], first_edge[v + 1])
+  for (uint32_t h : edges) ++first_edge[lo_of(h) + 1];
   std::partial_sum(first_edge.begin(), first_edge.end(), first_edge.begin());
 
   std::vector<uint8_t> visited(F, 0);
   auto emit = [&](uint32_t v) {
     for (int a = 0; a < 3; ++a) out.push_back(token::kCoord0 + m.coords[3 * size_t(v) + a]);
   };
-  // The lowest unvisited face on edge {x, y}, by third vertex; F when there is none.
+  // The unvisited face on edge {x, y} with the lowest third vertex; F when there is none.
   auto next_face = [&](uint32_t x, uint32_t y, uint32_t& third) -> uint32_t {
     const uint32_t lo = std::min(x, y), hi = std::max(x, y);
-    auto it = std::lower_bound(edges.begin() + first_edge[lo], edges.begin() + first_edge[lo + 1], EdgeEntry{lo, hi, 0, 0});
-    for (; it != edges.begin() + first_edge[lo + 1] && it->hi == hi; ++it)
-      if (!visited[it->face]) return third = it->third, it->face;
+    auto begin = edges.begin() + first_edge[lo], end = edges.begin() + first_edge[lo + 1];
+    auto it = std::partition_point(begin, end, [&](uint32_t h) { return hi_of(h) < hi; });
+    for (; it != end && hi_of(*it) == hi; ++it)
+      if (!visited[*it / 3]) return third = third_of(*it), *it / 3;
     return F;
   };
 

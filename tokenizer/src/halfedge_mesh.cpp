@@ -4,20 +4,6 @@
 #include <string>
 
 namespace edgebench::detail {
-namespace {
-
-// Stable counting sort of `in` by key(h) in [0, key_count).
-template <typename Key>
-void counting_sort(const std::vector<uint32_t>& in, std::vector<uint32_t>& out, std::vector<uint32_t>& count,
-                   size_t key_count, Key key) {
-  count.assign(key_count + 1, 0);
-  for (uint32_t h : in) ++count[key(h) + 1];
-  for (size_t k = 1; k <= key_count; ++k) count[k] += count[k - 1];
-  out.resize(in.size());
-  for (uint32_t h : in) out[count[key(h)]++] = h;
-}
-
-}  // namespace
 
 void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule rule, std::vector<int32_t>& twin,
                  std::vector<uint32_t>& order, std::vector<uint32_t>& tmp, std::vector<uint32_t>& count) {

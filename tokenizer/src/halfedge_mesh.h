@@ -17,6 +17,17 @@ inline uint32_t face_of(uint32_t h) { return h / 3; }
 inline uint32_t next_of(uint32_t h) { return h - h % 3 + kNextInFace[h % 3]; }
 inline uint32_t prev_of(uint32_t h) { return h - h % 3 + kPrevInFace[h % 3]; }
 
+// Stable counting sort of `in` by key(x) in [0, key_count): O(n + key_count).
+template <typename Key>
+void counting_sort(const std::vector<uint32_t>& in, std::vector<uint32_t>& out, std::vector<uint32_t>& count,
+                   size_t key_count, Key key) {
+  count.assign(key_count + 1, 0);
+  for (uint32_t x : in) ++count[key(x) + 1];
+  for (size_t k = 1; k <= key_count; ++k) count[k] += count[k - 1];
+  out.resize(in.size());
+  for (uint32_t x : in) out[count[key(x)]++] = x;
+}
+
 // twin[h] = paired half-edge or -1 (border). Linear time: two stable counting sorts of the
 // half-edges by (min vertex, max vertex), then one scan. The buffers are scratch space.
 void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule rule,
