@@ -110,7 +110,9 @@ TEST(Grammar, DecoderAndValidatorAgreeOnRandomSequences) {
     const ValidationResult v = validate_sequence(t);
     const DecodeResult d = decode_edgerunner(t);
     ASSERT_EQ(v.valid, d.ok()) << trial;
-    if (!v.valid) ASSERT_EQ(v.error_index, d.error->index) << trial;
+    if (!v.valid) {
+      ASSERT_EQ(v.error_index, d.error->index) << trial;
+    }
   }
 }
 
