@@ -65,6 +65,26 @@ void expect_hierarchy_applied(const Mesh& m) {
   for (int i = 0; i < 9; ++i) EXPECT_NEAR(m.positions[i], want[i], 1e-6) << i;
 }
 
+TEST(Load, GltfBuffersOutsideTheFolderAreRefused) {
+  const std::string outside = std::string(EDGEBENCH_TEST_TMP) + "/secret.bin";
+  write_text(outside, std::string(44, '\0'));
+  fs::create_directories(tmp("jail"));
+  for (const std::string& uri : std::vector<std::string>{"../../secret.bin", outside}) {
+    const std::string path = tmp("jail/escape.gltf");
+    write_text(path, R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+      "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+      "buffers":[{"byteLength":36,"uri":")" + uri + R"("}],
+      "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36}],
+      "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0]}]})");
+    try {
+      load_mesh(path);
+      ADD_FAILURE() << uri << " was read";
+    } catch (const MeshError& e) {
+      EXPECT_NE(std::string(e.what()).find("outside its folder"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Load, GltfNodeTransformsAreApplied) { expect_hierarchy_applied(load_mesh(write_hierarchy_gltf())); }
 
 TEST(Load, GlbFromAssimpExportKeepsTheHierarchy) {

@@ -3,7 +3,9 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 
@@ -11,6 +13,35 @@
 
 namespace edgebench {
 namespace {
+namespace fs = std::filesystem;
+
+// File access for one import, confined to the input file's folder: a glTF buffer or an OBJ
+// material library that points elsewhere (../, absolute paths) is refused, never read.
+class ConfinedIOSystem : public Assimp::DefaultIOSystem {
+ public:
+  explicit ConfinedIOSystem(const std::string& input)
+      : root_(fs::weakly_canonical(fs::absolute(input)).parent_path()) {}
+
+  bool Exists(const char* file) const override { return allowed(file) && DefaultIOSystem::Exists(file); }
+
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    return allowed(file) ? DefaultIOSystem::Open(file, mode) : nullptr;
+  }
+
+  const std::vector<std::string>& refused() const { return refused_; }
+
+ private:
+  bool allowed(const char* file) const {
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(fs::absolute(file), ec);
+    auto [r, q] = std::mismatch(root_.begin(), root_.end(), p.begin(), p.end());
+    if (!ec && r == root_.end()) return true;
+    refused_.push_back(file);
+    return false;
+  }
+  fs::path root_;
+  mutable std::vector<std::string> refused_;
+};
 
 struct Flattener {
   const aiScene* scene;
@@ -79,29 +110,33 @@ Material convert_material(const aiMaterial* m) {
 }  // namespace
 
 bool is_supported_mesh_file(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
+  std::string ext = fs::path(path).extension().string();
   if (ext.size() < 2) return false;
   Assimp::Importer importer;
   return importer.IsExtensionSupported(ext);
 }
 
 bool is_mesh_file_for_scan(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
+  std::string ext = fs::path(path).extension().string();
   for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   return ext != ".xml" && is_supported_mesh_file(path);
 }
 
 Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw MeshError(path + ": no such file");
+  if (!fs::is_regular_file(path, ec)) throw MeshError(path + ": no such file");
   if (!is_supported_mesh_file(path)) throw MeshError(path + ": unsupported format");
 
   Assimp::Importer importer;
+  auto* io = new ConfinedIOSystem(path);  // owned by the importer
+  importer.SetIOHandler(io);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // No aiProcess_ValidateDataStructure: it rejects whole files for animation-key quirks the
   // suite never reads; the geometry we do read is checked here and by validate_mesh.
   const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType;
   const aiScene* scene = importer.ReadFile(path, flags);
+  if (!io->refused().empty())
+    throw MeshError(path + ": refers to a file outside its folder: " + io->refused().front());
   if (!scene || !scene->mRootNode) {
     std::string reason = importer.GetErrorString();
     throw MeshError(path + ": cannot read: " + (reason.empty() ? "unknown assimp error" : reason));
