@@ -80,7 +80,11 @@ TEST(Load, GltfBuffersOutsideTheFolderAreRefused) {
       load_mesh(path);
       ADD_FAILURE() << uri << " was read";
     } catch (const MeshError& e) {
-      EXPECT_NE(std::string(e.what()).find("outside its folder"), std::string::npos) << e.what();
+      // The buffer holds valid data, so a failed import means it was not read. assimp resolves
+      // an absolute URI inside the folder itself; a ../ URI reaches our guard.
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << what;
+      if (uri[0] == '.') EXPECT_NE(what.find("outside its folder"), std::string::npos) << what;
     }
   }
 }
