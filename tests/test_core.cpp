@@ -84,7 +84,9 @@ TEST(Load, GltfBuffersOutsideTheFolderAreRefused) {
       // an absolute URI inside the folder itself; a ../ URI reaches our guard.
       const std::string what = e.what();
       EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << what;
-      if (uri[0] == '.') EXPECT_NE(what.find("outside its folder"), std::string::npos) << what;
+      if (uri[0] == '.') {
+        EXPECT_NE(what.find("outside its folder"), std::string::npos) << what;
+      }
     }
   }
 }
