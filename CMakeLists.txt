@@ -34,6 +34,7 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(core)
 add_subdirectory(tokenizer)
 add_subdirectory(metrics)
+add_subdirectory(prep)
 add_subdirectory(cli)
 
 # Generated meshes shared by the tests and the benchmarks.

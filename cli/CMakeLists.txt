@@ -3,6 +3,7 @@ add_executable(edgebench
   cmd_tokenize.cpp
   cmd_detokenize.cpp
   cmd_stats.cpp
+  cmd_prep.cpp
 )
-target_link_libraries(edgebench PRIVATE edgebench_metrics edgebench_tokenizer edgebench_core
+target_link_libraries(edgebench PRIVATE edgebench_prep edgebench_metrics edgebench_tokenizer edgebench_core
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -8,6 +8,8 @@ namespace edgebench::cli {
 void add_tokenize(CLI::App& app);
 void add_detokenize(CLI::App& app);
 void add_stats(CLI::App& app);
+void add_prep(CLI::App& app);
+void add_merge(CLI::App& app);
 
 // Thrown by a subcommand to end the program with this exit code after printing the message.
 struct Exit {

@@ -9,6 +9,8 @@ int main(int argc, char** argv) {
   edgebench::cli::add_tokenize(app);
   edgebench::cli::add_detokenize(app);
   edgebench::cli::add_stats(app);
+  edgebench::cli::add_prep(app);
+  edgebench::cli::add_merge(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

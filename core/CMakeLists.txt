@@ -4,6 +4,7 @@ add_library(edgebench_core
   src/clean_mesh.cpp
   src/quantize_mesh.cpp
   src/npy.cpp
+  src/sample_surface.cpp
 )
 target_include_directories(edgebench_core PUBLIC include)
 target_link_libraries(edgebench_core PRIVATE assimp::assimp)

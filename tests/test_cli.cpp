@@ -11,6 +11,7 @@
 #include "edgebench/core/npy.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/write.h"
+#include "cli_runner.h"
 #include "test_meshes.h"
 
 namespace edgebench {
@@ -27,21 +28,8 @@ std::string tmp(const std::string& name) {
   return dir + "/" + name;
 }
 
-struct CliRun {
-  int code;
-  std::string output;  // stdout and stderr
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(EDGEBENCH_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  CliRun r{-1, {}};
-  std::array<char, 4096> buf;
-  for (size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using testing::CliRun;
+CliRun run(const std::string& args) { return testing::run_cli(args); }
 
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);

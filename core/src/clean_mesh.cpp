@@ -116,6 +116,13 @@ CleanReport clean_mesh(Mesh& mesh) {
   return report;
 }
 
+size_t count_zero_area_faces(const QuantizedMesh& m) {
+  size_t n = 0;
+  for (size_t i = 0; i + 2 < m.faces.size(); i += 3)
+    n += collinear(&m.coords[3 * size_t(m.faces[i])], &m.coords[3 * size_t(m.faces[i + 1])], &m.coords[3 * size_t(m.faces[i + 2])]);
+  return n;
+}
+
 void validate_mesh(const Mesh& mesh) {
   if (mesh.positions.size() % 3 || mesh.faces.size() % 3) throw MeshError("array sizes are not multiples of 3");
   for (float x : mesh.positions)

@@ -9,6 +9,7 @@
 #include <cctype>
 #include <filesystem>
 
+#include "edgebench/core/clean.h"
 #include "edgebench/core/load.h"
 
 namespace edgebench {
@@ -93,6 +94,23 @@ struct Flattener {
   }
 };
 
+void check_scene(const aiScene* scene) {
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+    const aiMesh* m = scene->mMeshes[i];
+    if (!m || (m->mNumVertices > 0 && !m->mVertices) || (m->mNumFaces > 0 && !m->mFaces))
+      throw MeshError("mesh " + std::to_string(i) + " has no vertex or face data");
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices == 0 || !face.mIndices)
+        throw MeshError("mesh " + std::to_string(i) + " face " + std::to_string(f) + " has no indices");
+      for (unsigned k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= m->mNumVertices)
+          throw MeshError("mesh " + std::to_string(i) + " face " + std::to_string(f) + " indexes vertex " +
+                          std::to_string(face.mIndices[k]) + " of " + std::to_string(m->mNumVertices));
+    }
+  }
+}
+
 Material convert_material(const aiMaterial* m) {
   Material out;
   aiColor4D c;
@@ -131,10 +149,14 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   auto* io = new ConfinedIOSystem(path);  // owned by the importer
   importer.SetIOHandler(io);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // No aiProcess_ValidateDataStructure: it rejects whole files for animation-key quirks the
-  // suite never reads; the geometry we do read is checked here and by validate_mesh.
-  const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType;
-  const aiScene* scene = importer.ReadFile(path, flags);
+  // Import without post-processing, check the geometry ourselves, then triangulate: assimp's
+  // post-processing trusts indices and crashes on hostile files. (aiProcess_ValidateDataStructure
+  // would also reject whole files for animation-key quirks the suite never reads.)
+  const aiScene* scene = importer.ReadFile(path, 0);
+  if (scene) {
+    check_scene(scene);
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
+  }
   if (!io->refused().empty())
     throw MeshError(path + ": refers to a file outside its folder: " + io->refused().front());
   if (!scene || !scene->mRootNode) {
@@ -144,6 +166,7 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   Mesh mesh;
   Flattener{scene, options, mesh}.visit(scene->mRootNode, aiMatrix4x4());
   if (mesh.face_count() == 0) throw MeshError(path + ": no triangles in the file");
+  validate_mesh(mesh);
   if (options.keep_attributes) {
     for (unsigned i = 0; i < scene->mNumMaterials; ++i)
       mesh.materials.push_back(convert_material(scene->mMaterials[i]));

@@ -1,5 +1,7 @@
 // OBJ and binary PLY writers.
+#include <bit>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 
@@ -24,6 +26,8 @@ void finish(File& f, const std::string& path) {
 
 bool has_normals(const Mesh& mesh) { return mesh.normals.size() == mesh.positions.size() && !mesh.normals.empty(); }
 
+static_assert(std::endian::native == std::endian::little, "binary PLY writer assumes a little-endian host");
+
 }  // namespace
 
 void write_obj(const std::string& path, const Mesh& mesh) {
@@ -47,23 +51,84 @@ void write_obj(const std::string& path, const Mesh& mesh) {
   finish(f, path);
 }
 
-void write_ply(const std::string& path, const Mesh& mesh) {
-  File f = open_for_writing(path);
-  const bool normals = has_normals(mesh);
-  std::fprintf(f.get(), "ply\nformat binary_little_endian 1.0\ncomment edgebench\nelement vertex %zu\n"
-               "property float x\nproperty float y\nproperty float z\n", mesh.vertex_count());
-  if (normals) std::fprintf(f.get(), "property float nx\nproperty float ny\nproperty float nz\n");
-  std::fprintf(f.get(), "element face %zu\nproperty list uchar int vertex_indices\nend_header\n", mesh.face_count());
-  for (size_t i = 0; i < mesh.vertex_count(); ++i) {
-    std::fwrite(&mesh.positions[3 * i], sizeof(float), 3, f.get());
-    if (normals) std::fwrite(&mesh.normals[3 * i], sizeof(float), 3, f.get());
-  }
-  for (size_t i = 0; i < mesh.face_count(); ++i) {
+namespace {
+
+template <typename T>
+void append_raw(std::string& out, const T* values, size_t count) {
+  out.append(reinterpret_cast<const char*>(values), count * sizeof(T));
+}
+
+// One layout for both mesh types: vertex properties, then `uchar count, int indices` faces.
+std::string ply_header(size_t vertices, size_t faces, const char* type, bool normals) {
+  std::string h = "ply\nformat binary_little_endian 1.0\ncomment edgebench\nelement vertex " + std::to_string(vertices) + "\n";
+  for (const char* axis : {"x", "y", "z"}) h += std::string("property ") + type + " " + axis + "\n";
+  if (normals) h += "property float nx\nproperty float ny\nproperty float nz\n";
+  return h + "element face " + std::to_string(faces) + "\nproperty list uchar int vertex_indices\nend_header\n";
+}
+
+void append_faces(std::string& out, const std::vector<uint32_t>& faces) {
+  for (size_t i = 0; i + 2 < faces.size(); i += 3) {
     const unsigned char n = 3;
-    const int32_t t[3] = {int32_t(mesh.faces[3 * i]), int32_t(mesh.faces[3 * i + 1]), int32_t(mesh.faces[3 * i + 2])};
-    std::fwrite(&n, 1, 1, f.get());
-    std::fwrite(t, sizeof(int32_t), 3, f.get());
+    const int32_t t[3] = {int32_t(faces[i]), int32_t(faces[i + 1]), int32_t(faces[i + 2])};
+    append_raw(out, &n, 1);
+    append_raw(out, t, 3);
   }
+}
+
+}  // namespace
+
+std::string ply_bytes(const Mesh& mesh) {
+  const bool normals = has_normals(mesh);
+  std::string out = ply_header(mesh.vertex_count(), mesh.face_count(), "float", normals);
+  for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+    append_raw(out, &mesh.positions[3 * i], 3);
+    if (normals) append_raw(out, &mesh.normals[3 * i], 3);
+  }
+  append_faces(out, mesh.faces);
+  return out;
+}
+
+std::string ply_bytes(const QuantizedMesh& mesh) {
+  std::string out = ply_header(mesh.vertex_count(), mesh.face_count(), "ushort", false);
+  append_raw(out, mesh.coords.data(), mesh.coords.size());
+  append_faces(out, mesh.faces);
+  return out;
+}
+
+QuantizedMesh parse_quantized_ply(const std::string& bytes, int bins) {
+  const size_t end = bytes.find("end_header\n");
+  if (bytes.rfind("ply\n", 0) != 0 || end == std::string::npos) throw MeshError("not a PLY file");
+  size_t vertices = 0, faces = 0;
+  if (std::sscanf(bytes.c_str() + bytes.find("element vertex"), "element vertex %zu", &vertices) != 1 ||
+      bytes.find("element face") == std::string::npos ||
+      std::sscanf(bytes.c_str() + bytes.find("element face"), "element face %zu", &faces) != 1)
+    throw MeshError("PLY header without vertex and face counts");
+  if (ply_header(vertices, faces, "ushort", false) != bytes.substr(0, end + 11))
+    throw MeshError("not an edgebench quantized PLY (unexpected properties)");
+  const size_t body = end + 11;
+  if (bytes.size() != body + vertices * 6 + faces * 13) throw MeshError("PLY body size does not match its header");
+  QuantizedMesh m;
+  m.bins = bins;
+  m.coords.resize(3 * vertices);
+  std::memcpy(m.coords.data(), bytes.data() + body, vertices * 6);
+  m.faces.resize(3 * faces);
+  for (size_t f = 0; f < faces; ++f) {
+    const char* p = bytes.data() + body + vertices * 6 + f * 13;
+    if (p[0] != 3) throw MeshError("PLY face is not a triangle");
+    int32_t t[3];
+    std::memcpy(t, p + 1, sizeof t);
+    for (int k = 0; k < 3; ++k) {
+      if (t[k] < 0 || size_t(t[k]) >= vertices) throw MeshError("PLY face index out of range");
+      m.faces[3 * f + k] = uint32_t(t[k]);
+    }
+  }
+  return m;
+}
+
+void write_ply(const std::string& path, const Mesh& mesh) {
+  const std::string bytes = ply_bytes(mesh);
+  File f = open_for_writing(path);
+  std::fwrite(bytes.data(), 1, bytes.size(), f.get());
   finish(f, path);
 }
 

@@ -6,6 +6,7 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "edgebench/core/clean.h"
 #include "edgebench/tokenizer/tokenizer.h"
 #include "halfedge_mesh.h"
 #include "vertex_merger.h"
@@ -36,11 +37,6 @@ std::vector<std::array<int32_t, 3>> amt_quantize(std::span<const double> p) {
   return q;
 }
 
-bool zero_area(const std::array<int32_t, 3>& a, const std::array<int32_t, 3>& b, const std::array<int32_t, 3>& c) {
-  const int64_t u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  const int64_t v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  return u[1] * v[2] - u[2] * v[1] == 0 && u[2] * v[0] - u[0] * v[2] == 0 && u[0] * v[1] - u[1] * v[0] == 0;
-}
 
 // Half-edge h = 3f + k of a sorted face (a < b < c) stands for edge k: {a, b}, {a, c}, {b, c}.
 constexpr int kEdgeLo[3] = {0, 0, 1}, kEdgeHi[3] = {1, 2, 2}, kEdgeThird[3] = {2, 1, 0};
@@ -69,7 +65,7 @@ QuantizedMesh amt_prepare(std::span<const double> positions, std::span<const uin
     if (input_faces[f] >= q.size() || input_faces[f + 1] >= q.size() || input_faces[f + 2] >= q.size())
       throw MeshError("face " + std::to_string(f / 3) + " indexes a vertex out of range");
     std::array<uint32_t, 3> t{target[input_faces[f]], target[input_faces[f + 1]], target[input_faces[f + 2]]};
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || zero_area(unique[t[0]], unique[t[1]], unique[t[2]])) continue;
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || collinear(unique[t[0]].data(), unique[t[1]].data(), unique[t[2]].data())) continue;
     faces.push_back(t);
   }
   // Referenced vertices sorted by z, then y, then x (np.lexsort of the vertex columns).

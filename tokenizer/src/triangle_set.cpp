@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 
+#include "edgebench/core/random.h"
 #include "edgebench/tokenizer/tokenizer.h"
 
 namespace edgebench {
@@ -26,6 +27,11 @@ std::vector<Triangle> triangles(const QuantizedMesh& m, bool oriented) {
 }
 
 }  // namespace
+
+uint64_t content_hash(const QuantizedMesh& m) {
+  const std::vector<Triangle> t = triangles(m, false);
+  return fnv1a(std::string_view(reinterpret_cast<const char*>(t.data()), t.size() * sizeof(Triangle)));
+}
 
 bool same_triangles(const QuantizedMesh& a, const QuantizedMesh& b, bool oriented) {
   if (a.face_count() != b.face_count()) return false;

@@ -1,6 +1,7 @@
 // Cleaning steps, each O(V + F) expected time with hashing, in place.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 
 #include "edgebench/core/mesh.h"
 
@@ -24,6 +25,17 @@ CleanReport remove_bad_elements(QuantizedMesh& mesh);
 
 // weld_positions followed by remove_bad_elements.
 CleanReport clean_mesh(Mesh& mesh);
+
+// Exact test for integer coordinates: the three points are collinear (the triangle has no area).
+template <typename T>
+bool collinear(const T* a, const T* b, const T* c) {
+  const int64_t u[3] = {int64_t(b[0]) - a[0], int64_t(b[1]) - a[1], int64_t(b[2]) - a[2]};
+  const int64_t v[3] = {int64_t(c[0]) - a[0], int64_t(c[1]) - a[1], int64_t(c[2]) - a[2]};
+  return u[1] * v[2] == u[2] * v[1] && u[2] * v[0] == u[0] * v[2] && u[0] * v[1] == u[1] * v[0];
+}
+
+// Faces of a quantized mesh whose corners are collinear.
+size_t count_zero_area_faces(const QuantizedMesh& mesh);
 
 // Throws MeshError when a face index is out of range or a position is NaN or infinite.
 void validate_mesh(const Mesh& mesh);

@@ -127,4 +127,8 @@ DecodeResult detokenize(TokenizerKind kind, std::span<const int32_t> tokens, int
 // `oriented`: each triangle's cyclic vertex order must match too. Cost: O(F log F).
 bool same_triangles(const QuantizedMesh& a, const QuantizedMesh& b, bool oriented);
 
+// Hash of the multiset of unoriented coordinate triangles: equal for meshes that
+// same_triangles(a, b, false) calls equal, whatever their vertex or face order.
+uint64_t content_hash(const QuantizedMesh& mesh);
+
 }  // namespace edgebench

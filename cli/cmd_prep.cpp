@@ -1,0 +1,71 @@
+// edgebench prep --input DIR|MANIFEST --out OUT [--config FILE] [--threads N] [--seed S]
+//                [--shard-index I --num-shards N] [--augment K] [--tokenizer NAME] [--resume] [--quiet]
+// edgebench merge OUT1 OUT2 ... --out OUT
+#include <cstdio>
+
+#include "commands.h"
+#include "edgebench/prep/pipeline.h"
+
+namespace edgebench::cli {
+namespace {
+
+void print_summary(const char* what, const PrepSummary& s, const std::string& out) {
+  std::printf("%s: %zu inputs -> %zu samples in %zu shards, %zu failure-log lines (%s/failures.jsonl)", what, s.inputs,
+              s.samples, s.shards, s.failures, out.c_str());
+  if (s.resumed_inputs) std::printf(", %zu inputs done by the earlier run", s.resumed_inputs);
+  if (s.seconds > 0) std::printf(", %.1f s", s.seconds);
+  std::printf("\n");
+}
+
+}  // namespace
+
+void add_prep(CLI::App& app) {
+  struct Args {
+    PrepOptions options;
+    std::string config;
+    std::optional<uint64_t> seed;
+    std::optional<size_t> part_index, part_count, max_faces, points;
+    std::optional<int> augment;
+    std::optional<std::string> tokenizer;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("prep", "Prepare training shards (WebDataset tar) from raw meshes");
+  cmd->add_option("--input", a->options.input, "folder (searched recursively) or manifest (.txt: PATH[<TAB>UID]; .jsonl)")->required();
+  cmd->add_option("--out", a->options.out, "output folder")->required();
+  cmd->add_option("--config", a->config, "JSON config; see docs/PREP.md for every key and its default");
+  cmd->add_option("--threads", a->options.threads, "worker threads (0 = all cores); outputs do not depend on it");
+  cmd->add_option("--seed", a->seed, "global seed for augmentation and point sampling (default 0)");
+  cmd->add_option("--shard-index", a->part_index, "this part of a split run (also SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX)");
+  cmd->add_option("--num-shards", a->part_count, "number of parts (also SLURM_ARRAY_TASK_COUNT, EDGEBENCH_NUM_PARTS)");
+  cmd->add_option("--augment", a->augment, "augmented variants per mesh besides the original (default 0)");
+  cmd->add_option("--tokenizer", a->tokenizer, "edgerunner (default), meto, amt or naive");
+  cmd->add_option("--max-faces", a->max_faces, "skip meshes with more faces after cleaning (default 4000)");
+  cmd->add_option("--points", a->points, "surface samples per sample (default 8192)");
+  cmd->add_flag("--resume", a->options.resume, "continue a killed run: keep finished shards, redo the rest");
+  cmd->add_flag("--quiet", a->options.quiet, "no progress output");
+  cmd->callback([a] {
+    PrepOptions o = a->options;
+    if (!a->config.empty()) o.config = load_prep_config(a->config);
+    if (a->seed) o.config.seed = *a->seed;
+    if (a->augment) o.config.augment = *a->augment;
+    if (a->tokenizer) o.config.tokenizer = *a->tokenizer;
+    if (a->max_faces) o.config.max_faces = *a->max_faces;
+    if (a->points) o.config.points = *a->points;
+    o.part = resolve_part(a->part_index, a->part_count);
+    print_summary("prep", run_prep(o), o.out);
+  });
+}
+
+void add_merge(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> parts;
+    std::string out;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("merge", "Merge the outputs of part runs (--shard-index/--num-shards) into one");
+  cmd->add_option("parts", a->parts, "part output folders, in part order")->required();
+  cmd->add_option("--out", a->out, "merged output folder")->required();
+  cmd->callback([a] { print_summary("merge", merge_prep_outputs(a->parts, a->out), a->out); });
+}
+
+}  // namespace edgebench::cli

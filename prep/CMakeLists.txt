@@ -1,0 +1,20 @@
+find_package(OpenMesh REQUIRED)
+find_package(LibArchive REQUIRED)
+
+add_library(edgebench_prep
+  src/config.cpp
+  src/inputs.cpp
+  src/augment.cpp
+  src/decimate_openmesh.cpp
+  src/shard.cpp
+  src/process_input.cpp
+  src/pipeline.cpp
+  src/merge.cpp
+  src/progress.cpp
+  src/journal.cpp
+)
+target_include_directories(edgebench_prep PUBLIC include PRIVATE src)
+target_link_libraries(edgebench_prep PUBLIC edgebench_tokenizer edgebench_core
+  PRIVATE TBB::tbb nlohmann_json::nlohmann_json LibArchive::LibArchive OpenMeshCore OpenMeshTools)
+# OpenMesh's headers warn on GCC 12; the one file that includes them is ours to keep clean.
+set_source_files_properties(src/decimate_openmesh.cpp PROPERTIES COMPILE_OPTIONS "-Wno-deprecated-copy;-Wno-unused-variable")

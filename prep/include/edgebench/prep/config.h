@@ -1,0 +1,39 @@
+// Every knob of `edgebench prep`, with its default. A JSON config file may set any subset;
+// the effective config is written into index.json.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "edgebench/core/quantize.h"
+
+namespace edgebench {
+
+struct PrepConfig {
+  PrepareOptions prepare;              // bound 0.95, 512 bins (SPEC 1)
+  size_t min_faces = 1;                // after cleaning and quantization
+  size_t max_faces = 4000;
+  std::string tokenizer = "edgerunner";
+  size_t points = 8192;                // surface samples per sample (xyz + normal)
+  int augment = 0;                     // augmented variants per mesh, besides the original (variant 0)
+  double scale_bound_min = 0.75;       // augmentation: normalization bound drawn in [min, max]
+  double scale_bound_max = 0.95;
+  int rotation_step_degrees = 30;      // augmentation: azimuth about +Y, a multiple of this in [0, 360)
+  double decimate_probability = 0.5;   // augmentation: quadric decimation, for meshes of at least
+  size_t decimate_min_faces = 200;     //   decimate_min_faces, to a target in [max(100, F/4), F)
+  bool dedupe = true;                  // drop later meshes with the same quantized triangles
+  bool write_mesh = true;              // KEY.mesh.ply beside the tokens
+  size_t shard_max_samples = 1000;     // a shard is closed after the input that reaches either limit
+  uint64_t shard_max_bytes = 512ull << 20;
+  uint64_t max_file_bytes = 512ull << 20;  // inputs above this are refused before loading
+  size_t max_input_faces = 5'000'000;      // triangles in the file, before cleaning
+  uint64_t seed = 0;
+};
+
+// Applies the keys of a JSON object (same names as the fields; "bound" and "bins" for prepare).
+// Throws MeshError naming `source` for invalid JSON, an unknown key or a bad value.
+void apply_prep_config_json(PrepConfig& config, const std::string& json_text, const std::string& source);
+PrepConfig load_prep_config(const std::string& path);
+std::string prep_config_json(const PrepConfig& config);  // every key, pretty-printed
+void check_prep_config(const PrepConfig& config);        // throws MeshError for impossible values
+
+}  // namespace edgebench

@@ -1,0 +1,97 @@
+#include "edgebench/prep/config.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "edgebench/tokenizer/tokenizer.h"
+
+namespace edgebench {
+namespace {
+
+nlohmann::json to_json(const PrepConfig& c) {
+  return {{"bound", c.prepare.bound},
+          {"bins", c.prepare.bins},
+          {"min_faces", c.min_faces},
+          {"max_faces", c.max_faces},
+          {"tokenizer", c.tokenizer},
+          {"points", c.points},
+          {"augment", c.augment},
+          {"scale_bound_min", c.scale_bound_min},
+          {"scale_bound_max", c.scale_bound_max},
+          {"rotation_step_degrees", c.rotation_step_degrees},
+          {"decimate_probability", c.decimate_probability},
+          {"decimate_min_faces", c.decimate_min_faces},
+          {"dedupe", c.dedupe},
+          {"write_mesh", c.write_mesh},
+          {"shard_max_samples", c.shard_max_samples},
+          {"shard_max_bytes", c.shard_max_bytes},
+          {"max_file_bytes", c.max_file_bytes},
+          {"max_input_faces", c.max_input_faces},
+          {"seed", c.seed}};
+}
+
+template <typename T>
+void take(const nlohmann::json& j, const char* key, T& field) {
+  if (j.contains(key)) field = j.at(key).get<T>();
+}
+
+}  // namespace
+
+void apply_prep_config_json(PrepConfig& c, const std::string& text, const std::string& source) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    if (!j.is_object()) throw MeshError(source + ": a config must be a JSON object");
+    const nlohmann::json known = to_json(c);
+    for (const auto& [key, value] : j.items())
+      if (!known.contains(key)) throw MeshError(source + ": unknown config key '" + key + "'");
+    take(j, "bound", c.prepare.bound);
+    take(j, "bins", c.prepare.bins);
+    take(j, "min_faces", c.min_faces);
+    take(j, "max_faces", c.max_faces);
+    take(j, "tokenizer", c.tokenizer);
+    take(j, "points", c.points);
+    take(j, "augment", c.augment);
+    take(j, "scale_bound_min", c.scale_bound_min);
+    take(j, "scale_bound_max", c.scale_bound_max);
+    take(j, "rotation_step_degrees", c.rotation_step_degrees);
+    take(j, "decimate_probability", c.decimate_probability);
+    take(j, "decimate_min_faces", c.decimate_min_faces);
+    take(j, "dedupe", c.dedupe);
+    take(j, "write_mesh", c.write_mesh);
+    take(j, "shard_max_samples", c.shard_max_samples);
+    take(j, "shard_max_bytes", c.shard_max_bytes);
+    take(j, "max_file_bytes", c.max_file_bytes);
+    take(j, "max_input_faces", c.max_input_faces);
+    take(j, "seed", c.seed);
+  } catch (const nlohmann::json::exception& e) {
+    throw MeshError(source + ": " + e.what());
+  }
+}
+
+PrepConfig load_prep_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw MeshError(path + ": cannot open config");
+  std::stringstream text;
+  text << in.rdbuf();
+  PrepConfig c;
+  apply_prep_config_json(c, text.str(), path);
+  return c;
+}
+
+std::string prep_config_json(const PrepConfig& c) { return to_json(c).dump(2); }
+
+void check_prep_config(const PrepConfig& c) {
+  auto fail = [](const std::string& why) { throw MeshError("invalid config: " + why); };
+  if (!parse_tokenizer_name(c.tokenizer)) fail("unknown tokenizer '" + c.tokenizer + "'");
+  if (c.prepare.bins < 2 || c.prepare.bins > 65536) fail("bins must lie in 2..65536");
+  if (!(c.prepare.bound > 0 && c.prepare.bound <= 1)) fail("bound must lie in (0, 1]");
+  if (!(c.scale_bound_min > 0 && c.scale_bound_min <= c.scale_bound_max && c.scale_bound_max <= 1))
+    fail("need 0 < scale_bound_min <= scale_bound_max <= 1");
+  if (c.min_faces > c.max_faces) fail("min_faces > max_faces");
+  if (c.augment < 0) fail("augment must be >= 0");
+  if (c.rotation_step_degrees <= 0 || c.rotation_step_degrees > 360) fail("rotation_step_degrees must lie in 1..360");
+  if (c.shard_max_samples == 0 || c.shard_max_bytes == 0) fail("shard limits must be positive");
+}
+
+}  // namespace edgebench

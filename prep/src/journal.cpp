@@ -1,0 +1,62 @@
+#include "journal.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace edgebench::prep {
+namespace {
+
+nlohmann::json record_json(const SampleRecord& r) {
+  return {{"key", r.key}, {"uid", r.uid}, {"path", r.path}, {"input", r.input}, {"variant", r.variant},
+          {"content_hash", r.content_hash}, {"faces", r.faces}};
+}
+
+std::string dump(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
+}  // namespace
+
+std::string journal_line(const JournalEntry& e) {
+  nlohmann::json j = {{"shard", e.shard}, {"samples", e.samples}, {"bytes", e.bytes}, {"next_input", e.next_input},
+                      {"failure_bytes", e.failure_bytes}, {"failures", e.failures}, {"final", e.final}};
+  j["records"] = nlohmann::json::array();
+  for (const auto& r : e.records) j["records"].push_back(record_json(r));
+  return dump(j) + "\n";
+}
+
+std::string sample_record_line(const SampleRecord& r, const std::string& shard) {
+  nlohmann::json j = record_json(r);
+  j["shard"] = shard;
+  return dump(j) + "\n";
+}
+
+std::vector<JournalEntry> read_journal(const std::string& path, uint64_t* valid_bytes) {
+  std::vector<JournalEntry> entries;
+  std::ifstream in(path, std::ios::binary);
+  uint64_t offset = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (in.eof()) break;  // no newline: a torn last line
+    try {
+      const auto j = nlohmann::json::parse(line);
+      JournalEntry e;
+      e.shard = j.at("shard").get<std::string>();
+      e.samples = j.at("samples").get<size_t>();
+      e.bytes = j.at("bytes").get<uint64_t>();
+      e.next_input = j.at("next_input").get<size_t>();
+      e.failure_bytes = j.at("failure_bytes").get<uint64_t>();
+      e.failures = j.at("failures").get<size_t>();
+      e.final = j.at("final").get<bool>();
+      for (const auto& r : j.at("records"))
+        e.records.push_back({r.at("key"), r.at("uid"), r.at("path"), r.at("input"), r.at("variant"), r.at("content_hash"),
+                             r.at("faces")});
+      entries.push_back(std::move(e));
+    } catch (const nlohmann::json::exception&) {
+      break;
+    }
+    offset += line.size() + 1;
+  }
+  if (valid_bytes) *valid_bytes = offset;
+  return entries;
+}
+
+}  // namespace edgebench::prep

@@ -1,0 +1,34 @@
+// The run's journal (OUT/journal.jsonl): one line per finished shard, written after the shard's
+// rename. It is what --resume trusts, and where index.json and samples.jsonl come from.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace edgebench::prep {
+
+struct SampleRecord {
+  std::string key, uid, path;
+  size_t input = 0;
+  int variant = 0;
+  std::string content_hash;  // of the input's original mesh (what dedupe compares)
+  size_t faces = 0;
+};
+
+struct JournalEntry {
+  std::string shard;          // empty for the final entry of a run that ends without a partial shard
+  size_t samples = 0;
+  uint64_t bytes = 0;         // shard file size
+  size_t next_input = 0;      // every input before this one is finished
+  uint64_t failure_bytes = 0; // size of failures.jsonl at that point
+  size_t failures = 0;        // lines of failures.jsonl at that point
+  bool final = false;         // the run ended here
+  std::vector<SampleRecord> records;
+};
+
+std::string journal_line(const JournalEntry& e);
+// Entries of a journal file, stopping at the first line that does not parse (a torn write).
+std::vector<JournalEntry> read_journal(const std::string& path, uint64_t* valid_bytes = nullptr);
+std::string sample_record_line(const SampleRecord& r, const std::string& shard);
+
+}  // namespace edgebench::prep

@@ -1,0 +1,281 @@
+// The prep run: resume bookkeeping, the TBB pipeline, and the ordered writer.
+#include "edgebench/prep/pipeline.h"
+
+#include <tbb/info.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unordered_map>
+
+#include "edgebench/prep/shard.h"
+#include "journal.h"
+#include "prep_internal.h"
+#include "progress.h"
+
+namespace edgebench {
+namespace fs = std::filesystem;
+using namespace prep;
+
+namespace prep {
+
+std::string shard_name(size_t n) {
+  char b[32];
+  std::snprintf(b, sizeof b, "shard-%06zu.tar", n);
+  return b;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Written to a temporary name, then renamed: a reader never sees half a file.
+void write_atomically(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(text.data(), std::streamsize(text.size()));
+    if (!out.flush()) throw MeshError(tmp.string() + ": write failed (disk full?)");
+  }
+  fs::rename(tmp, p);
+}
+
+}  // namespace prep
+
+namespace {
+
+// Appends and flushes, so a killed run loses at most the line being written.
+class AppendFile {
+ public:
+  AppendFile(const fs::path& p, uint64_t keep_bytes) : path_(p.string()) {
+    if (fs::exists(p)) fs::resize_file(p, keep_bytes);
+    f_ = std::fopen(path_.c_str(), "ab");
+    if (!f_) throw MeshError(path_ + ": cannot open for writing");
+    bytes_ = keep_bytes;
+  }
+  ~AppendFile() { std::fclose(f_); }
+  void write(const std::string& s) {
+    if (std::fwrite(s.data(), 1, s.size(), f_) != s.size() || std::fflush(f_) != 0)
+      throw MeshError(path_ + ": write failed (disk full?)");
+    bytes_ += s.size();
+  }
+  uint64_t bytes() const { return bytes_; }
+
+ private:
+  std::string path_;
+  FILE* f_;
+  uint64_t bytes_ = 0;
+};
+
+// What an earlier run of the same configuration left behind, checked against the files.
+struct ResumeState {
+  size_t next_input = 0, shards = 0, failures = 0;
+  uint64_t failure_bytes = 0, journal_bytes = 0;
+  bool finished = false;
+  std::vector<JournalEntry> entries;
+};
+
+ResumeState recover(const fs::path& out, size_t begin) {
+  ResumeState s;
+  s.next_input = begin;
+  uint64_t valid = 0;
+  for (JournalEntry& e : read_journal((out / "journal.jsonl").string(), &valid)) {
+    std::error_code ec;
+    if (!e.shard.empty() && fs::file_size(out / e.shard, ec) != e.bytes) break;  // missing or changed
+    s.next_input = e.next_input;
+    s.failure_bytes = e.failure_bytes;
+    s.failures = e.failures;
+    s.shards += e.shard.empty() ? 0 : 1;
+    s.finished = e.final;
+    s.journal_bytes += journal_line(e).size();
+    s.entries.push_back(std::move(e));
+  }
+  // Shards after the last journalled one are redone; temporary files are never complete.
+  for (const auto& f : fs::directory_iterator(out)) {
+    const std::string name = f.path().filename().string();
+    const bool tmp = name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
+    if (tmp || (name.rfind("shard-", 0) == 0 && name >= shard_name(s.shards))) fs::remove(f.path());
+  }
+  return s;
+}
+
+class OrderedWriter {
+ public:
+  OrderedWriter(const fs::path& out, const PrepConfig& config, const ResumeState& s)
+      : out_(out), config_(config), failures_(out / "failures.jsonl", s.failure_bytes),
+        journal_(out / "journal.jsonl", s.journal_bytes), entries_(s.entries), shards_(s.shards),
+        failure_lines_(s.failures), next_input_(s.next_input) {
+    for (const auto& e : entries_)
+      for (const auto& r : e.records)
+        if (r.variant == 0) first_uid_.emplace(r.content_hash, r.uid);
+  }
+
+  void consume(const ProcessedInput& p) {
+    if (p.accepted && config_.dedupe) {
+      const auto [it, first] = first_uid_.emplace(hex64(p.content_hash), p.item.uid);
+      if (!first) {
+        log({p.index, p.item.uid, p.item.path, "dedupe", "duplicate of " + it->second});
+        return advance(p.index);
+      }
+    }
+    for (const auto& f : p.failures) log(f);
+    for (const auto& s : p.samples) {
+      if (!shard_) shard_ = std::make_unique<ShardWriter>((out_ / shard_name(shards_)).string());
+      for (const auto& [name, bytes] : s.members) shard_->add(name, bytes);
+      records_.push_back({s.key, p.item.uid, p.item.path, p.index, s.variant, hex64(p.content_hash), s.faces});
+    }
+    advance(p.index);
+    if (shard_ && (records_.size() >= config_.shard_max_samples || shard_->bytes() >= config_.shard_max_bytes))
+      close_shard(false);
+  }
+
+  void finish() { close_shard(true); }
+
+  size_t samples() const {
+    size_t n = records_.size();
+    for (const auto& e : entries_) n += e.samples;
+    return n;
+  }
+  size_t failures() const { return failure_lines_; }
+  size_t shards() const { return shards_; }
+  const std::vector<JournalEntry>& entries() const { return entries_; }
+
+ private:
+  void log(const Failure& f) {
+    failures_.write(failure_json_line(f));
+    ++failure_lines_;
+  }
+  void advance(size_t index) { next_input_ = index + 1; }
+
+  void close_shard(bool final) {
+    JournalEntry e;
+    if (shard_) {
+      shard_->finish();
+      shard_.reset();
+      e.shard = shard_name(shards_++);
+      e.bytes = fs::file_size(out_ / e.shard);
+    }
+    if (e.shard.empty() && !final) return;
+    e.samples = records_.size();
+    e.next_input = next_input_;
+    e.failure_bytes = failures_.bytes();
+    e.failures = failure_lines_;
+    e.final = final;
+    e.records = std::move(records_);
+    records_.clear();
+    journal_.write(journal_line(e));
+    entries_.push_back(std::move(e));
+  }
+
+  fs::path out_;
+  const PrepConfig& config_;
+  AppendFile failures_, journal_;
+  std::vector<JournalEntry> entries_;
+  size_t shards_, failure_lines_, next_input_;
+  std::unique_ptr<ShardWriter> shard_;
+  std::vector<SampleRecord> records_;
+  std::unordered_map<std::string, std::string> first_uid_;  // content hash -> uid that kept it
+};
+
+std::string run_description(const PrepOptions& o, size_t begin, size_t end, size_t total) {
+  nlohmann::json j = nlohmann::json::parse(prep_config_json(o.config));
+  return nlohmann::json{{"input", o.input},
+                        {"inputs_total", total},
+                        {"part", {{"index", o.part.index}, {"count", o.part.count}, {"begin", begin}, {"end", end}}},
+                        {"config", j}}
+             .dump(2);
+}
+
+}  // namespace
+
+namespace prep {
+void write_prep_index(const fs::path& out, const std::string& description, const std::vector<JournalEntry>& entries,
+                      size_t inputs) {
+  nlohmann::json index = nlohmann::json::parse(description);
+  index["version"] = "edgebench 0.1.0";
+  index["format"] = "webdataset: KEY.tokens.npy (int16 model ids, no BOS/EOS), KEY.points.npy (float32 N x 6), "
+                    "KEY.json, KEY.mesh.ply (quantized mesh, uint16 bins)";
+  index["inputs"] = inputs;
+  index["shards"] = nlohmann::json::array();
+  size_t samples = 0, failures = 0;
+  std::string sample_lines;
+  for (const auto& e : entries) {
+    if (!e.shard.empty()) index["shards"].push_back({{"name", e.shard}, {"samples", e.samples}, {"bytes", e.bytes}});
+    samples += e.samples;
+    failures = e.failures;
+    for (const auto& r : e.records) sample_lines += sample_record_line(r, e.shard);
+  }
+  index["samples"] = samples;
+  index["failures"] = failures;
+  write_atomically(out / "samples.jsonl", sample_lines);
+  write_atomically(out / "index.json", index.dump(2) + "\n");
+}
+}  // namespace prep
+
+PrepSummary run_prep(const PrepOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  check_prep_config(o.config);
+  const std::vector<InputItem> inputs = list_inputs(o.input);
+  const auto [begin, end] = part_range(inputs.size(), o.part);
+  const fs::path out(o.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw MeshError(o.out + ": cannot create the output folder: " + ec.message());
+
+  const std::string description = run_description(o, begin, end, inputs.size());
+  const fs::path config_file = out / "run.json";
+  if (fs::exists(config_file) || fs::exists(out / "journal.jsonl")) {
+    if (!o.resume) throw MeshError(o.out + ": holds an earlier prep run (use --resume, or another folder)");
+    if (read_text(config_file) != description)
+      throw MeshError(o.out + ": was made from another input, part or config; cannot resume it with these");
+  } else {
+    write_atomically(config_file, description);
+  }
+  const ResumeState state = recover(out, begin);
+
+  PrepSummary summary;
+  summary.inputs = end - begin;
+  summary.resumed_inputs = state.next_input - begin;
+  OrderedWriter writer(out, o.config, state);
+  Progress progress(end - begin, state.next_input - begin, o.quiet);
+  if (!state.finished) {
+    tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::info::default_concurrency());
+    size_t next = state.next_input;
+    const PrepConfig& config = o.config;
+    arena.execute([&] {
+      using Item = std::shared_ptr<ProcessedInput>;
+      tbb::parallel_pipeline(
+          size_t(4 * arena.max_concurrency()),
+          tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
+                                         [&](tbb::flow_control& fc) -> size_t {
+                                           if (next >= end) fc.stop();
+                                           return next++;
+                                         }) &
+              tbb::make_filter<size_t, Item>(tbb::filter_mode::parallel,
+                                             [&](size_t i) { return std::make_shared<ProcessedInput>(process_input(i, inputs[i], config)); }) &
+              tbb::make_filter<Item, void>(tbb::filter_mode::serial_in_order, [&](const Item& p) {
+                writer.consume(*p);
+                progress.update(p->index + 1 - begin, writer.failures());
+              }));
+    });
+    writer.finish();
+  }
+  progress.finish(end - begin, writer.failures());
+  write_prep_index(out, description, writer.entries(), end - begin);
+  summary.samples = writer.samples();
+  summary.failures = writer.failures();
+  summary.shards = writer.shards();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace edgebench

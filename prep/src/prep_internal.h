@@ -1,0 +1,49 @@
+// Pieces of the prep pipeline shared by pipeline.cpp and merge.cpp.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "edgebench/prep/config.h"
+#include "edgebench/prep/inputs.h"
+#include "edgebench/tokenizer/tokenizer.h"
+#include "journal.h"
+#include <filesystem>
+
+namespace edgebench::prep {
+
+struct Failure {
+  size_t input = 0;  // global input index: failure logs are in input order
+  std::string uid, path, stage, reason;
+  int variant = -1;  // -1: the whole input
+};
+
+struct Sample {
+  int variant = 0;
+  std::string key;
+  size_t faces = 0;
+  std::vector<std::pair<std::string, std::string>> members;  // tar member name, bytes
+};
+
+// Everything the ordered writer needs about one input, computed in parallel.
+struct ProcessedInput {
+  size_t index = 0;
+  InputItem item;
+  bool accepted = false;    // the original passed every stage (variants may still fail)
+  uint64_t content_hash = 0;
+  std::vector<Sample> samples;
+  std::vector<Failure> failures;
+};
+
+// A pure function of its arguments: load, clean, quantize, filter, augment, tokenize, sample.
+ProcessedInput process_input(size_t index, const InputItem& item, const PrepConfig& config);
+
+std::string failure_json_line(const Failure& f);  // one JSON object and '\n'
+std::string hex64(uint64_t v);
+std::string shard_name(size_t n);  // shard-NNNNNN.tar
+std::string read_text(const std::filesystem::path& p);
+void write_atomically(const std::filesystem::path& p, const std::string& text);
+// index.json and samples.jsonl from the journal entries; `description` is run.json's text.
+void write_prep_index(const std::filesystem::path& out, const std::string& description,
+                      const std::vector<JournalEntry>& entries, size_t inputs);
+
+}  // namespace edgebench::prep

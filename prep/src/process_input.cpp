@@ -1,0 +1,151 @@
+// The parallel stage of prep: one input in, its samples and failures out.
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "edgebench/core/load.h"
+#include "edgebench/core/npy.h"
+#include "edgebench/core/random.h"
+#include "edgebench/core/sample.h"
+#include "edgebench/core/write.h"
+#include "edgebench/prep/augment.h"
+#include "prep_internal.h"
+
+namespace edgebench::prep {
+namespace {
+
+int face_count_bucket(size_t f) { return f <= 1000 ? 0 : f <= 2000 ? 1 : f <= 4000 ? 2 : 3; }
+
+std::string strip_path(const std::string& message, const std::string& path) {
+  return message.rfind(path + ": ", 0) == 0 ? message.substr(path.size() + 2) : message;
+}
+
+// The face-count filter, or an empty string when the mesh passes.
+std::string face_count_problem(const QuantizedMesh& m, const PrepConfig& c) {
+  const size_t f = m.face_count();
+  if (f == 0) return "empty after cleaning (no faces left)";
+  if (count_zero_area_faces(m) == f) return "only zero-area faces";
+  if (f < c.min_faces) return "too few faces after cleaning (" + std::to_string(f) + " < " + std::to_string(c.min_faces) + ")";
+  if (f > c.max_faces) return "too many faces after cleaning (" + std::to_string(f) + " > " + std::to_string(c.max_faces) + ")";
+  return {};
+}
+
+Sample make_sample(size_t index, const InputItem& item, const PrepConfig& c, TokenizerKind kind,
+                   const PreparedMesh& prepared, const Mesh& normalized, const Augmentation& a, uint64_t hash) {
+  Sample s;
+  s.variant = a.variant;
+  s.key = sample_key(index, item.uid, a.variant);
+  const TokenizedMesh t = tokenize(kind, prepared);
+  s.faces = t.faces;
+  std::vector<int16_t> tokens(t.tokens.begin(), t.tokens.end());
+  const std::vector<float> points = sample_surface(normalized, c.points, derive_seed(c.seed, item.uid, uint64_t(a.variant), "points"));
+  const QuantizedMesh stored = tokenizer_input(kind, prepared);
+  const auto& n = prepared.normalization;
+  nlohmann::json j = {
+      {"key", s.key},
+      {"uid", item.uid},
+      {"source", item.path},
+      {"input_index", index},
+      {"variant", a.variant},
+      {"tokenizer", std::string(tokenizer_name(kind))},
+      {"bins", stored.bins},
+      {"faces", stored.face_count()},
+      {"vertices", stored.vertex_count()},
+      {"face_count_bucket", face_count_bucket(stored.face_count())},
+      {"tokens", tokens.size()},
+      {"compression_ratio", double(tokens.size()) / (9.0 * double(std::max<size_t>(1, t.faces)))},
+      {"subsequences", t.subsequences},
+      {"points", c.points},
+      {"normalization", {{"center", {n.center[0], n.center[1], n.center[2]}}, {"scale", n.scale}, {"bound", a.bound}}},
+      {"augmentation",
+       {{"bound", a.bound}, {"azimuth_degrees", a.azimuth_degrees}, {"decimate_target", a.decimate_target},
+        {"note", a.decimate_note}}},
+      {"content_hash", hex64(hash)},
+      {"collapsed_by_quantization", prepared.requantize.degenerate_faces + prepared.requantize.duplicate_faces},
+  };
+  s.members.emplace_back(s.key + ".tokens.npy", npy_bytes_int16(tokens));
+  s.members.emplace_back(s.key + ".points.npy", npy_bytes_float32(points, c.points, 6));
+  s.members.emplace_back(s.key + ".json", j.dump() + "\n");
+  if (c.write_mesh) s.members.emplace_back(s.key + ".mesh.ply", ply_bytes(stored));
+  return s;
+}
+
+}  // namespace
+
+std::string hex64(uint64_t v) {
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
+std::string failure_json_line(const Failure& f) {
+  nlohmann::json j = {{"input", f.input}, {"uid", f.uid}, {"path", f.path}, {"stage", f.stage}, {"reason", f.reason}};
+  if (f.variant >= 0) j["variant"] = f.variant;
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+ProcessedInput process_input(size_t index, const InputItem& item, const PrepConfig& c) {
+  ProcessedInput out;
+  out.index = index;
+  out.item = item;
+  auto fail = [&](const std::string& stage, const std::string& reason, int variant = -1) {
+    out.failures.push_back({index, item.uid, item.path, stage, reason, variant});
+  };
+  const TokenizerKind kind = *parse_tokenizer_name(c.tokenizer);
+  Mesh welded;
+  try {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(item.path, ec);
+    if (!ec && size > c.max_file_bytes)
+      {
+      fail("load", "file too large (" + std::to_string(size) + " bytes > max_file_bytes " + std::to_string(c.max_file_bytes) + ")");
+      return out;
+    }
+    welded = load_mesh(item.path, {.keep_attributes = false});
+    if (welded.face_count() > c.max_input_faces)
+      {
+      fail("load", "too many faces in the file (" + std::to_string(welded.face_count()) + " > max_input_faces)");
+      return out;
+    }
+    validate_mesh(welded);
+  } catch (const std::exception& e) {
+    {
+      fail("load", strip_path(e.what(), item.path));
+      return out;
+    }
+  }
+  clean_mesh(welded);
+
+  for (int variant = 0; variant <= c.augment; ++variant) {
+    try {
+      Augmentation a = draw_augmentation(c, item.uid, variant, welded.face_count());
+      Mesh mesh = welded;
+      apply_augmentation(mesh, a);
+      PreparedMesh prepared;
+      prepared.welded = mesh;
+      prepared.normalization = normalize_mesh(mesh, a.bound);
+      prepared.quantized = quantize_mesh(mesh, c.prepare.bins, &prepared.requantize);
+      const std::string problem = face_count_problem(prepared.quantized, c);
+      if (!problem.empty()) {
+        if (variant == 0) {
+      fail("filter", problem);
+      return out;
+    }
+        fail("augment", problem, variant);
+        continue;
+      }
+      const uint64_t hash = content_hash(prepared.quantized);
+      if (variant == 0) out.content_hash = hash, out.accepted = true;
+      out.samples.push_back(make_sample(index, item, c, kind, prepared, mesh, a, hash));
+    } catch (const std::exception& e) {
+      if (variant == 0) {
+      fail("tokenize", e.what());
+      return out;
+    }
+      fail("augment", e.what(), variant);
+    }
+  }
+  return out;
+}
+
+}  // namespace edgebench::prep

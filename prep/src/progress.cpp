@@ -1,0 +1,34 @@
+#include "progress.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace edgebench::prep {
+
+Progress::Progress(size_t total, size_t already_done, bool quiet)
+    : total_(total), start_done_(already_done), quiet_(quiet), tty_(isatty(STDERR_FILENO) == 1),
+      start_(Clock::now()), last_(start_) {}
+
+void Progress::update(size_t done, size_t failures) {
+  if (quiet_) return;
+  const auto now = Clock::now();
+  if (now - last_ < (tty_ ? std::chrono::milliseconds(200) : std::chrono::milliseconds(10000))) return;
+  last_ = now;
+  print(done, failures, false);
+}
+
+void Progress::finish(size_t done, size_t failures) {
+  if (!quiet_) print(done, failures, true);
+}
+
+void Progress::print(size_t done, size_t failures, bool final) {
+  const double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+  const double rate = seconds > 0 ? double(done - start_done_) / seconds : 0;
+  const double eta = rate > 0 ? double(total_ - done) / rate : 0;
+  std::fprintf(stderr, "%sprep: %zu/%zu inputs, %.1f meshes/s, ETA %.0f s, %zu failures%s", tty_ ? "\r" : "", done,
+               total_, rate, eta, failures, tty_ && !final ? "   " : "\n");
+  std::fflush(stderr);
+}
+
+}  // namespace edgebench::prep

@@ -1,0 +1,258 @@
+// edgebench prep on the development corpus: accounting, determinism, resume, scale-out,
+// hostile inputs, and shards that decode to the meshes stored beside them.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "cli_runner.h"
+#include "edgebench/core/npy.h"
+#include "edgebench/core/write.h"
+#include "edgebench/prep/inputs.h"
+#include "edgebench/prep/shard.h"
+#include "edgebench/tokenizer/tokenizer.h"
+
+namespace edgebench {
+namespace {
+namespace fs = std::filesystem;
+using testing::folder_contents;
+using testing::read_file;
+using testing::run_cli;
+using testing::scratch;
+
+const std::string kCorpus = EDGEBENCH_CORPUS;
+
+size_t lines(const std::string& text) { return size_t(std::count(text.begin(), text.end(), '\n')); }
+
+// A prep run of the whole corpus with small shards, so resume has shards to keep.
+std::string prep_args(const std::string& input, const std::string& out, const std::string& extra = "") {
+  const std::string config = std::string(EDGEBENCH_TEST_TMP) + "/prep_small_shards.json";
+  std::ofstream(config) << R"({"shard_max_samples": 60, "points": 1024})";
+  return "prep --quiet --input " + input + " --out " + out + " --config " + config + " " + extra;
+}
+
+class Prep : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::is_directory(kCorpus)) << "development corpus missing: run scripts/fetch-corpus.sh";
+  }
+};
+
+TEST_F(Prep, EveryInputEndsInTheShardsOrTheFailureLog) {
+  const std::string out = scratch("prep_full");
+  const auto r = run_cli(prep_args(kCorpus, out, "--threads 2"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto index = nlohmann::json::parse(read_file(out + "/index.json"));
+  const size_t inputs = list_inputs(kCorpus).size();
+  const std::string failures = read_file(out + "/failures.jsonl");
+  EXPECT_EQ(index["inputs"], inputs);
+  EXPECT_EQ(index["samples"].get<size_t>() + lines(failures), inputs);
+  EXPECT_GT(index["samples"].get<size_t>(), 500u);
+  std::set<std::string> stages;
+  std::istringstream in(failures);
+  for (std::string line; std::getline(in, line);) {
+    const auto f = nlohmann::json::parse(line);
+    EXPECT_FALSE(f["reason"].get<std::string>().empty()) << line;
+    EXPECT_FALSE(f["path"].get<std::string>().empty()) << line;
+    stages.insert(f["stage"]);
+  }
+  EXPECT_TRUE(stages.count("dedupe")) << "the corpus holds duplicates";
+  EXPECT_TRUE(stages.count("filter")) << "the corpus holds meshes above 4000 faces";
+}
+
+TEST_F(Prep, EveryTokenSequenceDecodesToTheMeshBesideIt) {
+  const std::string out = scratch("prep_decode");
+  ASSERT_EQ(run_cli(prep_args(kCorpus, out)).code, 0);
+  size_t checked = 0;
+  const auto index = nlohmann::json::parse(read_file(out + "/index.json"));
+  for (const auto& shard : index["shards"]) {
+    std::map<std::string, std::map<std::string, std::string>> samples;  // key -> field -> bytes
+    for (auto& m : read_shard(out + "/" + shard["name"].get<std::string>())) {
+      const size_t dot = m.name.find('.');
+      ASSERT_NE(dot, std::string::npos) << m.name;
+      EXPECT_EQ(m.name.find('/'), std::string::npos) << m.name;
+      samples[m.name.substr(0, dot)][m.name.substr(dot + 1)] = std::move(m.data);
+    }
+    for (const auto& [key, fields] : samples) {
+      ASSERT_EQ(fields.size(), 4u) << key;
+      const auto meta = nlohmann::json::parse(fields.at("json"));
+      const auto ids = parse_npy_integers(fields.at("tokens.npy"), key);
+      const Tokens tokens(ids.begin(), ids.end());
+      const DecodeResult d = decode_edgerunner(tokens);
+      ASSERT_TRUE(d.ok()) << key << ": " << d.error->reason;
+      const QuantizedMesh stored = parse_quantized_ply(fields.at("mesh.ply"), 512);
+      EXPECT_TRUE(same_triangles(d.mesh, stored, true)) << key;
+      EXPECT_EQ(meta["faces"], stored.face_count()) << key;
+      EXPECT_EQ(meta["tokens"], tokens.size()) << key;
+      EXPECT_EQ(fields.at("points.npy").size() % 64, 0u);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 500u);
+}
+
+TEST_F(Prep, SameBytesWithOneOrTwoThreads) {
+  const std::string one = scratch("prep_t1"), two = scratch("prep_t2");
+  ASSERT_EQ(run_cli(prep_args(kCorpus, one, "--threads 1 --augment 1")).code, 0);
+  ASSERT_EQ(run_cli(prep_args(kCorpus, two, "--threads 2 --augment 1")).code, 0);
+  const auto a = folder_contents(one), b = folder_contents(two);
+  EXPECT_GT(a.size(), 8u);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [name, bytes] : a) EXPECT_TRUE(b.count(name) && b.at(name) == bytes) << name;
+}
+
+// kill -9 at several points of a run, then --resume: the result equals an uninterrupted run.
+TEST_F(Prep, KilledAndResumedRunsGiveTheSameBytes) {
+  const std::string reference = scratch("prep_ref");
+  ASSERT_EQ(run_cli(prep_args(kCorpus, reference, "--threads 2")).code, 0);
+  const auto want = folder_contents(reference);
+  for (int delay_ms : {150, 400, 700}) {
+    const std::string out = scratch("prep_killed");
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const std::string cmd = std::string(EDGEBENCH_CLI) + " " + prep_args(kCorpus, out, "--threads 2");
+      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), nullptr);
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    for (const auto& e : fs::directory_iterator(out))
+      if (e.path().extension() == ".tar") {
+        EXPECT_NO_THROW(read_shard(e.path().string())) << "a final name holds a whole shard";
+      }
+    const auto r = run_cli(prep_args(kCorpus, out, "--threads 2 --resume"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto got = folder_contents(out);
+    EXPECT_EQ(got.size(), want.size()) << "killed after " << delay_ms << " ms";
+    for (const auto& [name, bytes] : want) EXPECT_TRUE(got.count(name) && got.at(name) == bytes) << name << " after " << delay_ms << " ms";
+  }
+}
+
+TEST_F(Prep, ResumeRefusesAnotherConfigAndAFreshRunRefusesAnOldFolder) {
+  const std::string out = scratch("prep_refuse");
+  ASSERT_EQ(run_cli(prep_args(kCorpus, out)).code, 0);
+  auto r = run_cli(prep_args(kCorpus, out));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("earlier prep run"), std::string::npos) << r.output;
+  r = run_cli(prep_args(kCorpus, out, "--resume --seed 5"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("cannot resume"), std::string::npos) << r.output;
+  r = run_cli(prep_args(kCorpus, out, "--resume"));
+  EXPECT_EQ(r.code, 0) << "resuming a finished run is a no-op: " << r.output;
+}
+
+TEST_F(Prep, FourPartsMergedHoldTheSamplesOfOneFullRun) {
+  const std::string full = scratch("prep_whole");
+  ASSERT_EQ(run_cli(prep_args(kCorpus, full)).code, 0);
+  std::string parts;
+  for (int i = 0; i < 4; ++i) {
+    const std::string part = scratch("prep_part" + std::to_string(i));
+    const auto r = run_cli(prep_args(kCorpus, part, "--shard-index " + std::to_string(i) + " --num-shards 4"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    parts += " " + part;
+  }
+  const std::string merged = scratch("prep_merged");
+  fs::remove_all(merged);
+  const auto r = run_cli("merge" + parts + " --out " + merged);
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto members = [](const std::string& dir) {
+    std::map<std::string, std::string> all;
+    const auto index = nlohmann::json::parse(read_file(dir + "/index.json"));
+    for (const auto& s : index["shards"])
+      for (auto& m : read_shard(dir + "/" + s["name"].get<std::string>())) all[m.name] = std::move(m.data);
+    return all;
+  };
+  const auto a = members(full), b = members(merged);
+  EXPECT_GT(a.size(), 2000u);
+  EXPECT_EQ(a.size(), b.size());
+  EXPECT_TRUE(a == b) << "the same members with the same bytes";
+  EXPECT_EQ(read_file(full + "/failures.jsonl"), read_file(merged + "/failures.jsonl"));
+}
+
+TEST(PrepParts, SplitsAreContiguousAndCoverEverything) {
+  size_t covered = 0;
+  for (size_t i = 0; i < 7; ++i) {
+    const auto [b, e] = part_range(100, Part{i, 7});
+    EXPECT_EQ(b, covered);
+    covered = e;
+  }
+  EXPECT_EQ(covered, 100u);
+  setenv("SLURM_ARRAY_TASK_ID", "3", 1);
+  setenv("SLURM_ARRAY_TASK_COUNT", "8", 1);
+  Part p = resolve_part(std::nullopt, std::nullopt);
+  EXPECT_EQ(p.index, 3u);
+  EXPECT_EQ(p.count, 8u);
+  p = resolve_part(1, 2);  // flags win
+  EXPECT_EQ(p.index, 1u);
+  unsetenv("SLURM_ARRAY_TASK_ID");
+  unsetenv("SLURM_ARRAY_TASK_COUNT");
+  setenv("JOB_COMPLETION_INDEX", "2", 1);
+  EXPECT_THROW(resolve_part(std::nullopt, std::nullopt), MeshError) << "a count is needed";
+  setenv("EDGEBENCH_NUM_PARTS", "4", 1);
+  EXPECT_EQ(resolve_part(std::nullopt, std::nullopt).index, 2u);
+  unsetenv("JOB_COMPLETION_INDEX");
+  unsetenv("EDGEBENCH_NUM_PARTS");
+  EXPECT_THROW(resolve_part(4, 4), MeshError);
+}
+
+TEST(PrepKeys, AreTarSafeForHostileUids) {
+  for (const std::string& uid : {std::string("a/b/../c.d"), std::string("x\0y", 3), std::string(300, '.'), std::string("")}) {
+    const std::string key = sample_key(7, uid, 2);
+    EXPECT_EQ(key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-"), std::string::npos) << key;
+    EXPECT_LE(key.size() + std::string(".tokens.npy").size(), 100u);
+  }
+}
+
+TEST(PrepHostile, BadFilesAreLoggedAndTheRunGoesOn) {
+  const std::string in = scratch("hostile_in");
+  write_obj(in + "/good.obj", [] {
+    Mesh m;
+    m.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 1};
+    m.faces = {0, 1, 2, 0, 2, 3};
+    return m;
+  }());
+  std::ofstream(in + "/garbage.obj", std::ios::binary) << std::string("\x7f\x45\x4c\x46\x02\x01 not a mesh \xff", 20);
+  std::ofstream(in + "/nan.obj") << "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n";
+  std::ofstream(in + "/inf.obj") << "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n";
+  std::ofstream(in + "/range.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\nf -9 1 2\n";
+  std::ofstream(in + "/truncated.ply", std::ios::binary) << "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
+                                                              "property float x\nproperty float y\nproperty float z\n"
+                                                              "element face 1\nproperty list uchar int vertex_indices\nend_header\n\x01\x02";
+  std::ofstream(in + "/huge_header.ply", std::ios::binary) << "ply\nformat binary_little_endian 1.0\nelement vertex 2147483647\n"
+                                                                "property float x\nproperty float y\nproperty float z\n"
+                                                                "element face 2147483647\nproperty list uchar int vertex_indices\nend_header\n";
+  {  // a 10-million-face file (sparse), refused by size before it is read
+    std::ofstream(in + "/ten_million.ply", std::ios::binary) << "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
+                                                                  "property float x\nproperty float y\nproperty float z\n"
+                                                                  "element face 10000000\nproperty list uchar int vertex_indices\nend_header\n";
+    fs::resize_file(in + "/ten_million.ply", 130'000'100);
+  }
+  std::ofstream(in + "/zero_area.obj") << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
+  std::ofstream(in + "/escape.gltf") << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+      "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"buffers":[{"byteLength":36,"uri":"../../../../etc/passwd"}],
+      "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36}],
+      "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,1]}]})";
+  const std::string config = std::string(EDGEBENCH_TEST_TMP) + "/hostile.json";
+  std::ofstream(config) << R"({"max_file_bytes": 67108864, "points": 64})";
+  const std::string out = scratch("hostile_out");
+  const auto r = run_cli("prep --quiet --input " + in + " --out " + out + " --config " + config);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto index = nlohmann::json::parse(read_file(out + "/index.json"));
+  const std::string failures = read_file(out + "/failures.jsonl");
+  EXPECT_EQ(index["samples"], 1) << failures;
+  EXPECT_EQ(index["samples"].get<size_t>() + lines(failures), 10u) << failures;
+  EXPECT_NE(failures.find("file too large"), std::string::npos) << failures;
+  EXPECT_NE(failures.find("outside its folder"), std::string::npos) << failures;
+  EXPECT_NE(failures.find("NaN or infinite"), std::string::npos) << failures;
+}
+
+}  // namespace
+}  // namespace edgebench
