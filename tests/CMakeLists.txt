@@ -28,3 +28,11 @@ add_dependencies(test_cli edgebench)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 edgebench_test(test_prep edgebench_prep nlohmann_json::nlohmann_json)
 add_dependencies(test_prep edgebench)
+
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME python.shards_read_with_tarfile_and_numpy
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_shards.py)
+  set_tests_properties(python.shards_read_with_tarfile_and_numpy PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "EDGEBENCH_CLI=$<TARGET_FILE:edgebench>;EDGEBENCH_CORPUS=${EDGEBENCH_CORPUS};EDGEBENCH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+endif()

@@ -7,6 +7,7 @@
 #include <assimp/Importer.hpp>
 #include <algorithm>
 #include <cctype>
+#include <set>
 #include <filesystem>
 
 #include "edgebench/core/clean.h"
@@ -128,10 +129,24 @@ Material convert_material(const aiMaterial* m) {
 }  // namespace
 
 bool is_supported_mesh_file(const std::string& path) {
+  // assimp's extension list, read once: building an Importer costs about a millisecond.
+  static const std::set<std::string> extensions = [] {
+    std::set<std::string> out;
+    aiString list;
+    Assimp::Importer().GetExtensionList(list);
+    std::string all = list.C_Str();  // "*.3ds;*.obj;..."
+    for (size_t start = 0; start < all.size();) {
+      size_t end = all.find(';', start);
+      if (end == std::string::npos) end = all.size();
+      std::string ext = all.substr(start, end - start);
+      if (ext.rfind("*.", 0) == 0) out.insert(ext.substr(1));
+      start = end + 1;
+    }
+    return out;
+  }();
   std::string ext = fs::path(path).extension().string();
-  if (ext.size() < 2) return false;
-  Assimp::Importer importer;
-  return importer.IsExtensionSupported(ext);
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return extensions.count(ext) > 0;
 }
 
 bool is_mesh_file_for_scan(const std::string& path) {
