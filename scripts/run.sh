@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# The main job on the built-in default input: fetch the development corpus (../shared/CORPUS.md)
-# into .cache/corpus, then print the tokenizer statistics table (paper Table 1 measures) for it.
-# Writes out/stats.json. Usage: scripts/run.sh [extra `edgebench stats` options]
+# The main job on the built-in default input, the development corpus (../shared/CORPUS.md):
+#   1. fetch it into .cache/corpus;
+#   2. prepare training shards from it into out/prep (edgebench prep, default config);
+#   3. print the tokenizer statistics table (paper Table 1 measures) into out/stats.json.
+# Usage: scripts/run.sh [extra `edgebench prep` options]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
 CORPUS=$(scripts/fetch-corpus.sh)
 mkdir -p out
-build/bin/edgebench stats --tokenizer amt,edgerunner,meto,naive --input "$CORPUS" --json out/stats.json "$@"
-echo "wrote out/stats.json"
+rm -rf out/prep
+build/bin/edgebench prep --input "$CORPUS" --out out/prep "$@"
+build/bin/edgebench stats --tokenizer amt,edgerunner,meto,naive --input "$CORPUS" --json out/stats.json
+echo "wrote out/prep (shards, index.json, failures.jsonl) and out/stats.json"
