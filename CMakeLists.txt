@@ -14,6 +14,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(EDGEBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EDGEBENCH_TESTS "Build the tests" ON)
 option(EDGEBENCH_BENCH "Build the benchmarks" ON)
+option(EDGEBENCH_PYTHON "Build the Python module (needs python3-dev, pybind11-dev)" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -36,6 +37,10 @@ add_subdirectory(tokenizer)
 add_subdirectory(metrics)
 add_subdirectory(prep)
 add_subdirectory(cli)
+# A sanitized extension cannot load into an unsanitized interpreter; sanitizer builds skip it.
+if(EDGEBENCH_PYTHON AND NOT EDGEBENCH_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 # Generated meshes shared by the tests and the benchmarks.
 add_library(edgebench_testing STATIC tests/support/test_meshes.cpp)

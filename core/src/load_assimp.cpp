@@ -167,14 +167,18 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   // Import without post-processing, check the geometry ourselves, then triangulate: assimp's
   // post-processing trusts indices and crashes on hostile files. (aiProcess_ValidateDataStructure
   // would also reject whole files for animation-key quirks the suite never reads.)
-  const aiScene* scene = importer.ReadFile(path, 0);
+  // An absolute path: assimp joins referenced files (OBJ material libraries) onto the input's
+  // folder, and gets that wrong for relative paths that start with "../".
+  const aiScene* scene = importer.ReadFile(fs::absolute(path).string(), 0);
   if (scene) {
     check_scene(scene);
     scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
   }
-  if (!io->refused().empty())
-    throw MeshError(path + ": refers to a file outside its folder: " + io->refused().front());
   if (!scene || !scene->mRootNode) {
+    // A refused reference that the importer needed (a glTF buffer): say so. An optional one
+    // (an OBJ material library) only costs the materials.
+    if (!io->refused().empty())
+      throw MeshError(path + ": refers to a file outside its folder: " + io->refused().front());
     std::string reason = importer.GetErrorString();
     throw MeshError(path + ": cannot read: " + (reason.empty() ? "unknown assimp error" : reason));
   }

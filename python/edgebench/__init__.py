@@ -1,0 +1,88 @@
+"""edgebench: EdgeRunner-family mesh tokenizers, grammar and shard reading for PyTorch trainers.
+
+    import edgebench
+    tokens = edgebench.tokenize(vertices, faces)            # int16 EdgeRunner model ids
+    vertices, faces = edgebench.detokenize(tokens)         # ValueError names the first bad token
+    g = edgebench.Grammar(); g.step(edgebench.BOS); g.allowed()   # (518,) bool
+    processor = edgebench.EdgeRunnerLogitsProcessor()      # masks logits while sampling
+    for sample in edgebench.read_shards("out/shard-*.tar"): ...
+
+The C++ core releases the GIL in every long call.
+"""
+import glob
+import io
+import json
+import tarfile
+
+import numpy as np
+
+from ._core import (B, BOS, COORD0, EOS, N, P, PAD, VOCABULARY_SIZE, Grammar, batch_allowed, detokenize,
+                    sample_points, stats, tokenize, validate)
+
+__all__ = ["B", "BOS", "COORD0", "EOS", "N", "P", "PAD", "VOCABULARY_SIZE", "Grammar", "batch_allowed",
+           "detokenize", "sample_points", "stats", "tokenize", "validate", "EdgeRunnerLogitsProcessor",
+           "read_shards"]
+
+
+class EdgeRunnerLogitsProcessor:
+    """Constrained sampling: sets the logits of tokens the grammar forbids to -inf.
+
+    Call it like a Hugging Face LogitsProcessor: ``scores = processor(input_ids, scores)`` with
+    input_ids (batch, length) and scores (batch, vocabulary); numpy arrays or torch tensors.
+    Sequences are read from their first BOS on, so left padding or a condition prefix is fine.
+    The vocabulary may be larger than the grammar's (extra ids are forbidden).
+    """
+
+    def __init__(self, bins=512):
+        self.bins = bins
+
+    def __call__(self, input_ids, scores):
+        ids = input_ids.detach().cpu().numpy() if hasattr(input_ids, "detach") else np.asarray(input_ids)
+        prefixes = []
+        for row in ids.reshape(ids.shape[0], -1):
+            starts = np.flatnonzero(row == BOS)
+            prefixes.append(np.ascontiguousarray(row[starts[0]:] if len(starts) else row[:0], dtype=np.int64))
+        allowed = batch_allowed(prefixes, self.bins)
+        vocabulary = scores.shape[-1]
+        mask = np.zeros((len(prefixes), vocabulary), dtype=bool)
+        width = min(vocabulary, allowed.shape[1])
+        mask[:, :width] = allowed[:, :width]
+        if hasattr(scores, "masked_fill"):  # torch
+            import torch
+            forbid = torch.from_numpy(~mask).to(scores.device)
+            return scores.masked_fill(forbid, float("-inf"))
+        out = np.array(scores, dtype=np.result_type(scores, np.float32), copy=True)
+        out[~mask] = -np.inf
+        return out
+
+
+def read_shards(pattern):
+    """Yields one dict per sample of `edgebench prep` shards (plain tarfile + numpy).
+
+    Keys: "key", "tokens" (int16), "points" (float32 N x 6), "meta" (the sample's JSON) and,
+    when present, "mesh_ply" (bytes). `pattern` is a path, a glob, or a list of paths.
+    """
+    paths = sorted(glob.glob(pattern)) if isinstance(pattern, str) else list(pattern)
+    for path in paths:
+        with tarfile.open(path) as tar:
+            sample, current = {}, None
+            for member in tar:
+                if not member.isfile():
+                    continue
+                key, field = member.name.split(".", 1)
+                if key != current and sample:
+                    yield sample
+                    sample = {}
+                current = key
+                data = tar.extractfile(member).read()
+                sample["key"] = key
+                if field == "tokens.npy":
+                    sample["tokens"] = np.load(io.BytesIO(data))
+                elif field == "points.npy":
+                    sample["points"] = np.load(io.BytesIO(data))
+                elif field == "json":
+                    sample["meta"] = json.loads(data)
+                elif field == "mesh.ply":
+                    sample["mesh_ply"] = data
+            if sample:
+                yield sample

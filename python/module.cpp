@@ -1,0 +1,250 @@
+// The `edgebench._core` extension: tokenizer, detokenizer, grammar, sampling and statistics on
+// numpy arrays. Inputs are read in place through their strides (any dtype of the right kind,
+// C-contiguous or not); long calls release the GIL.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "edgebench/core/clean.h"
+#include "edgebench/core/quantize.h"
+#include "edgebench/core/sample.h"
+#include "edgebench/tokenizer/grammar.h"
+#include "edgebench/tokenizer/tokenizer.h"
+
+namespace py = pybind11;
+using namespace edgebench;
+
+namespace {
+
+TokenizerKind tokenizer_kind(const std::string& name) {
+  auto k = parse_tokenizer_name(name);
+  if (!k) throw py::value_error("unknown tokenizer '" + name + "' (edgerunner, meto, amt, naive)");
+  return *k;
+}
+
+void require_shape(const py::array& a, const char* name, py::ssize_t cols) {
+  if (a.ndim() != 2 || a.shape(1) != cols)
+    throw py::type_error(std::string(name) + " must have shape (N, " + std::to_string(cols) + "), got ndim " +
+                         std::to_string(a.ndim()) + (a.ndim() >= 2 ? ", shape[1] " + std::to_string(a.shape(1)) : ""));
+}
+
+// Reads a (N, 3) array of any real dtype through its strides.
+template <typename T>
+void read_rows(const py::array& a, std::vector<T>& out) {
+  out.resize(size_t(a.shape(0)) * 3);
+  auto copy = [&](auto typed) {
+    auto r = typed.template unchecked<2>();
+    for (py::ssize_t i = 0; i < r.shape(0); ++i)
+      for (py::ssize_t k = 0; k < 3; ++k) out[size_t(i) * 3 + size_t(k)] = T(r(i, k));
+  };
+  const auto kind = a.dtype().kind();
+  if (kind == 'f' && a.itemsize() == 4) return copy(py::array_t<float>(a));
+  if (kind == 'f' && a.itemsize() == 8) return copy(py::array_t<double>(a));
+  if (kind == 'i' && a.itemsize() == 4) return copy(py::array_t<int32_t>(a));
+  if (kind == 'i' && a.itemsize() == 8) return copy(py::array_t<int64_t>(a));
+  if (kind == 'u' && a.itemsize() == 4) return copy(py::array_t<uint32_t>(a));
+  if (kind == 'u' && a.itemsize() == 2) return copy(py::array_t<uint16_t>(a));
+  throw py::type_error("unsupported dtype " + std::string(py::str(a.dtype())));
+}
+
+Mesh mesh_from_arrays(const py::array& vertices, const py::array& faces) {
+  require_shape(vertices, "vertices", 3);
+  require_shape(faces, "faces", 3);
+  if (vertices.dtype().kind() != 'f') throw py::type_error("vertices must be a float array");
+  if (faces.dtype().kind() != 'i' && faces.dtype().kind() != 'u') throw py::type_error("faces must be an integer array");
+  Mesh m;
+  read_rows(vertices, m.positions);
+  std::vector<int64_t> f;
+  read_rows(faces, f);
+  m.faces.resize(f.size());
+  for (size_t i = 0; i < f.size(); ++i) {
+    if (f[i] < 0 || size_t(f[i]) >= m.vertex_count())
+      throw py::value_error("face index " + std::to_string(f[i]) + " out of range (" + std::to_string(m.vertex_count()) + " vertices)");
+    m.faces[i] = uint32_t(f[i]);
+  }
+  for (float x : m.positions)
+    if (!std::isfinite(x)) throw py::value_error("vertices contain NaN or infinity");
+  return m;
+}
+
+std::vector<int32_t> tokens_from(const py::array& a) {
+  if (a.ndim() != 1) throw py::type_error("tokens must be a 1-D integer array");
+  if (a.dtype().kind() != 'i' && a.dtype().kind() != 'u') throw py::type_error("tokens must be integers");
+  const auto wide = py::array_t<int64_t, py::array::forcecast>(a);  // keeps the converted data alive
+  auto t = wide.unchecked<1>();
+  std::vector<int32_t> out(size_t(t.shape(0)));
+  for (py::ssize_t i = 0; i < t.shape(0); ++i) {
+    const int64_t v = t(i);
+    out[size_t(i)] = v < INT32_MIN ? INT32_MIN : v > INT32_MAX ? INT32_MAX : int32_t(v);  // still out of range
+  }
+  return out;
+}
+
+PreparedMesh prepare(const py::array& vertices, const py::array& faces, int bins, bool normalize, double bound) {
+  Mesh m = mesh_from_arrays(vertices, faces);
+  py::gil_scoped_release release;
+  if (normalize) return prepare_mesh(std::move(m), {bound, bins});
+  PreparedMesh p;
+  p.clean = clean_mesh(m);
+  p.welded = m;
+  p.quantized = quantize_mesh(m, bins, &p.requantize);
+  return p;
+}
+
+py::array tokenize_py(const py::array& vertices, const py::array& faces, const std::string& tokenizer, int bins,
+                      bool normalize, bool bos_eos, const std::string& dtype, double bound) {
+  const TokenizerKind kind = tokenizer_kind(tokenizer);
+  if (dtype != "int16" && dtype != "int32") throw py::value_error("dtype must be 'int16' or 'int32'");
+  TokenizedMesh t;
+  try {
+    const PreparedMesh p = prepare(vertices, faces, bins, normalize, bound);
+    py::gil_scoped_release release;
+    t = tokenize(kind, p);
+  } catch (const MeshError& e) {
+    throw py::value_error(e.what());
+  }
+  if (bos_eos) {
+    t.tokens.insert(t.tokens.begin(), token::kBos);
+    t.tokens.push_back(token::kEos);
+  }
+  if (dtype == "int16") return py::array_t<int16_t>(py::ssize_t(t.tokens.size()), std::vector<int16_t>(t.tokens.begin(), t.tokens.end()).data());
+  return py::array_t<int32_t>(py::ssize_t(t.tokens.size()), t.tokens.data());
+}
+
+py::tuple detokenize_py(const py::array& tokens, const std::string& tokenizer, int bins, bool strict) {
+  const std::vector<int32_t> t = tokens_from(tokens);
+  const TokenizerKind kind = tokenizer_kind(tokenizer);
+  DecodeResult d;
+  {
+    py::gil_scoped_release release;
+    d = detokenize(kind, t, bins);
+  }
+  if (strict && !d.ok())
+    throw py::value_error("invalid sequence at token " + std::to_string(d.error->index) + ": " + d.error->reason +
+                          " (" + std::to_string(d.mesh.face_count()) + " faces decoded before it; strict=False keeps them)");
+  const Mesh m = dequantize_mesh(d.mesh);
+  py::array_t<float> v({py::ssize_t(m.vertex_count()), py::ssize_t(3)}, m.positions.data());
+  py::array_t<int32_t> f({py::ssize_t(m.face_count()), py::ssize_t(3)});
+  for (size_t i = 0; i < m.faces.size(); ++i) f.mutable_data()[i] = int32_t(m.faces[i]);
+  return py::make_tuple(v, f);
+}
+
+py::dict validate_py(const py::array& tokens, int bins, bool require_bos_eos) {
+  const std::vector<int32_t> t = tokens_from(tokens);
+  const ValidationResult r = validate_sequence(t, bins, require_bos_eos);
+  py::dict out;
+  out["valid"] = r.valid;
+  out["error_index"] = r.valid ? py::object(py::none()) : py::object(py::int_(r.error_index));
+  out["reason"] = r.reason;
+  out["faces"] = r.faces;
+  out["subsequences"] = r.subsequences;
+  out["decodable"] = r.valid && r.faces > 0;
+  return out;
+}
+
+py::array batch_allowed(const std::vector<py::array>& prefixes, int bins) {
+  std::vector<std::vector<int32_t>> seqs;
+  for (const auto& p : prefixes) seqs.push_back(tokens_from(p));
+  const int vocab = token::kCoord0 + bins;
+  py::array_t<bool> out({py::ssize_t(seqs.size()), py::ssize_t(vocab)});
+  bool* data = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    std::vector<uint8_t> mask(static_cast<size_t>(vocab));
+    for (size_t b = 0; b < seqs.size(); ++b) {
+      // A prefix that starts with BOS is checked from BOS; one without it as a bare sequence.
+      Grammar g(bins, seqs[b].empty() || seqs[b][0] == token::kBos);
+      bool dead = false;
+      for (int32_t t : seqs[b]) dead = dead || !g.step(t);
+      if (dead) std::fill(mask.begin(), mask.end(), uint8_t(0));  // an invalid prefix allows nothing
+      else g.allowed_mask(mask);
+      for (int k = 0; k < vocab; ++k) data[b * size_t(vocab) + size_t(k)] = mask[size_t(k)] != 0;
+    }
+  }
+  return out;
+}
+
+py::dict stats_py(const py::array& vertices, const py::array& faces, const std::string& tokenizer, int bins, bool normalize) {
+  const TokenizerKind kind = tokenizer_kind(tokenizer);
+  PreparedMesh p;
+  TokenizedMesh t;
+  try {
+    p = prepare(vertices, faces, bins, normalize, 0.95);
+    t = tokenize(kind, p);
+  } catch (const MeshError& e) {
+    throw py::value_error(e.what());
+  }
+  const DecodeResult d = detokenize(kind, t.tokens, kind == TokenizerKind::Amt ? kAmtBins : bins);
+  const QuantizedMesh input = tokenizer_input(kind, p);
+  py::dict out;
+  out["faces"] = t.faces;
+  out["vertices"] = input.vertex_count();
+  out["tokens"] = t.tokens.size();
+  out["subsequences"] = t.subsequences;
+  out["compression_ratio"] = t.faces ? double(t.tokens.size()) / (9.0 * double(t.faces)) : 0.0;
+  out["tokens_per_face"] = t.faces ? double(t.tokens.size()) / double(t.faces) : 0.0;
+  out["roundtrip_exact"] = d.ok() && same_triangles(d.mesh, input, false);
+  out["orientation_preserved"] = kind == TokenizerKind::Amt ? py::object(py::none())
+                                                            : py::object(py::bool_(d.ok() && same_triangles(d.mesh, input, true)));
+  return out;
+}
+
+py::array sample_points_py(const py::array& vertices, const py::array& faces, size_t n, uint64_t seed) {
+  Mesh m = mesh_from_arrays(vertices, faces);
+  std::vector<float> pts;
+  {
+    py::gil_scoped_release release;
+    pts = sample_surface(m, n, seed);
+  }
+  return py::array_t<float>({py::ssize_t(n), py::ssize_t(6)}, pts.data());
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "edgebench: EdgeRunner-family mesh tokenizers (C++), see help(edgebench)";
+  m.attr("PAD") = token::kPad;
+  m.attr("BOS") = token::kBos;
+  m.attr("EOS") = token::kEos;
+  m.attr("N") = token::kN;
+  m.attr("P") = token::kP;
+  m.attr("B") = token::kB;
+  m.attr("COORD0") = token::kCoord0;
+  m.attr("VOCABULARY_SIZE") = token::kVocabularySize;
+
+  m.def("tokenize", &tokenize_py, py::arg("vertices"), py::arg("faces"), py::arg("tokenizer") = "edgerunner",
+        py::arg("bins") = 512, py::arg("normalize") = true, py::arg("bos_eos") = false, py::arg("dtype") = "int16",
+        py::arg("bound") = 0.95,
+        "Tokenize a mesh: vertices (V, 3) float, faces (F, 3) int. Returns EdgeRunner model ids.\n"
+        "normalize=True runs SPEC 1 (weld, clean, bbox-normalize to `bound`, quantize); normalize=False\n"
+        "expects coordinates in [-1, 1] and only welds, cleans and quantizes.");
+  m.def("detokenize", &detokenize_py, py::arg("tokens"), py::arg("tokenizer") = "edgerunner", py::arg("bins") = 512,
+        py::arg("strict") = true,
+        "Decode model ids into (vertices float32 (V, 3) at bin centres, faces int32 (F, 3)).\n"
+        "strict=True raises ValueError naming the first bad token; strict=False returns what decoded.");
+  m.def("validate", &validate_py, py::arg("tokens"), py::arg("bins") = 512, py::arg("require_bos_eos") = false,
+        "Check a sequence against the grammar: {valid, error_index, reason, faces, subsequences, decodable}.");
+  m.def("batch_allowed", &batch_allowed, py::arg("prefixes"), py::arg("bins") = 512,
+        "Allowed next tokens for each prefix: bool array (B, 6 + bins). A prefix that starts with\n"
+        "BOS is checked from BOS, an empty one expects BOS; an invalid prefix allows nothing.");
+  m.def("stats", &stats_py, py::arg("vertices"), py::arg("faces"), py::arg("tokenizer") = "edgerunner",
+        py::arg("bins") = 512, py::arg("normalize") = true, "Per-mesh tokenizer statistics (SPEC 5).");
+  m.def("sample_points", &sample_points_py, py::arg("vertices"), py::arg("faces"), py::arg("n"), py::arg("seed") = 0,
+        "Area-uniform surface samples with face normals: float32 (n, 6).");
+
+  py::class_<Grammar>(m, "Grammar", "The decoding grammar as a state machine (SPEC 2).")
+      .def(py::init<int, bool>(), py::arg("bins") = 512, py::arg("expect_bos") = true)
+      .def("reset", &Grammar::reset)
+      .def("step", &Grammar::step, py::arg("token"), "Advance; False (state unchanged) when the token is not allowed.")
+      .def("is_allowed", &Grammar::is_allowed, py::arg("token"))
+      .def("reject_reason", &Grammar::reject_reason, py::arg("token"))
+      .def("allowed", [](const Grammar& g) {
+        std::vector<uint8_t> mask(size_t(g.vocabulary_size()));
+        g.allowed_mask(mask);
+        py::array_t<bool> out(py::ssize_t(mask.size()));
+        for (size_t i = 0; i < mask.size(); ++i) out.mutable_data()[i] = mask[i] != 0;
+        return out;
+      }, "bool array (6 + bins,): the tokens that may come next.")
+      .def_property_readonly("finished", &Grammar::finished)
+      .def_property_readonly("vocabulary_size", &Grammar::vocabulary_size);
+}

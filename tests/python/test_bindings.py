@@ -1,0 +1,182 @@
+"""The Python module: round trips, agreement with the CLI and the C++ validator, bad arguments."""
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import edgebench as eb
+
+CLI = os.environ.get("EDGEBENCH_CLI", "build/bin/edgebench")
+CORPUS = Path(os.environ.get("EDGEBENCH_CORPUS", ".cache/corpus"))
+TMP = Path(os.environ.get("EDGEBENCH_TEST_TMP", "/tmp")) / "python_bindings"
+
+CUBE_V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], np.float32)
+CUBE_F = np.array([[0, 1, 2], [0, 2, 3], [0, 4, 5], [0, 5, 1], [1, 5, 6], [1, 6, 2], [2, 6, 7], [2, 7, 3], [3, 7, 4],
+                   [3, 4, 0], [4, 7, 6], [4, 6, 5]], np.int64)
+CUBE_METO_RAW = [2, 502, 15, 502, 502, 15, 15, 15, 15, 15, 0, 15, 15, 502, 0, 15, 502, 15, 0, 502, 502, 15, 0, 502, 15,
+                 15, 1, 502, 502, 502, 0, 502, 15, 502, 1, 15, 15, 502, 1, 15, 502, 502, 0, 15, 502, 15, 1, 502, 502, 15,
+                 1, 502, 502, 502]
+
+
+def grid(n, seed=0):
+    rng = np.random.default_rng(seed)
+    xs, ys = np.meshgrid(np.arange(n + 1), np.arange(n + 1))
+    v = np.stack([xs.ravel(), ys.ravel(), rng.random(xs.size) * 0.3], axis=1).astype(np.float64)
+    idx = lambda x, y: y * (n + 1) + x
+    f = []
+    for y in range(n):
+        for x in range(n):
+            f += [[idx(x, y), idx(x + 1, y), idx(x + 1, y + 1)], [idx(x, y), idx(x + 1, y + 1), idx(x, y + 1)]]
+    return v, np.array(f, np.int32)
+
+
+def canonical(v, f):
+    tris = []
+    for t in f:
+        corners = [tuple(np.round(v[i], 6)) for i in t]
+        k = min(range(3), key=lambda j: corners[j])
+        tris.append(tuple(corners[(k + j) % 3] for j in range(3)))
+    return sorted(tris)
+
+
+def test_cube_meto_reference_vector():
+    t = eb.tokenize(CUBE_V, CUBE_F, tokenizer="meto")
+    assert t.dtype == np.int16
+    assert (t.astype(int) - 3).tolist() == CUBE_METO_RAW
+    t32 = eb.tokenize(CUBE_V, CUBE_F, tokenizer="meto", bos_eos=True, dtype="int32")
+    assert t32.dtype == np.int32 and t32[0] == eb.BOS and t32[-1] == eb.EOS
+
+
+@pytest.mark.parametrize("tokenizer", ["edgerunner", "meto", "naive", "amt"])
+@pytest.mark.parametrize("n", [1, 5, 30])
+def test_round_trip_on_generated_meshes(tokenizer, n):
+    v, f = grid(n, seed=n)
+    tokens = eb.tokenize(v, f, tokenizer=tokenizer)
+    bins = 128 if tokenizer == "amt" else 512
+    v2, f2 = eb.detokenize(tokens, tokenizer=tokenizer, bins=bins)
+    assert v2.dtype == np.float32 and f2.dtype == np.int32 and len(f2) == len(f)
+    s = eb.stats(v, f, tokenizer=tokenizer)
+    assert s["roundtrip_exact"] and s["faces"] == len(f) and s["tokens"] == len(tokens)
+    if tokenizer in ("edgerunner", "naive"):
+        assert s["orientation_preserved"]
+    if tokenizer == "edgerunner":
+        assert len(tokens) == 4 * len(f) + 6 * s["subsequences"]
+
+
+def test_strided_and_other_dtypes_give_the_same_tokens():
+    v, f = grid(6)
+    base = eb.tokenize(v, f)
+    wide = np.zeros((len(v), 6), np.float64)
+    wide[:, ::2] = v
+    assert (eb.tokenize(wide[:, ::2], f) == base).all()                 # strided view, no copy made by caller
+    assert (eb.tokenize(v.astype(np.float32), f.astype(np.uint32)) == base).all()
+    assert (eb.tokenize(np.asfortranarray(v), np.asfortranarray(f.astype(np.int64))) == base).all()
+
+
+@pytest.mark.parametrize("v,f,error", [
+    (np.zeros((3, 2)), np.array([[0, 1, 2]]), TypeError),                # wrong vertex shape
+    (np.zeros((3, 3)), np.array([0, 1, 2]), TypeError),                  # faces not (F, 3)
+    (np.array([[0, 0, 0], [np.nan, 0, 0], [0, 1, 0]]), np.array([[0, 1, 2]]), ValueError),
+    (np.array([[0, 0, 0], [np.inf, 0, 0], [0, 1, 0]]), np.array([[0, 1, 2]]), ValueError),
+    (np.eye(3), np.array([[0, 1, 7]]), ValueError),                      # index out of range
+    (np.eye(3), np.array([[0, 1, -1]]), ValueError),                     # negative index
+    (np.eye(3).astype(np.int32), np.array([[0, 1, 2]]), TypeError),      # integer vertices
+    (np.eye(3), np.array([[0.0, 1.0, 2.0]]), TypeError),                 # float faces
+])
+def test_bad_arguments_raise(v, f, error):
+    with pytest.raises(error):
+        eb.tokenize(v, f)
+
+
+def test_bad_tokenizer_name_and_dtype():
+    with pytest.raises(ValueError):
+        eb.tokenize(CUBE_V, CUBE_F, tokenizer="nope")
+    with pytest.raises(ValueError):
+        eb.tokenize(CUBE_V, CUBE_F, dtype="float32")
+
+
+def test_detokenize_reports_where_a_sequence_breaks():
+    t = eb.tokenize(CUBE_V, CUBE_F).astype(np.int64)
+    bad = np.concatenate([t[:14], [999], t[14:]])
+    with pytest.raises(ValueError, match="token 14"):
+        eb.detokenize(bad)
+    v, f = eb.detokenize(bad, strict=False)
+    assert len(f) == 2
+    for soup in ([], [-5], [2**40], [5], [6, 7, 8]):
+        eb.detokenize(np.array(soup, np.int64), strict=False)  # never crashes
+    with pytest.raises(TypeError):
+        eb.detokenize(np.zeros((2, 2), np.int64))
+
+
+def test_grammar_masks_agree_with_the_validator_on_random_prefixes():
+    rng = np.random.default_rng(3)
+    v, f = grid(8)
+    base = np.concatenate([[eb.BOS], eb.tokenize(v, f).astype(np.int64), [eb.EOS]])
+    for trial in range(300):
+        prefix = base[: rng.integers(1, len(base))].copy()
+        if trial % 3 == 0 and len(prefix) > 1:  # corrupt: maybe no longer a valid prefix
+            prefix[rng.integers(1, len(prefix))] = rng.integers(0, 520)
+        valid_prefix = eb.validate(prefix)["error_index"] in (None, len(prefix))
+        mask = eb.batch_allowed([prefix])[0]
+        assert mask.shape == (518,)
+        if not valid_prefix:
+            assert not mask.any()
+            continue
+        for t in rng.choice(518, 40, replace=False):
+            r = eb.validate(np.append(prefix, t))
+            accepted = r["valid"] or r["error_index"] == len(prefix) + 1
+            assert accepted == bool(mask[t]), (prefix.tolist(), int(t), r)
+
+
+def test_grammar_object_steps_and_masks():
+    g = eb.Grammar()
+    assert g.allowed().sum() == 1 and g.allowed()[eb.BOS]
+    assert g.step(eb.BOS) and not g.step(eb.N)
+    assert "before any B" in g.reject_reason(eb.N)
+    assert g.step(eb.B) and g.allowed()[eb.COORD0:].all()
+
+
+def test_logits_processor_masks_numpy_logits():
+    proc = eb.EdgeRunnerLogitsProcessor()
+    ids = np.array([[eb.PAD, eb.BOS, eb.B], [eb.BOS, eb.PAD, eb.PAD]])
+    scores = np.zeros((2, 520), np.float32)
+    out = proc(ids, scores)
+    assert np.isfinite(out[0, eb.COORD0:518]).all() and np.isinf(out[0, :eb.COORD0]).all()
+    assert np.isinf(out[0, 518:]).all(), "ids beyond the grammar's vocabulary are forbidden"
+    assert np.isinf(out[1]).all(), "PAD after BOS is not a valid prefix"
+
+
+def test_sample_points_is_seeded_and_on_the_surface():
+    a = eb.sample_points(CUBE_V, CUBE_F, 1000, seed=4)
+    b = eb.sample_points(CUBE_V, CUBE_F, 1000, seed=4)
+    assert a.shape == (1000, 6) and a.dtype == np.float32 and (a == b).all()
+    on_face = np.isclose(a[:, :3], 0, atol=1e-6) | np.isclose(a[:, :3], 1, atol=1e-6)
+    assert on_face.any(axis=1).all()
+    assert np.allclose(np.linalg.norm(a[:, 3:], axis=1), 1)
+
+
+def test_same_tokens_as_the_cli_on_the_development_corpus():
+    assert CORPUS.is_dir(), "development corpus missing: run scripts/fetch-corpus.sh"
+    out = TMP / "prep"
+    subprocess.run(["rm", "-rf", str(out)], check=True)
+    TMP.mkdir(parents=True, exist_ok=True)
+    subprocess.run([CLI, "prep", "--quiet", "--input", str(CORPUS), "--out", str(out), "--points", "16"], check=True)
+    checked = 0
+    for sample in eb.read_shards(str(out / "shard-*.tar")):
+        data = sample["mesh_ply"]
+        end = data.index(b"end_header\n") + 11
+        header = data[:end].decode()
+        nv = int(header.split("element vertex ")[1].split()[0])
+        nf = int(header.split("element face ")[1].split()[0])
+        q = np.frombuffer(data, "<u2", 3 * nv, end).reshape(nv, 3)
+        faces = np.frombuffer(data, np.dtype([("n", "u1"), ("v", "<i4", (3,))]), nf, end + 6 * nv)["v"]
+        v = ((q.astype(np.float32) + 0.5) / 512 * 2 - 1).astype(np.float32)
+        ours = eb.tokenize(v, faces, normalize=False)
+        assert (ours == sample["tokens"]).all(), sample["key"]
+        v2, f2 = eb.detokenize(ours)
+        assert canonical(v2, f2) == canonical(v, faces), sample["key"]
+        checked += 1
+    assert checked > 500
