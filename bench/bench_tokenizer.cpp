@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "edgebench/core/load.h"
 #include "edgebench/metrics/corpus.h"
 #include "edgebench/tokenizer/tokenizer.h"
 #include "test_meshes.h"
@@ -89,6 +90,33 @@ void BM_NaiveEncodeCorpus(benchmark::State& state) {
   set_rates(state, corpus().meshes.size(), corpus_faces());
 }
 
+// Preparation (weld, clean, normalize, quantize) plus edgerunner encoding from the raw loaded
+// arrays: what one `edgebench.tokenize` call from Python does (bench/bench_python.py).
+void BM_PrepareAndEncodeCorpus(benchmark::State& state) {
+  if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
+  std::vector<Mesh> raw;
+  for (const auto& m : corpus().meshes) raw.push_back(load_mesh(m.path, {.keep_attributes = false}));
+  HalfEdgeEncoder encoder;
+  Tokens tokens;
+  for (auto _ : state)
+    for (const Mesh& m : raw) {
+      encoder.encode(prepare_mesh(m).quantized, tokens);
+      benchmark::DoNotOptimize(tokens.data());
+    }
+  set_rates(state, raw.size(), corpus_faces());
+}
+
+void BM_PrepareAndEncodeGrid1000(benchmark::State& state) {
+  const Mesh grid = dequantize_mesh(testing::grid(20, 25, 512));  // 1,000 faces
+  HalfEdgeEncoder encoder;
+  Tokens tokens;
+  for (auto _ : state) {
+    encoder.encode(prepare_mesh(grid).quantized, tokens);
+    benchmark::DoNotOptimize(tokens.data());
+  }
+  set_rates(state, 1, grid.face_count());
+}
+
 // AMT on growing grids: faces_per_s stays flat if the traversal is linear.
 void BM_AmtEncodeGrid(benchmark::State& state) {
   // Stacked 128-bin grid layers of at most ~20k faces each, so AMT's quantization keeps them.
@@ -111,6 +139,8 @@ BENCHMARK(BM_MetoEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdgeRunnerDecodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AmtEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NaiveEncodeCorpus)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PrepareAndEncodeCorpus)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PrepareAndEncodeGrid1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AmtEncodeGrid)->Arg(1000)->Arg(4000)->Arg(16000)->Arg(64000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

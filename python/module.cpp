@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include "edgebench/core/clean.h"
+#include "edgebench/core/load.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/sample.h"
 #include "edgebench/tokenizer/grammar.h"
@@ -199,6 +200,20 @@ py::array sample_points_py(const py::array& vertices, const py::array& faces, si
   return py::array_t<float>({py::ssize_t(n), py::ssize_t(6)}, pts.data());
 }
 
+py::tuple load_mesh_py(const std::string& path) {
+  Mesh m;
+  try {
+    py::gil_scoped_release release;
+    m = load_mesh(path, {.keep_attributes = false});
+  } catch (const MeshError& e) {
+    throw py::value_error(e.what());
+  }
+  py::array_t<float> v({py::ssize_t(m.vertex_count()), py::ssize_t(3)}, m.positions.data());
+  py::array_t<int32_t> f({py::ssize_t(m.face_count()), py::ssize_t(3)});
+  for (size_t i = 0; i < m.faces.size(); ++i) f.mutable_data()[i] = int32_t(m.faces[i]);
+  return py::make_tuple(v, f);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -229,6 +244,9 @@ PYBIND11_MODULE(_core, m) {
         "BOS is checked from BOS, an empty one expects BOS; an invalid prefix allows nothing.");
   m.def("stats", &stats_py, py::arg("vertices"), py::arg("faces"), py::arg("tokenizer") = "edgerunner",
         py::arg("bins") = 512, py::arg("normalize") = true, "Per-mesh tokenizer statistics (SPEC 5).");
+  m.def("load_mesh", &load_mesh_py, py::arg("path"),
+        "Load every triangle of a mesh file through assimp (node transforms applied, not welded):\n"
+        "(vertices float32 (V, 3), faces int32 (F, 3)). ValueError names the file and the reason.");
   m.def("sample_points", &sample_points_py, py::arg("vertices"), py::arg("faces"), py::arg("n"), py::arg("seed") = 0,
         "Area-uniform surface samples with face normals: float32 (n, 6).");
 

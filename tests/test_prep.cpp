@@ -252,6 +252,7 @@ TEST(PrepHostile, BadFilesAreLoggedAndTheRunGoesOn) {
   EXPECT_NE(failures.find("file too large"), std::string::npos) << failures;
   EXPECT_NE(failures.find("outside its folder"), std::string::npos) << failures;
   EXPECT_NE(failures.find("NaN or infinite"), std::string::npos) << failures;
+  EXPECT_NE(failures.find("header declares 2147483647 elements"), std::string::npos) << failures;
 }
 
 }  // namespace

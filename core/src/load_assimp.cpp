@@ -7,6 +7,8 @@
 #include <assimp/Importer.hpp>
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
+#include <fstream>
 #include <set>
 #include <filesystem>
 
@@ -112,6 +114,34 @@ void check_scene(const aiScene* scene) {
   }
 }
 
+// Formats with element counts in a header (PLY, OFF): a count the file cannot hold is refused
+// before assimp allocates for it (a 2^31-vertex header on a 300-byte file).
+void check_declared_counts(const std::string& path, const std::string& ext) {
+  if (ext != ".ply" && ext != ".off") return;
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  const uint64_t size = fs::file_size(path, ec);
+  std::string line;
+  auto refuse = [&](uint64_t count) {
+    if (count > size)
+      throw MeshError("header declares " + std::to_string(count) + " elements but the file has only " +
+                      std::to_string(size) + " bytes (truncated or hostile)");
+  };
+  if (ext == ".off") {
+    std::getline(in, line);
+    unsigned long long v = 0, f = 0;
+    if (line.find("OFF") != std::string::npos && std::getline(in, line) && std::sscanf(line.c_str(), "%llu %llu", &v, &f) == 2)
+      refuse(v + f);
+    return;
+  }
+  for (int lines = 0; std::getline(in, line) && lines < 10000; ++lines) {
+    if (line.rfind("end_header", 0) == 0) break;
+    unsigned long long count = 0;
+    char name[64];
+    if (std::sscanf(line.c_str(), "element %63s %llu", name, &count) == 2) refuse(count);
+  }
+}
+
 Material convert_material(const aiMaterial* m) {
   Material out;
   aiColor4D c;
@@ -159,6 +189,9 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw MeshError(path + ": no such file");
   if (!is_supported_mesh_file(path)) throw MeshError(path + ": unsupported format");
+  std::string ext = fs::path(path).extension().string();
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  check_declared_counts(path, ext);
 
   Assimp::Importer importer;
   auto* io = new ConfinedIOSystem(path);  // owned by the importer

@@ -17,10 +17,10 @@ import tarfile
 import numpy as np
 
 from ._core import (B, BOS, COORD0, EOS, N, P, PAD, VOCABULARY_SIZE, Grammar, batch_allowed, detokenize,
-                    sample_points, stats, tokenize, validate)
+                    load_mesh, sample_points, stats, tokenize, validate)
 
 __all__ = ["B", "BOS", "COORD0", "EOS", "N", "P", "PAD", "VOCABULARY_SIZE", "Grammar", "batch_allowed",
-           "detokenize", "sample_points", "stats", "tokenize", "validate", "EdgeRunnerLogitsProcessor",
+           "detokenize", "load_mesh", "sample_points", "stats", "tokenize", "validate", "EdgeRunnerLogitsProcessor",
            "read_shards"]
 
 
