@@ -10,6 +10,8 @@ void add_detokenize(CLI::App& app);
 void add_stats(CLI::App& app);
 void add_prep(CLI::App& app);
 void add_merge(CLI::App& app);
+void add_eval(CLI::App& app);
+void add_metrics(CLI::App& app);
 
 // Thrown by a subcommand to end the program with this exit code after printing the message.
 struct Exit {

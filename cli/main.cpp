@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   edgebench::cli::add_stats(app);
   edgebench::cli::add_prep(app);
   edgebench::cli::add_merge(app);
+  edgebench::cli::add_eval(app);
+  edgebench::cli::add_metrics(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

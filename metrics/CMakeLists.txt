@@ -1,6 +1,8 @@
 add_library(edgebench_metrics
   src/tokenizer_stats.cpp
   src/corpus.cpp
+  src/geometry.cpp
+  src/mesh_quality.cpp
 )
 target_include_directories(edgebench_metrics PUBLIC include)
 target_link_libraries(edgebench_metrics PUBLIC edgebench_tokenizer edgebench_core PRIVATE TBB::tbb)

@@ -7,6 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git ca-certificates ccache
   libassimp-dev assimp-utils        # mesh loading (GLB/glTF, OBJ, PLY, FBX, ...) + GLB fixtures in tests
   libeigen3-dev libtbb-dev           # linear algebra, parallel loops
+  libnanoflann-dev                   # KD-tree nearest neighbours (metrics)
   nlohmann-json3-dev libcli11-dev    # JSON I/O, command line
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev  # tests, property tests, benchmarks
   libopenmesh-dev libcgal-dev libembree-dev libopenimageio-dev libopenexr-dev libarchive-dev

@@ -14,8 +14,6 @@
 namespace edgebench::prep {
 namespace {
 
-int face_count_bucket(size_t f) { return f <= 1000 ? 0 : f <= 2000 ? 1 : f <= 4000 ? 2 : 3; }
-
 std::string strip_path(const std::string& message, const std::string& path) {
   return message.rfind(path + ": ", 0) == 0 ? message.substr(path.size() + 2) : message;
 }

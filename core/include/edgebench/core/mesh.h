@@ -38,6 +38,9 @@ struct QuantizedMesh {
   size_t face_count() const { return faces.size() / 3; }
 };
 
+// Face-count bucket of SPEC 8: 0: F <= 1000, 1: F <= 2000, 2: F <= 4000, 3: above.
+inline int face_count_bucket(size_t faces) { return faces <= 1000 ? 0 : faces <= 2000 ? 1 : faces <= 4000 ? 2 : 3; }
+
 // Error about one input (a file, a mesh): the message names what and why.
 class MeshError : public std::runtime_error {
  public:

@@ -1,0 +1,65 @@
+// edgebench eval --pred DIR --ref DIR [--preset NAME] [--match uid|name] --out OUT
+// edgebench metrics chamfer A B [--preset NAME] [--points N] [--seed S]
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "edgebench/core/clean.h"
+#include "edgebench/core/load.h"
+#include "edgebench/eval/eval.h"
+#include "edgebench/metrics/geometry.h"
+
+namespace edgebench::cli {
+
+void add_eval(CLI::App& app) {
+  auto o = std::make_shared<EvalOptions>();
+  auto* cmd = app.add_subcommand("eval", "Score predicted meshes or token files against reference meshes");
+  cmd->add_option("--pred", o->pred_dir, "folder of predictions: meshes, or token files (.npy, .json)")->required();
+  cmd->add_option("--ref", o->ref_dir, "folder of reference meshes")->required();
+  cmd->add_option("--out", o->out_dir, "output folder (per_sample.jsonl, per_sample.csv, summary.json)")->required();
+  cmd->add_option("--preset", o->preset, "ndc100k, mav2 or bpt (docs/METRICS.md)")->capture_default_str();
+  cmd->add_option("--match", o->match, "uid (file name up to its first dot) or name (without the last extension)")
+      ->capture_default_str();
+  cmd->add_option("--tokenizer", o->tokenizer, "tokenizer of .npy predictions")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "sampling seed")->capture_default_str();
+  cmd->callback([o] {
+    const EvalSummary s = run_eval(*o);
+    std::printf("%s", s.table.c_str());
+    std::printf("wrote %s/summary.json, per_sample.jsonl, per_sample.csv\n", o->out_dir.c_str());
+  });
+}
+
+void add_metrics(CLI::App& app) {
+  struct Args {
+    std::string a, b, preset = "mav2";
+    uint64_t seed = 0;
+    size_t points = 0;
+  };
+  auto args = std::make_shared<Args>();
+  auto* metrics = app.add_subcommand("metrics", "Metrics of single meshes");
+  metrics->require_subcommand(1);
+  auto* chamfer = metrics->add_subcommand("chamfer", "Chamfer, F-score and normal consistency of one pair (JSON)");
+  chamfer->add_option("a", args->a, "predicted mesh")->required();
+  chamfer->add_option("b", args->b, "reference mesh")->required();
+  chamfer->add_option("--preset", args->preset, "ndc100k, mav2 or bpt")->capture_default_str();
+  chamfer->add_option("--points", args->points, "override the preset's sample count (a custom preset)");
+  chamfer->add_option("--seed", args->seed, "sampling seed")->capture_default_str();
+  chamfer->callback([args] {
+    const ChamferPreset* found = find_chamfer_preset(args->preset);
+    if (!found) throw CLI::ValidationError("--preset", "unknown preset '" + args->preset + "'");
+    ChamferPreset p = *found;
+    if (args->points) p.name += "-custom", p.points = args->points;
+    Mesh a = load_mesh(args->a, {.keep_attributes = false}), b = load_mesh(args->b, {.keep_attributes = false});
+    clean_mesh(a);
+    clean_mesh(b);
+    const GeometryScores g = compare_meshes(a, b, p, args->seed);
+    nlohmann::json j = {{"preset", p.name}, {"points", p.points}, {"squared", p.squared}, {"chamfer", g.chamfer},
+                        {"chamfer_a_to_b", g.chamfer_ab}, {"chamfer_b_to_a", g.chamfer_ba}, {"hausdorff", g.hausdorff},
+                        {"fscore", g.fscore}, {"fscore_tau", p.fscore_tau}, {"normal_consistency", g.normal_consistency},
+                        {"normal_consistency_signed", g.normal_consistency_signed}};
+    if (g.ecd) j["ecd"] = *g.ecd, j["ef1"] = *g.ef1;
+    std::printf("%s\n", j.dump(2).c_str());
+  });
+}
+
+}  // namespace edgebench::cli

@@ -1,0 +1,29 @@
+// `edgebench eval`: scores a folder of model outputs against reference meshes with a named
+// metric preset, and says exactly what it did.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace edgebench {
+
+struct EvalOptions {
+  std::string pred_dir, ref_dir, out_dir;
+  std::string preset = "mav2";
+  std::string match = "uid";      // uid: file name up to its first dot; name: file name without its last extension
+  std::string tokenizer = "edgerunner";  // for token predictions (.npy, .json) without a tokenizer field
+  uint64_t seed = 0;
+  bool quiet = false;
+};
+
+struct EvalSummary {
+  size_t references = 0, predictions = 0, scored = 0, failures = 0;
+  std::string table;  // a short readable table of the means
+};
+
+// Writes OUT/per_sample.jsonl, OUT/per_sample.csv and OUT/summary.json. Every reference gets a
+// line: scored, or a failure with its reason (missing, unreadable, undecodable, empty); a
+// prediction without a reference is listed too. Throws MeshError for an unknown preset or
+// unreadable folders. Deterministic for a given seed.
+EvalSummary run_eval(const EvalOptions& options);
+
+}  // namespace edgebench

@@ -1,0 +1,198 @@
+// Chamfer, Hausdorff, F-score, normal consistency and NDC's edge metrics on sampled surfaces.
+#include "edgebench/metrics/geometry.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nanoflann.hpp>
+
+#include "edgebench/core/quantize.h"
+#include "edgebench/core/sample.h"
+
+namespace edgebench {
+namespace {
+
+// nanoflann's view of an n x 6 float array (only xyz are indexed).
+struct CloudAdaptor {
+  const std::vector<float>& p;
+  size_t kdtree_get_point_count() const { return p.size() / 6; }
+  double kdtree_get_pt(size_t i, size_t d) const { return p[6 * i + d]; }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox&) const { return false; }
+};
+
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor, double>,
+                                                   CloudAdaptor, 3, size_t>;
+
+struct Direction {
+  std::vector<size_t> index;
+  std::vector<double> dist2;
+};
+
+double dot_normals(const std::vector<float>& a, size_t i, const std::vector<float>& b, size_t j) {
+  return double(a[6 * i + 3]) * b[6 * j + 3] + double(a[6 * i + 4]) * b[6 * j + 4] + double(a[6 * i + 5]) * b[6 * j + 5];
+}
+
+// Terms of one direction a -> b: mean distance (squared or not), max L2, share within tau,
+// mean |n.n'| and mean n.n'.
+struct Terms {
+  double mean = 0, max_l2 = 0, within = 0, nc_abs = 0, nc_signed = 0;
+};
+
+Terms direction_terms(const std::vector<float>& a, const std::vector<float>& b, const Direction& d, bool squared,
+                      double tau) {
+  Terms t;
+  const size_t n = a.size() / 6;
+  if (n == 0) return t;
+  for (size_t i = 0; i < n; ++i) {
+    const double l2 = std::sqrt(d.dist2[i]);
+    t.mean += squared ? d.dist2[i] : l2;
+    t.max_l2 = std::max(t.max_l2, l2);
+    t.within += l2 < tau ? 1 : 0;
+    const double dot = dot_normals(a, i, b, d.index[i]);
+    t.nc_abs += std::fabs(dot);
+    t.nc_signed += dot;
+  }
+  t.mean /= double(n), t.within /= double(n), t.nc_abs /= double(n), t.nc_signed /= double(n);
+  return t;
+}
+
+// The samples with a neighbour within `radius` whose normal differs (|n.n'| < max_dot).
+std::vector<float> edge_points(const std::vector<float>& cloud, double radius, double max_dot) {
+  CloudAdaptor adaptor{cloud};
+  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  const size_t n = cloud.size() / 6;
+  std::vector<uint8_t> edge(n, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 512), [&](const tbb::blocked_range<size_t>& r) {
+    std::vector<std::pair<size_t, double>> found;
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      const double q[3] = {cloud[6 * i], cloud[6 * i + 1], cloud[6 * i + 2]};
+      found.clear();
+      tree.radiusSearch(q, radius * radius, found, nanoflann::SearchParams(32, 0, false));
+      for (const auto& [j, d2] : found)
+        if (j != i && std::fabs(dot_normals(cloud, i, cloud, j)) < max_dot) {
+          edge[i] = 1;
+          break;
+        }
+    }
+  });
+  std::vector<float> out;
+  for (size_t i = 0; i < n; ++i)
+    if (edge[i]) out.insert(out.end(), cloud.begin() + long(6 * i), cloud.begin() + long(6 * i + 6));
+  return out;
+}
+
+void bbox(const Mesh& m, double lo[3], double hi[3]) {
+  for (int a = 0; a < 3; ++a) lo[a] = std::numeric_limits<double>::max(), hi[a] = -lo[a];
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i]));
+    hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
+  }
+}
+
+void transform(Mesh& m, const double center[3], double scale) {
+  for (size_t i = 0; i < m.positions.size(); ++i) m.positions[i] = float((m.positions[i] - center[i % 3]) * scale);
+}
+
+}  // namespace
+
+const std::vector<ChamferPreset>& chamfer_presets() {
+  static const std::vector<ChamferPreset> presets = [] {
+    ChamferPreset ndc{"ndc100k", 100000, true, NormalizationMode::JointUnitCube, 0.003, true};
+    ChamferPreset mav2{"mav2", 10000, false, NormalizationMode::EachHalf, 0.003, false};
+    ChamferPreset bpt{"bpt", 1024, false, NormalizationMode::Each095, 0.003 * 1.9, false};
+    return std::vector<ChamferPreset>{ndc, mav2, bpt};
+  }();
+  return presets;
+}
+
+const ChamferPreset* find_chamfer_preset(const std::string& name) {
+  for (const auto& p : chamfer_presets())
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+void nearest_points(const std::vector<float>& cloud, const std::vector<float>& points, std::vector<size_t>& index,
+                    std::vector<double>& dist2) {
+  const size_t n = points.size() / 6;
+  index.assign(n, 0);
+  dist2.assign(n, std::numeric_limits<double>::infinity());
+  if (cloud.empty()) return;
+  CloudAdaptor adaptor{cloud};
+  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      const double q[3] = {points[6 * i], points[6 * i + 1], points[6 * i + 2]};
+      nanoflann::KNNResultSet<double, size_t> result(1);
+      result.init(&index[i], &dist2[i]);
+      tree.findNeighbors(result, q, nanoflann::SearchParams());
+    }
+  });
+}
+
+GeometryScores compare_point_clouds(const std::vector<float>& a, const std::vector<float>& b, const ChamferPreset& p) {
+  GeometryScores s;
+  Direction ab, ba;
+  nearest_points(b, a, ab.index, ab.dist2);
+  nearest_points(a, b, ba.index, ba.dist2);
+  const Terms t_ab = direction_terms(a, b, ab, p.squared, p.fscore_tau);
+  const Terms t_ba = direction_terms(b, a, ba, p.squared, p.fscore_tau);
+  s.chamfer_ab = t_ab.mean;
+  s.chamfer_ba = t_ba.mean;
+  s.chamfer = t_ab.mean + t_ba.mean;
+  s.hausdorff = std::max(t_ab.max_l2, t_ba.max_l2);
+  s.precision = t_ab.within;
+  s.recall = t_ba.within;
+  s.fscore = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0;
+  s.normal_consistency = (t_ab.nc_abs + t_ba.nc_abs) / 2;
+  s.normal_consistency_signed = (t_ab.nc_signed + t_ba.nc_signed) / 2;
+  if (p.edges) {
+    const std::vector<float> ea = edge_points(a, p.edge_radius, p.edge_max_dot);
+    const std::vector<float> eb = edge_points(b, p.edge_radius, p.edge_max_dot);
+    s.edge_points_a = ea.size() / 6;
+    s.edge_points_b = eb.size() / 6;
+    if (!ea.empty() && !eb.empty()) {
+      ChamferPreset edge = p;
+      edge.edges = false;
+      edge.fscore_tau = p.ef1_tau;
+      const GeometryScores e = compare_point_clouds(ea, eb, edge);
+      s.ecd = e.chamfer;
+      s.ef1 = e.fscore;
+    }
+  }
+  return s;
+}
+
+void normalize_for_preset(Mesh& pred, Mesh& ref, NormalizationMode n) {
+  auto each = [](Mesh& m, double half) {
+    double lo[3], hi[3], c[3];
+    bbox(m, lo, hi);
+    double extent = 0;
+    for (int a = 0; a < 3; ++a) c[a] = (lo[a] + hi[a]) / 2, extent = std::max(extent, hi[a] - lo[a]);
+    transform(m, c, extent > 0 ? 2 * half / extent : 1);
+    return std::make_pair(std::vector<double>(c, c + 3), extent > 0 ? 2 * half / extent : 1.0);
+  };
+  switch (n) {
+    case NormalizationMode::None: return;
+    case NormalizationMode::EachHalf: each(pred, 0.5), each(ref, 0.5); return;
+    case NormalizationMode::Each095: each(pred, 0.95), each(ref, 0.95); return;
+    case NormalizationMode::JointUnitCube: {
+      const auto [center, scale] = each(ref, 0.5);
+      transform(pred, center.data(), scale);  // the reference's box, so their offsets count
+      return;
+    }
+  }
+}
+
+GeometryScores compare_meshes(const Mesh& pred, const Mesh& ref, const ChamferPreset& p, uint64_t seed) {
+  Mesh a = pred, b = ref;
+  normalize_for_preset(a, b, p.normalization);
+  return compare_point_clouds(sample_surface(a, p.points, seed), sample_surface(b, p.points, seed ^ 0x5bd1e995u), p);
+}
+
+}  // namespace edgebench
