@@ -1,3 +1,5 @@
 add_executable(bench_tokenizer bench_tokenizer.cpp)
 target_link_libraries(bench_tokenizer PRIVATE edgebench_metrics edgebench_testing benchmark::benchmark)
 target_compile_definitions(bench_tokenizer PRIVATE EDGEBENCH_CORPUS="${PROJECT_SOURCE_DIR}/.cache/corpus")
+add_executable(bench_metrics bench_metrics.cpp)
+target_link_libraries(bench_metrics PRIVATE edgebench_metrics edgebench_testing benchmark::benchmark)

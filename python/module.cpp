@@ -5,10 +5,13 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
+
 #include "edgebench/core/clean.h"
 #include "edgebench/core/load.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/sample.h"
+#include "edgebench/metrics/geometry.h"
 #include "edgebench/tokenizer/grammar.h"
 #include "edgebench/tokenizer/tokenizer.h"
 
@@ -214,6 +217,64 @@ py::tuple load_mesh_py(const std::string& path) {
   return py::make_tuple(v, f);
 }
 
+// A mesh as (vertices, faces), or a point cloud as an (n, 6) array (xyz + normal).
+struct Surface {
+  std::optional<Mesh> mesh;
+  std::vector<float> cloud;
+};
+
+Surface surface_from(const py::object& o, const char* name) {
+  Surface s;
+  if (py::isinstance<py::tuple>(o) || py::isinstance<py::list>(o)) {
+    const auto t = o.cast<py::sequence>();
+    if (t.size() != 2) throw py::type_error(std::string(name) + " must be (vertices, faces) or an (n, 6) point array");
+    s.mesh = mesh_from_arrays(t[0].cast<py::array>(), t[1].cast<py::array>());
+    return s;
+  }
+  const auto a = o.cast<py::array>();
+  require_shape(a, name, 6);
+  if (a.dtype().kind() != 'f') throw py::type_error(std::string(name) + " points must be floats");
+  const auto f = py::array_t<float, py::array::forcecast | py::array::c_style>(a);
+  s.cloud.assign(f.data(), f.data() + f.size());
+  return s;
+}
+
+py::dict chamfer_py(const py::object& a, const py::object& b, const std::string& preset_name, uint64_t seed,
+                    std::optional<size_t> points) {
+  const ChamferPreset* found = find_chamfer_preset(preset_name);
+  if (!found) throw py::value_error("unknown preset '" + preset_name + "' (ndc100k, mav2, bpt)");
+  ChamferPreset p = *found;
+  if (points) p.points = *points;
+  Surface sa = surface_from(a, "a"), sb = surface_from(b, "b");
+  if (sa.mesh.has_value() != sb.mesh.has_value()) throw py::type_error("a and b must both be meshes or both point arrays");
+  GeometryScores g;
+  {
+    py::gil_scoped_release release;
+    if (sa.mesh) {
+      clean_mesh(*sa.mesh);
+      clean_mesh(*sb.mesh);
+      g = compare_meshes(*sa.mesh, *sb.mesh, p, seed);
+    } else {
+      g = compare_point_clouds(sa.cloud, sb.cloud, p);  // point arrays are compared as given
+    }
+  }
+  py::dict out;
+  out["preset"] = p.name;
+  out["points"] = p.points;
+  out["chamfer"] = g.chamfer;
+  out["chamfer_a_to_b"] = g.chamfer_ab;
+  out["chamfer_b_to_a"] = g.chamfer_ba;
+  out["hausdorff"] = g.hausdorff;
+  out["fscore"] = g.fscore;
+  out["precision"] = g.precision;
+  out["recall"] = g.recall;
+  out["normal_consistency"] = g.normal_consistency;
+  out["normal_consistency_signed"] = g.normal_consistency_signed;
+  out["ecd"] = g.ecd ? py::object(py::float_(*g.ecd)) : py::object(py::none());
+  out["ef1"] = g.ef1 ? py::object(py::float_(*g.ef1)) : py::object(py::none());
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -244,6 +305,11 @@ PYBIND11_MODULE(_core, m) {
         "BOS is checked from BOS, an empty one expects BOS; an invalid prefix allows nothing.");
   m.def("stats", &stats_py, py::arg("vertices"), py::arg("faces"), py::arg("tokenizer") = "edgerunner",
         py::arg("bins") = 512, py::arg("normalize") = true, "Per-mesh tokenizer statistics (SPEC 5).");
+  m.def("chamfer", &chamfer_py, py::arg("a"), py::arg("b"), py::arg("preset") = "mav2", py::arg("seed") = 0,
+        py::arg("points") = py::none(),
+        "Chamfer, Hausdorff, F-score, normal consistency (and ECD/EF1 for ndc100k) under a named preset.\n"
+        "a, b: meshes as (vertices, faces), normalized and sampled as the preset says; or (n, 6)\n"
+        "point arrays (xyz + normal), compared as given. `points` overrides the preset's count.");
   m.def("load_mesh", &load_mesh_py, py::arg("path"),
         "Load every triangle of a mesh file through assimp (node transforms applied, not welded):\n"
         "(vertices float32 (V, 3), faces int32 (F, 3)). ValueError names the file and the reason.");

@@ -42,3 +42,5 @@ if(Python3_FOUND)
   set_tests_properties(python.shards_read_with_tarfile_and_numpy PROPERTIES TIMEOUT 600 ENVIRONMENT
     "EDGEBENCH_CLI=$<TARGET_FILE:edgebench>;EDGEBENCH_CORPUS=${EDGEBENCH_CORPUS};EDGEBENCH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endif()
+edgebench_test(test_metrics edgebench_metrics nlohmann_json::nlohmann_json)
+add_dependencies(test_metrics edgebench)

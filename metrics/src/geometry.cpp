@@ -2,6 +2,7 @@
 #include "edgebench/metrics/geometry.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
@@ -138,8 +139,8 @@ void nearest_points(const std::vector<float>& cloud, const std::vector<float>& p
 GeometryScores compare_point_clouds(const std::vector<float>& a, const std::vector<float>& b, const ChamferPreset& p) {
   GeometryScores s;
   Direction ab, ba;
-  nearest_points(b, a, ab.index, ab.dist2);
-  nearest_points(a, b, ba.index, ba.dist2);
+  tbb::parallel_invoke([&] { nearest_points(b, a, ab.index, ab.dist2); },  // the two tree builds overlap
+                       [&] { nearest_points(a, b, ba.index, ba.dist2); });
   const Terms t_ab = direction_terms(a, b, ab, p.squared, p.fscore_tau);
   const Terms t_ba = direction_terms(b, a, ba, p.squared, p.fscore_tau);
   s.chamfer_ab = t_ab.mean;

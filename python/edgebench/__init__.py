@@ -6,6 +6,7 @@
     g = edgebench.Grammar(); g.step(edgebench.BOS); g.allowed()   # (518,) bool
     processor = edgebench.EdgeRunnerLogitsProcessor()      # masks logits while sampling
     for sample in edgebench.read_shards("out/shard-*.tar"): ...
+    edgebench.chamfer((v1, f1), (v2, f2), preset="ndc100k")   # named metric presets (docs/METRICS.md)
 
 The C++ core releases the GIL in every long call.
 """
@@ -16,10 +17,10 @@ import tarfile
 
 import numpy as np
 
-from ._core import (B, BOS, COORD0, EOS, N, P, PAD, VOCABULARY_SIZE, Grammar, batch_allowed, detokenize,
+from ._core import (B, BOS, COORD0, EOS, N, P, PAD, VOCABULARY_SIZE, Grammar, batch_allowed, chamfer, detokenize,
                     load_mesh, sample_points, stats, tokenize, validate)
 
-__all__ = ["B", "BOS", "COORD0", "EOS", "N", "P", "PAD", "VOCABULARY_SIZE", "Grammar", "batch_allowed",
+__all__ = ["B", "BOS", "COORD0", "EOS", "N", "P", "PAD", "VOCABULARY_SIZE", "Grammar", "batch_allowed", "chamfer",
            "detokenize", "load_mesh", "sample_points", "stats", "tokenize", "validate", "EdgeRunnerLogitsProcessor",
            "read_shards"]
 

@@ -180,3 +180,22 @@ def test_same_tokens_as_the_cli_on_the_development_corpus():
         assert canonical(v2, f2) == canonical(v, faces), sample["key"]
         checked += 1
     assert checked > 500
+
+
+def test_chamfer_presets_from_python():
+    v, f = grid(10)
+    same = eb.chamfer((v, f), (v, f), preset="bpt")
+    assert same["preset"] == "bpt" and same["points"] == 1024 and same["chamfer"] < 0.2
+    still = eb.chamfer((v, f), (v, f), preset="ndc100k", points=5000)
+    moved = eb.chamfer((v + [3, 0, 0], f), (v, f), preset="ndc100k", points=5000)   # offset seen in the joint frame
+    assert moved["points"] == 5000 and moved["chamfer"] > 100 * still["chamfer"]
+    a = np.array([[0, 0, 0, 0, 0, 1]], np.float32)
+    b = np.array([[0.1, 0, 0, 0, 0, 1]], np.float32)
+    assert eb.chamfer(a, b, preset="ndc100k")["chamfer"] == pytest.approx(0.02, rel=1e-6)   # squared L2
+    assert eb.chamfer(a, b, preset="mav2")["chamfer"] == pytest.approx(0.2, rel=1e-6)       # L2
+    with pytest.raises(ValueError):
+        eb.chamfer(a, b, preset="nope")
+    with pytest.raises(TypeError):
+        eb.chamfer(a, (v, f))
+    with pytest.raises(TypeError):
+        eb.chamfer(np.zeros((3, 3), np.float32), b)

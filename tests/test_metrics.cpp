@@ -1,0 +1,236 @@
+// Metrics against brute force and analytic values; presets; orientation; the eval command.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "cli_runner.h"
+#include "edgebench/core/quantize.h"
+#include "edgebench/core/sample.h"
+#include "edgebench/core/write.h"
+#include "edgebench/metrics/geometry.h"
+#include "edgebench/metrics/mesh_quality.h"
+#include "edgebench/tokenizer/token_file.h"
+#include "test_meshes.h"
+
+namespace edgebench {
+namespace {
+using testing::read_file;
+using testing::run_cli;
+using testing::scratch;
+
+std::vector<float> random_cloud(std::mt19937& rng, size_t n) {
+  std::normal_distribution<double> g(0, 1);
+  std::vector<float> c(6 * n);
+  for (size_t i = 0; i < n; ++i) {
+    double nv[3] = {g(rng), g(rng), g(rng)};
+    const double len = std::sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+    for (int a = 0; a < 3; ++a) c[6 * i + a] = float(g(rng) * 0.3), c[6 * i + 3 + a] = float(nv[a] / len);
+  }
+  return c;
+}
+
+// The definitions, written the slow obvious way.
+GeometryScores brute_force(const std::vector<float>& a, const std::vector<float>& b, const ChamferPreset& p) {
+  auto direction = [&](const std::vector<float>& x, const std::vector<float>& y, double& mean, double& max_l2,
+                       double& within, double& nc, double& ncs) {
+    mean = max_l2 = within = nc = ncs = 0;
+    const size_t n = x.size() / 6, m = y.size() / 6;
+    for (size_t i = 0; i < n; ++i) {
+      double best = INFINITY;
+      size_t arg = 0;
+      for (size_t j = 0; j < m; ++j) {
+        double d = 0;
+        for (int k = 0; k < 3; ++k) d += (double(x[6 * i + k]) - y[6 * j + k]) * (double(x[6 * i + k]) - y[6 * j + k]);
+        if (d < best) best = d, arg = j;
+      }
+      double dot = 0;
+      for (int k = 0; k < 3; ++k) dot += double(x[6 * i + 3 + k]) * y[6 * arg + 3 + k];
+      mean += p.squared ? best : std::sqrt(best);
+      max_l2 = std::max(max_l2, std::sqrt(best));
+      within += std::sqrt(best) < p.fscore_tau;
+      nc += std::fabs(dot);
+      ncs += dot;
+    }
+    mean /= double(n), within /= double(n), nc /= double(n), ncs /= double(n);
+  };
+  GeometryScores s;
+  double m1, x1, w1, n1, s1, m2, x2, w2, n2, s2;
+  direction(a, b, m1, x1, w1, n1, s1);
+  direction(b, a, m2, x2, w2, n2, s2);
+  s.chamfer = m1 + m2;
+  s.hausdorff = std::max(x1, x2);
+  s.precision = w1, s.recall = w2;
+  s.fscore = w1 + w2 > 0 ? 2 * w1 * w2 / (w1 + w2) : 0;
+  s.normal_consistency = (n1 + n2) / 2;
+  s.normal_consistency_signed = (s1 + s2) / 2;
+  return s;
+}
+
+void expect_relative(double got, double want, const std::string& what) {
+  EXPECT_NEAR(got, want, 1e-9 * std::max(1.0, std::fabs(want))) << what;
+}
+
+TEST(Metrics, MatchBruteForceOnRandomPointSets) {
+  std::mt19937 rng(5);
+  for (const auto& preset : chamfer_presets()) {
+    ChamferPreset p = preset;
+    p.edges = false;
+    p.fscore_tau = 0.05;
+    for (int trial = 0; trial < 3; ++trial) {
+      const auto a = random_cloud(rng, 700 + 100 * size_t(trial)), b = random_cloud(rng, 900);
+      const GeometryScores got = compare_point_clouds(a, b, p), want = brute_force(a, b, p);
+      expect_relative(got.chamfer, want.chamfer, p.name + " chamfer");
+      expect_relative(got.hausdorff, want.hausdorff, p.name + " hausdorff");
+      expect_relative(got.fscore, want.fscore, p.name + " fscore");
+      expect_relative(got.normal_consistency, want.normal_consistency, p.name + " nc");
+      expect_relative(got.normal_consistency_signed, want.normal_consistency_signed, p.name + " signed nc");
+      EXPECT_GT(want.fscore, 0.0);
+    }
+  }
+}
+
+Mesh box(double half) {
+  Mesh m = testing::unit_cube();
+  for (auto& x : m.positions) x = float((x - 0.5) * 2 * half);
+  return m;
+}
+
+TEST(Metrics, CubeAgainstScaledCubeMatchesTheAnalyticChamfer) {
+  // Inner cube half-size 0.5, outer 0.6. Inner -> outer: every point is 0.1 from the outer
+  // surface. Outer -> inner: sqrt(0.1^2 + (|x|-0.5)_+^2 + (|y|-0.5)_+^2) over a face, integrated.
+  const int n = 2000;
+  double outer_mean = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = -0.6 + 1.2 * (i + 0.5) / n, y = -0.6 + 1.2 * (j + 0.5) / n;
+      const double dx = std::max(0.0, std::fabs(x) - 0.5), dy = std::max(0.0, std::fabs(y) - 0.5);
+      outer_mean += std::sqrt(0.01 + dx * dx + dy * dy);
+    }
+  outer_mean /= double(n) * n;
+  ChamferPreset p{"analytic", 200000, false, NormalizationMode::None};
+  const GeometryScores g = compare_meshes(box(0.5), box(0.6), p, 1);
+  EXPECT_NEAR(g.chamfer_ab, 0.1, 0.1 * 0.01);
+  EXPECT_NEAR(g.chamfer_ba, outer_mean, outer_mean * 0.01);
+  EXPECT_NEAR(g.hausdorff, std::sqrt(0.03), 0.003) << "outer corner to inner corner";
+}
+
+TEST(Metrics, PresetsHaveTheDocumentedDefinitions) {
+  const ChamferPreset* ndc = find_chamfer_preset("ndc100k");
+  const ChamferPreset* mav2 = find_chamfer_preset("mav2");
+  const ChamferPreset* bpt = find_chamfer_preset("bpt");
+  ASSERT_TRUE(ndc && mav2 && bpt);
+  EXPECT_EQ(find_chamfer_preset("nope"), nullptr);
+  EXPECT_EQ(ndc->points, 100000u);
+  EXPECT_EQ(mav2->points, 10000u);
+  EXPECT_EQ(bpt->points, 1024u);
+  // Squared vs L2 and sum of means: one point each, 0.1 apart.
+  const std::vector<float> a = {0, 0, 0, 0, 0, 1}, b = {0.1f, 0, 0, 0, 0, 1};
+  EXPECT_NEAR(compare_point_clouds(a, b, *ndc).chamfer, 2 * 0.1 * 0.1, 1e-7);
+  EXPECT_NEAR(compare_point_clouds(a, b, *mav2).chamfer, 2 * 0.1, 1e-7);
+  EXPECT_NEAR(compare_point_clouds(a, b, *bpt).hausdorff, 0.1, 1e-7);
+  // Normalization: mav2 and bpt normalize each mesh (scale-invariant); ndc uses the reference's
+  // box for both, so a prediction at another scale is penalized.
+  // (Same seeds and, after normalization, the same meshes: the same samples.)
+  Mesh big = box(5), small = box(0.5);
+  EXPECT_NEAR(compare_meshes(big, small, *mav2, 3).chamfer, compare_meshes(small, small, *mav2, 3).chamfer, 1e-6);
+  EXPECT_NEAR(compare_meshes(big, small, *bpt, 3).chamfer, compare_meshes(small, small, *bpt, 3).chamfer, 1e-6);
+  EXPECT_GT(compare_meshes(big, small, *ndc, 3).chamfer, 100 * compare_meshes(small, small, *ndc, 3).chamfer);
+  Mesh p = box(5), r = box(0.5);
+  normalize_for_preset(p, r, NormalizationMode::Each095);
+  for (float x : p.positions) EXPECT_NEAR(std::fabs(x), 0.95f, 1e-6);
+}
+
+Mesh flipped_half(const Mesh& m) {
+  Mesh out = m;
+  for (size_t f = 0; f < out.face_count(); f += 2) std::swap(out.faces[3 * f + 1], out.faces[3 * f + 2]);
+  return out;
+}
+
+TEST(Metrics, SignedConsistencyAndOrientationSeeAFlippedHalf) {
+  const Mesh sphere = dequantize_mesh(testing::lattice_sphere(16, 24));
+  const Mesh flipped = flipped_half(sphere);
+  const ChamferPreset& p = *find_chamfer_preset("mav2");
+  const GeometryScores same = compare_meshes(sphere, sphere, p, 9), bad = compare_meshes(flipped, sphere, p, 9);
+  EXPECT_GT(same.normal_consistency_signed, 0.95);
+  EXPECT_GT(bad.normal_consistency, 0.95) << "the abs variant cannot see flips";
+  EXPECT_LT(bad.normal_consistency_signed, 0.3);
+  EXPECT_EQ(*mesh_quality(sphere).orientation_consistency, 1.0);
+  EXPECT_LT(*mesh_quality(flipped).orientation_consistency, 0.5);
+  const auto ref = sample_surface(sphere, 20000, 1);
+  EXPECT_GT(*normal_agreement(sphere, ref), 0.99);
+  EXPECT_NEAR(*normal_agreement(flipped, ref), 0.5, 0.05);
+}
+
+TEST(MeshQuality, CountsTopology) {
+  const MeshQuality cube = mesh_quality(testing::unit_cube());
+  EXPECT_TRUE(cube.watertight);
+  EXPECT_EQ(cube.components, 1u);
+  EXPECT_EQ(cube.boundary_edges, 0u);
+  const MeshQuality grid = mesh_quality(dequantize_mesh(testing::grid(3)));
+  EXPECT_FALSE(grid.watertight);
+  EXPECT_EQ(grid.boundary_edges, 12u);
+  QuantizedMesh fin = testing::grid(2);
+  fin.coords.insert(fin.coords.end(), {100, 100, 300});
+  fin.faces.insert(fin.faces.end(), {fin.faces[0], fin.faces[2], uint32_t(fin.vertex_count() - 1)});
+  EXPECT_EQ(mesh_quality(dequantize_mesh(fin)).non_manifold_edges, 1u);
+  QuantizedMesh bowtie;
+  bowtie.coords = {200, 200, 7, 100, 200, 7, 100, 100, 7, 300, 200, 7, 300, 300, 7};
+  bowtie.faces = {0, 1, 2, 0, 3, 4};
+  const MeshQuality b = mesh_quality(dequantize_mesh(bowtie));
+  EXPECT_EQ(b.non_manifold_vertices, 1u);
+  EXPECT_EQ(b.components, 2u);
+}
+
+TEST(SequenceQuality, ReportsValidityAndTheFirstError) {
+  const SequenceQuality ok = sequence_quality(Tokens{5, 6, 7, 8, 9, 10, 11, 12, 13, 14});
+  EXPECT_TRUE(ok.valid && ok.decodable);
+  EXPECT_EQ(ok.faces, 1u);
+  const SequenceQuality bad = sequence_quality(Tokens{5, 6, 7, 3});
+  EXPECT_FALSE(bad.valid);
+  EXPECT_EQ(*bad.first_error, 3u);
+  EXPECT_FALSE(sequence_quality(Tokens{}).decodable);
+}
+
+TEST(Eval, MissingUndecodableAndEmptyPredictionsAreFailuresWithReasons) {
+  const std::string ref = scratch("eval_ref"), pred = scratch("eval_pred"), out = scratch("eval_out");
+  const Mesh sphere = dequantize_mesh(testing::lattice_sphere(8, 12));
+  for (const char* uid : {"good_mesh", "good_tokens", "missing", "undecodable", "empty", "broken"})
+    write_obj(ref + "/" + uid + ".obj", sphere);
+  write_obj(pred + "/good_mesh.obj", sphere);
+  HalfEdgeEncoder enc;
+  TokenFile file;
+  enc.encode(prepare_mesh(sphere).quantized, file.tokens);
+  write_token_file(pred + "/good_tokens.npy", file);
+  file.tokens = {5, 6, 7, 999};
+  write_token_file(pred + "/undecodable.json", file);
+  file.tokens = {};
+  write_token_file(pred + "/empty.json", file);
+  std::ofstream(pred + "/broken.obj") << "garbage";
+  write_obj(pred + "/extra.obj", sphere);
+  const auto r = run_cli("eval --pred " + pred + " --ref " + ref + " --out " + out + " --preset bpt");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto s = nlohmann::json::parse(read_file(out + "/summary.json"));
+  EXPECT_EQ(s["counts"]["references"], 6);
+  EXPECT_EQ(s["counts"]["scored"], 2);
+  EXPECT_EQ(s["counts"]["failures"], 4);
+  EXPECT_EQ(s["counts"]["unmatched_predictions"], 1);
+  EXPECT_EQ(s["preset"]["name"], "bpt");
+  EXPECT_EQ(s["metrics"]["chamfer"]["count"], 2);
+  EXPECT_LT(s["metrics"]["chamfer"]["mean"].get<double>(), 0.25) << "1,024 samples in [-0.95, 0.95]: ~0.1 of sampling noise";
+  std::map<std::string, std::string> reasons;
+  for (const auto& f : s["failures"]) reasons[f["uid"]] = f["reason"];
+  EXPECT_EQ(reasons["missing"], "missing prediction");
+  EXPECT_NE(reasons["undecodable"].find("undecodable"), std::string::npos) << reasons["undecodable"];
+  EXPECT_NE(reasons["empty"].find("empty"), std::string::npos) << reasons["empty"];
+  EXPECT_FALSE(reasons["broken"].empty());
+  const std::string jsonl = read_file(out + "/per_sample.jsonl"), csv = read_file(out + "/per_sample.csv");
+  EXPECT_EQ(std::count(jsonl.begin(), jsonl.end(), '\n'), 7);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8);
+}
+
+}  // namespace
+}  // namespace edgebench
