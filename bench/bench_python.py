@@ -45,3 +45,8 @@ assert len(f) == 1000
 calls = 2000
 per_call = best_of(5, lambda: [eb.tokenize(v, f) for _ in range(calls)]) / calls
 print(f"1,000-face grid: {per_call * 1e6:.1f} us per eb.tokenize call")
+
+tri_v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
+tri_f = np.array([[0, 1, 2]], np.int32)
+per_tiny = best_of(5, lambda: [eb.tokenize(tri_v, tri_f) for _ in range(20000)]) / 20000
+print(f"1-face mesh: {per_tiny * 1e6:.2f} us per eb.tokenize call (the fixed cost of a call)")
