@@ -37,6 +37,7 @@ add_subdirectory(tokenizer)
 add_subdirectory(metrics)
 add_subdirectory(prep)
 add_subdirectory(eval)
+add_subdirectory(reports)
 add_subdirectory(cli)
 # A sanitized extension cannot load into an unsanitized interpreter; sanitizer builds skip it.
 if(EDGEBENCH_PYTHON AND NOT EDGEBENCH_SANITIZE)

@@ -8,28 +8,6 @@
 #include "edgebench/metrics/tokenizer_stats.h"
 
 namespace edgebench::cli {
-namespace {
-
-nlohmann::json to_json(const TokenizerStats& s) {
-  nlohmann::json j = {
-      {"meshes", s.meshes},
-      {"faces_total", s.faces_total},
-      {"tokens_total", s.tokens_total},
-      {"compression_ratio_mean", s.compression_ratio_mean},
-      {"compression_ratio_total", s.compression_ratio_total},
-      {"subsequences_mean", s.subsequences_mean},
-      {"tokens_per_face_mean", s.tokens_per_face_mean},
-      {"meshes_per_second", s.meshes_per_second},
-      {"faces_per_second", s.faces_per_second},
-      {"roundtrip_exact_rate", s.roundtrip_exact_rate},
-      {"orientation_preserved_rate", nullptr},
-      {"roundtrip_failures", s.roundtrip_failures},
-  };
-  if (s.orientation_preserved_rate) j["orientation_preserved_rate"] = *s.orientation_preserved_rate;
-  return j;
-}
-
-}  // namespace
 
 void add_stats(CLI::App& app) {
   struct Args {
@@ -89,7 +67,7 @@ void add_stats(CLI::App& app) {
     j["skipped"] = nlohmann::json::array();
     for (const auto& s : corpus.skipped) j["skipped"].push_back({{"path", s.path}, {"reason", s.reason}});
     j["skipped_by_reason"] = reasons;
-    for (const auto& s : stats) j["tokenizers"][std::string(tokenizer_name(s.kind))] = to_json(s);
+    for (const auto& s : stats) j["tokenizers"][std::string(tokenizer_name(s.kind))] = tokenizer_stats_json(s);
     std::ofstream out(args->json);
     out << j.dump(2) << "\n";
     if (!out.flush()) throw std::runtime_error(args->json + ": write failed");

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   edgebench::cli::add_merge(app);
   edgebench::cli::add_eval(app);
   edgebench::cli::add_metrics(app);
+  edgebench::cli::add_report(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,6 +12,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev  # tests, property tests, benchmarks
   libopenmesh-dev libcgal-dev libembree-dev libopenimageio-dev libopenexr-dev libarchive-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
+  chromium                           # the report test opens the HTML in headless Chromium
 )
 
 missing=()

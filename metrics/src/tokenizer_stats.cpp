@@ -54,6 +54,8 @@ TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const
     subsequences_total += subsequences;
     ratio_sum += double(tokens.size()) / (9.0 * double(f));
     tokens_per_face_sum += double(tokens.size()) / double(f);
+    s.per_mesh_tokens_per_face.push_back(double(tokens.size()) / double(f));
+    s.per_mesh_subsequences.push_back(double(subsequences));
     DecodeResult d = detokenize(kind, tokens, m.bins);
     const bool same = d.ok() && same_triangles(d.mesh, m, false);
     exact += same;
@@ -81,6 +83,25 @@ TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const
   s.meshes_per_second = double(passes * inputs.size()) / elapsed;
   s.faces_per_second = double(passes) * double(s.faces_total) / elapsed;
   return s;
+}
+
+nlohmann::json tokenizer_stats_json(const TokenizerStats& s) {
+  nlohmann::json j = {
+      {"meshes", s.meshes},
+      {"faces_total", s.faces_total},
+      {"tokens_total", s.tokens_total},
+      {"compression_ratio_mean", s.compression_ratio_mean},
+      {"compression_ratio_total", s.compression_ratio_total},
+      {"subsequences_mean", s.subsequences_mean},
+      {"tokens_per_face_mean", s.tokens_per_face_mean},
+      {"meshes_per_second", s.meshes_per_second},
+      {"faces_per_second", s.faces_per_second},
+      {"roundtrip_exact_rate", s.roundtrip_exact_rate},
+      {"orientation_preserved_rate", nullptr},
+      {"roundtrip_failures", s.roundtrip_failures},
+  };
+  if (s.orientation_preserved_rate) j["orientation_preserved_rate"] = *s.orientation_preserved_rate;
+  return j;
 }
 
 std::string format_stats_table(const std::vector<TokenizerStats>& stats) {

@@ -1,5 +1,6 @@
 // Tokenizer statistics of the paper's Table 1 (SPEC 5) over a corpus.
 #pragma once
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,8 @@ struct TokenizerStats {
   double roundtrip_exact_rate = 0;     // decoded triangle set == encoded triangle set
   std::optional<double> orientation_preserved_rate;  // empty for AMT, which discards winding
   std::vector<std::string> roundtrip_failures;        // paths, for diagnosis
+  std::vector<double> per_mesh_tokens_per_face;       // distributions, for the report's histograms
+  std::vector<double> per_mesh_subsequences;
 };
 
 struct StatsOptions {
@@ -30,6 +33,9 @@ struct StatsOptions {
 };
 
 TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const StatsOptions& options = {});
+
+// The JSON object `edgebench stats --json` and `report table1` write per tokenizer.
+nlohmann::json tokenizer_stats_json(const TokenizerStats& stats);
 
 // A fixed-width table, one row per tokenizer.
 std::string format_stats_table(const std::vector<TokenizerStats>& stats);

@@ -1,0 +1,66 @@
+// edgebench report table1 --input DIR|MANIFEST --out OUT [--tokenizers amt,edgerunner,meto,naive]
+// edgebench report compare --baseline BASE.json --current CUR.json [--rules RULES.json]
+//                          [--markdown OUT.md] [--json OUT.json]
+#include <cstdio>
+#include <fstream>
+
+#include "commands.h"
+#include "edgebench/reports/compare.h"
+#include "edgebench/reports/table1.h"
+
+namespace edgebench::cli {
+
+void add_report(CLI::App& app) {
+  auto* report = app.add_subcommand("report", "Reports: Table 1, and baseline comparisons for CI gates");
+  report->require_subcommand(1);
+
+  struct Table1Args {
+    Table1Options options;
+    std::vector<std::string> tokenizers{"amt", "edgerunner", "meto", "naive"};
+    size_t max_faces = 4000;
+  };
+  auto t = std::make_shared<Table1Args>();
+  auto* table1 = report->add_subcommand("table1", "The paper's Table 1 measured on your meshes (table1.md, table1.json, index.html)");
+  table1->add_option("--input", t->options.input, "folder of meshes (searched recursively) or mesh files")->required();
+  table1->add_option("--out", t->options.out_dir, "output folder")->required();
+  table1->add_option("--tokenizers", t->tokenizers, "comma-separated")->delimiter(',')->capture_default_str();
+  table1->add_option("--max-faces", t->max_faces, "skip meshes with more faces after cleaning")->capture_default_str();
+  table1->add_option("--timing-seconds", t->options.timing_seconds, "minimum timed time per tokenizer")->capture_default_str();
+  table1->add_option("--threads", t->options.threads, "loading threads (0 = all)");
+  table1->callback([t] {
+    t->options.tokenizers.clear();
+    for (const auto& name : t->tokenizers) {
+      auto k = parse_tokenizer_name(name);
+      if (!k) throw CLI::ValidationError("--tokenizers", "unknown tokenizer '" + name + "'");
+      t->options.tokenizers.push_back(*k);
+    }
+    CorpusOptions corpus_options;
+    corpus_options.max_faces = t->max_faces;
+    corpus_options.threads = t->options.threads;
+    const Corpus corpus = load_corpus(collect_mesh_files({t->options.input}), corpus_options);
+    write_table1(corpus, t->options);
+    std::ifstream md(t->options.out_dir + "/table1.md");
+    std::printf("%s", std::string(std::istreambuf_iterator<char>(md), {}).c_str());
+    std::printf("\nwrote %s/table1.md, table1.json, index.html\n", t->options.out_dir.c_str());
+  });
+
+  struct CompareArgs {
+    std::string baseline, current, rules, markdown, json;
+  };
+  auto c = std::make_shared<CompareArgs>();
+  auto* compare = report->add_subcommand("compare", "Compare two JSON outputs; exit 1 on a regression, 2 on bad input");
+  compare->add_option("--baseline", c->baseline, "baseline JSON (stats, table1, eval summary, ...)")->required();
+  compare->add_option("--current", c->current, "current JSON")->required();
+  compare->add_option("--rules", c->rules, "rules JSON (default: the suite's rules for the file's kind)");
+  compare->add_option("--markdown", c->markdown, "also write the Markdown here (e.g. $GITHUB_STEP_SUMMARY)");
+  compare->add_option("--json", c->json, "also write the JSON result here");
+  compare->callback([c] {
+    const CompareResult r = compare_report_files(c->baseline, c->current, c->rules);
+    std::printf("%s", r.markdown.c_str());
+    if (!c->markdown.empty()) std::ofstream(c->markdown, std::ios::app) << r.markdown;
+    if (!c->json.empty()) std::ofstream(c->json) << r.json << "\n";
+    if (r.exit_code != 0) throw Exit{r.exit_code};
+  });
+}
+
+}  // namespace edgebench::cli

@@ -1,0 +1,84 @@
+#include "svg.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace edgebench::reports {
+
+std::string html_escape(const std::string& t) {
+  std::string out;
+  for (char c : t) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+namespace {
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+}  // namespace
+
+std::string svg_histogram(const std::vector<double>& values, int bins, const std::string& title,
+                          const std::string& x_label, double lo, double hi) {
+  if (lo == hi && !values.empty()) {
+    lo = *std::min_element(values.begin(), values.end());
+    hi = *std::max_element(values.begin(), values.end());
+  }
+  if (hi <= lo) hi = lo + 1;
+  std::vector<size_t> counts(size_t(bins), 0);
+  for (double v : values) counts[size_t(std::clamp(int((v - lo) / (hi - lo) * bins), 0, bins - 1))]++;
+  const size_t peak = std::max<size_t>(1, *std::max_element(counts.begin(), counts.end()));
+  const int w = 420, h = 200, left = 40, bottom = 30, top = 24;
+  const double bar = double(w - left - 10) / bins;
+  std::string s = "<svg class=\"histogram\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(w) +
+                  "\" height=\"" + std::to_string(h) + "\" role=\"img\" aria-label=\"" + html_escape(title) + "\">";
+  s += "<title>" + html_escape(title) + "</title>";
+  s += "<text x=\"" + std::to_string(left) + "\" y=\"16\" font-family=\"sans-serif\" font-size=\"12\">" + html_escape(title) + "</text>";
+  for (int i = 0; i < bins; ++i) {
+    const double bh = double(h - bottom - top) * double(counts[size_t(i)]) / double(peak);
+    s += "<rect x=\"" + number(left + i * bar) + "\" y=\"" + number(h - bottom - bh) + "\" width=\"" + number(std::max(1.0, bar - 1)) +
+         "\" height=\"" + number(bh) + "\" fill=\"#4a78b0\"><title>" + number(lo + (hi - lo) * i / bins) + "-" +
+         number(lo + (hi - lo) * (i + 1) / bins) + ": " + std::to_string(counts[size_t(i)]) + "</title></rect>";
+  }
+  s += "<line x1=\"" + std::to_string(left) + "\" y1=\"" + std::to_string(h - bottom) + "\" x2=\"" + std::to_string(w - 10) +
+       "\" y2=\"" + std::to_string(h - bottom) + "\" stroke=\"#333\"/>";
+  s += "<text x=\"" + std::to_string(left) + "\" y=\"" + std::to_string(h - 12) + "\" font-family=\"sans-serif\" font-size=\"10\">" +
+       number(lo) + "</text>";
+  s += "<text x=\"" + std::to_string(w - 10) + "\" y=\"" + std::to_string(h - 12) +
+       "\" text-anchor=\"end\" font-family=\"sans-serif\" font-size=\"10\">" + number(hi) + "</text>";
+  s += "<text x=\"" + std::to_string((w + left) / 2) + "\" y=\"" + std::to_string(h - 2) +
+       "\" text-anchor=\"middle\" font-family=\"sans-serif\" font-size=\"10\">" + html_escape(x_label) + " (n = " +
+       std::to_string(values.size()) + ", peak " + std::to_string(peak) + ")</text>";
+  return s + "</svg>";
+}
+
+std::string svg_bars(const std::vector<std::string>& labels, const std::vector<double>& values, const std::string& title,
+                     const std::string& unit) {
+  const double peak = values.empty() ? 1 : std::max(1e-12, *std::max_element(values.begin(), values.end()));
+  const int w = 420, row = 22, top = 24, h = top + row * int(labels.size()) + 8, left = 90;
+  std::string s = "<svg class=\"bars\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(w) + "\" height=\"" +
+                  std::to_string(h) + "\" role=\"img\" aria-label=\"" + html_escape(title) + "\"><title>" + html_escape(title) + "</title>";
+  s += "<text x=\"4\" y=\"16\" font-family=\"sans-serif\" font-size=\"12\">" + html_escape(title) + "</text>";
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const double bw = (w - left - 80) * values[i] / peak;
+    const int y = top + row * int(i);
+    s += "<text x=\"4\" y=\"" + std::to_string(y + 14) + "\" font-family=\"sans-serif\" font-size=\"11\">" + html_escape(labels[i]) + "</text>";
+    s += "<rect x=\"" + std::to_string(left) + "\" y=\"" + std::to_string(y + 3) + "\" width=\"" + number(bw) +
+         "\" height=\"14\" fill=\"#4a78b0\"/>";
+    s += "<text x=\"" + number(left + bw + 4) + "\" y=\"" + std::to_string(y + 14) + "\" font-family=\"sans-serif\" font-size=\"11\">" +
+         number(values[i]) + " " + html_escape(unit) + "</text>";
+  }
+  return s + "</svg>";
+}
+
+}  // namespace edgebench::reports
