@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "edgebench/reports/compare.h"
+#include "edgebench/reports/eval_report.h"
 #include "edgebench/reports/table1.h"
 
 namespace edgebench::cli {
@@ -42,6 +43,18 @@ void add_report(CLI::App& app) {
     std::ifstream md(t->options.out_dir + "/table1.md");
     std::printf("%s", std::string(std::istreambuf_iterator<char>(md), {}).c_str());
     std::printf("\nwrote %s/table1.md, table1.json, index.html\n", t->options.out_dir.c_str());
+  });
+
+  struct EvalArgs {
+    std::string eval, out;
+  };
+  auto e = std::make_shared<EvalArgs>();
+  auto* eval = report->add_subcommand("eval", "HTML page of an `edgebench eval` run: summary, histograms, worst cases first");
+  eval->add_option("--eval", e->eval, "the eval output folder")->required();
+  eval->add_option("--out", e->out, "report folder (index.html)")->required();
+  eval->callback([e] {
+    write_eval_report(e->eval, e->out);
+    std::printf("wrote %s/index.html\n", e->out.c_str());
   });
 
   struct CompareArgs {

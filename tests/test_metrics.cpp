@@ -230,6 +230,19 @@ TEST(Eval, MissingUndecodableAndEmptyPredictionsAreFailuresWithReasons) {
   const std::string jsonl = read_file(out + "/per_sample.jsonl"), csv = read_file(out + "/per_sample.csv");
   EXPECT_EQ(std::count(jsonl.begin(), jsonl.end(), '\n'), 7);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8);
+
+  // The HTML report of this run: summary, plots, failures first, then worst Chamfer first.
+  const std::string report = scratch("eval_report");
+  ASSERT_EQ(run_cli("report eval --eval " + out + " --out " + report).code, 0);
+  const std::string html = read_file(report + "/index.html");
+  EXPECT_NE(html.find("<table id=\"summary\">"), std::string::npos);
+  EXPECT_NE(html.find("<svg class=\"histogram\""), std::string::npos);
+  const size_t failed = html.find("missing prediction"), scored = html.find("<tr class=\"ok\">");
+  ASSERT_NE(failed, std::string::npos);
+  ASSERT_NE(scored, std::string::npos);
+  EXPECT_LT(failed, scored) << "failures are listed before scored samples";
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_NE(run_cli("report eval --eval " + ref + " --out " + report).code, 0) << "not an eval folder";
 }
 
 }  // namespace
