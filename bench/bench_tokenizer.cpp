@@ -52,6 +52,18 @@ void encode_corpus(benchmark::State& state, TraversalPolicy policy) {
 void BM_EdgeRunnerEncodeCorpus(benchmark::State& state) { encode_corpus(state, TraversalPolicy::edgerunner()); }
 void BM_MetoEncodeCorpus(benchmark::State& state) { encode_corpus(state, TraversalPolicy::meto()); }
 
+void BM_EdgeRunnerOptEncodeCorpus(benchmark::State& state) {
+  if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
+  OptimizedEncoder encoder;
+  Tokens tokens;
+  for (auto _ : state)
+    for (const auto& m : corpus().meshes) {
+      encoder.encode(m.mesh.quantized, tokens);
+      benchmark::DoNotOptimize(tokens.data());
+    }
+  set_rates(state, corpus().meshes.size(), corpus_faces());
+}
+
 void BM_EdgeRunnerDecodeCorpus(benchmark::State& state) {
   if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
   HalfEdgeEncoder encoder;
@@ -136,6 +148,7 @@ void BM_AmtEncodeGrid(benchmark::State& state) {
 
 BENCHMARK(BM_EdgeRunnerEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MetoEncodeCorpus)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EdgeRunnerOptEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdgeRunnerDecodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AmtEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NaiveEncodeCorpus)->Unit(benchmark::kMillisecond);

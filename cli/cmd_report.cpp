@@ -17,7 +17,7 @@ void add_report(CLI::App& app) {
 
   struct Table1Args {
     Table1Options options;
-    std::vector<std::string> tokenizers{"amt", "edgerunner", "meto", "naive"};
+    std::vector<std::string> tokenizers{"amt", "edgerunner", "meto", "naive", "edgerunner-opt"};
     size_t max_faces = 4000;
   };
   auto t = std::make_shared<Table1Args>();

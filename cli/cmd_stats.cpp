@@ -11,7 +11,7 @@ namespace edgebench::cli {
 
 void add_stats(CLI::App& app) {
   struct Args {
-    std::vector<std::string> tokenizers{"amt", "edgerunner", "meto", "naive"};
+    std::vector<std::string> tokenizers{"amt", "edgerunner", "meto", "naive", "edgerunner-opt"};
     std::vector<std::string> inputs;
     std::string json;
     size_t min_faces = 1, max_faces = 4000;

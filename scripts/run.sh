@@ -11,5 +11,5 @@ CORPUS=$(scripts/fetch-corpus.sh)
 mkdir -p out
 rm -rf out/prep
 build/bin/edgebench prep --input "$CORPUS" --out out/prep "$@"
-build/bin/edgebench stats --tokenizer amt,edgerunner,meto,naive --input "$CORPUS" --json out/stats.json
+build/bin/edgebench stats --tokenizer amt,edgerunner,meto,naive,edgerunner-opt --input "$CORPUS" --json out/stats.json
 echo "wrote out/prep (shards, index.json, failures.jsonl) and out/stats.json"

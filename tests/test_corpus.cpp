@@ -50,6 +50,19 @@ TEST_F(DevelopmentCorpus, EdgeRunnerPreservesOrientationAndMetoFlipsSome) {
   EXPECT_LT(*meto.orientation_preserved_rate, 1.0) << "the release flips faces on real assets";
 }
 
+TEST_F(DevelopmentCorpus, EdgeRunnerOptNeedsFewerSubsequencesThanMetoAndFewerTokensThanAmt) {
+  const StatsOptions once{.min_timing_seconds = 0};
+  const TokenizerStats opt = measure_tokenizer(TokenizerKind::EdgeRunnerOpt, corpus(), once);
+  const TokenizerStats meto = measure_tokenizer(TokenizerKind::Meto, corpus(), once);
+  const TokenizerStats amt = measure_tokenizer(TokenizerKind::Amt, corpus(), once);
+  EXPECT_EQ(opt.roundtrip_exact_rate, 1.0) << "decoded by the standard EdgeRunner detokenizer";
+  ASSERT_TRUE(opt.orientation_preserved_rate);
+  EXPECT_EQ(*opt.orientation_preserved_rate, 1.0);
+  EXPECT_LE(opt.subsequences_mean, 0.75 * meto.subsequences_mean);
+  EXPECT_LT(opt.compression_ratio_mean, amt.compression_ratio_mean);
+  EXPECT_LT(opt.compression_ratio_total, amt.compression_ratio_total);
+}
+
 TEST_F(DevelopmentCorpus, EdgeRunnerTokenCountIs4FPlus6S) {
   HalfEdgeEncoder enc;
   Tokens t;

@@ -29,6 +29,20 @@ TEST(Properties, EdgeRunnerRoundTripKeepsTrianglesAndOrientation) {
   }));
 }
 
+TEST(Properties, EdgeRunnerOptDecodesWithTheStandardDetokenizer) {
+  EXPECT_TRUE(rc::check("edgerunner-opt round trip", [] {
+    const QuantizedMesh m = generated_mesh();
+    OptimizedEncoder enc;
+    Tokens t;
+    const size_t s = enc.encode(m, t);
+    RC_ASSERT(t.size() == 4 * m.face_count() + 6 * s);
+    RC_ASSERT(validate_sequence(t).valid);
+    const DecodeResult d = decode_edgerunner(t);
+    RC_ASSERT(d.ok());
+    RC_ASSERT(same_triangles(d.mesh, m, true));
+  }));
+}
+
 TEST(Properties, MetoRoundTripKeepsTheTriangleSet) {
   EXPECT_TRUE(rc::check("meto round trip", [] {
     const QuantizedMesh m = generated_mesh();

@@ -43,7 +43,7 @@ std::string table1_dir() {
 TEST(Table1, MeasuredRowsForEveryTokenizerBesideThePublishedOnes) {
   ASSERT_TRUE(fs::is_directory(EDGEBENCH_CORPUS)) << "run scripts/fetch-corpus.sh";
   const auto j = nlohmann::json::parse(read_file(table1_dir() + "/table1.json"));
-  for (const char* k : {"amt", "edgerunner", "meto", "naive"}) {
+  for (const char* k : {"amt", "edgerunner", "meto", "naive", "edgerunner-opt"}) {
     const auto& t = j["tokenizers"][k];
     EXPECT_GT(t["compression_ratio_mean"].get<double>(), 0.3) << k;
     EXPECT_GT(t["subsequences_mean"].get<double>(), 0.0) << k;
@@ -51,6 +51,8 @@ TEST(Table1, MeasuredRowsForEveryTokenizerBesideThePublishedOnes) {
   }
   EXPECT_LT(j["tokenizers"]["edgerunner"]["subsequences_mean"].get<double>(),
             j["tokenizers"]["amt"]["subsequences_mean"].get<double>());
+  EXPECT_LT(j["tokenizers"]["edgerunner-opt"]["subsequences_mean"].get<double>(),
+            j["tokenizers"]["meto"]["subsequences_mean"].get<double>());
   EXPECT_EQ(j["published"]["amt"]["subsequences_mean"], 199.5);
   EXPECT_EQ(j["published"]["edgerunner"]["compression_ratio"], 0.474);
   EXPECT_GT(j["corpus"]["meshes"].get<size_t>(), 40u);
@@ -83,7 +85,7 @@ TEST(Table1, HtmlRendersInHeadlessChromiumWithoutNetwork) {
   EXPECT_NE(dom.find("edgerunner (measured)"), std::string::npos);
   size_t plots = 0;
   for (size_t at = dom.find("<svg class=\"histogram\""); at != std::string::npos; at = dom.find("<svg class=\"histogram\"", at + 1)) ++plots;
-  EXPECT_EQ(plots, 9u) << "faces, and tokens per face and sub-sequences for each of four tokenizers";
+  EXPECT_EQ(plots, 11u) << "faces, and tokens per face and sub-sequences for each of five tokenizers";
   EXPECT_NE(dom.find("<svg class=\"bars\""), std::string::npos) << "throughput";
 }
 

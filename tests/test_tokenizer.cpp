@@ -94,6 +94,20 @@ TEST(RoundTrip, EveryTokenizerGivesBackTheTriangleSet) {
   }
 }
 
+TEST(EdgeRunnerOpt, RoundTripsEveryShapeWithTheStandardDecoder) {
+  for (const auto& c : shapes()) {
+    OptimizedEncoder enc;
+    Tokens t;
+    const size_t s = enc.encode(c.mesh, t);
+    EXPECT_EQ(t.size(), 4 * c.mesh.face_count() + 6 * s) << c.name;
+    const DecodeResult d = decode_edgerunner(t);
+    ASSERT_TRUE(d.ok()) << c.name;
+    EXPECT_TRUE(same_triangles(d.mesh, c.mesh, true)) << c.name;
+  }
+  Tokens cube;
+  EXPECT_EQ(OptimizedEncoder().encode(cube_quantized(), cube), 1u) << "a cube is one strip";
+}
+
 TEST(EdgeRunner, EveryFaceKeepsItsOrientation) {
   for (const auto& c : shapes()) {
     const DecodeResult d = decode_edgerunner(encode(TraversalPolicy::edgerunner(), c.mesh));

@@ -1,6 +1,7 @@
 add_library(edgebench_tokenizer
   src/halfedge_mesh.cpp
   src/traversal.cpp
+  src/traversal_opt.cpp
   src/detokenize_edgerunner.cpp
   src/amt.cpp
   src/naive.cpp

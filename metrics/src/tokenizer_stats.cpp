@@ -22,6 +22,10 @@ Encoder make_encoder(TokenizerKind kind) {
     case TokenizerKind::Amt: return [](const QuantizedMesh& m, Tokens& t) { return amt_encode(m, t); };
     case TokenizerKind::Naive:
       return [](const QuantizedMesh& m, Tokens& t) { return naive_encode(m, t), m.face_count(); };
+    case TokenizerKind::EdgeRunnerOpt: {
+      auto encoder = std::make_shared<OptimizedEncoder>();
+      return [encoder](const QuantizedMesh& m, Tokens& t) { return encoder->encode(m, t); };
+    }
   }
   return {};
 }

@@ -9,13 +9,14 @@ std::string_view tokenizer_name(TokenizerKind kind) {
     case TokenizerKind::Meto: return "meto";
     case TokenizerKind::Amt: return "amt";
     case TokenizerKind::Naive: return "naive";
+    case TokenizerKind::EdgeRunnerOpt: return "edgerunner-opt";
   }
   return "?";
 }
 
 const std::vector<TokenizerKind>& all_tokenizers() {
   static const std::vector<TokenizerKind> kinds{TokenizerKind::Amt, TokenizerKind::EdgeRunner, TokenizerKind::Meto,
-                                                TokenizerKind::Naive};
+                                                TokenizerKind::Naive, TokenizerKind::EdgeRunnerOpt};
   return kinds;
 }
 
@@ -45,6 +46,10 @@ TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh) {
       out.faces = amt.face_count();
       break;
     }
+    case TokenizerKind::EdgeRunnerOpt:
+      out.subsequences = OptimizedEncoder().encode(mesh.quantized, out.tokens);
+      out.faces = mesh.quantized.face_count();
+      break;
     case TokenizerKind::Naive:
       naive_encode(mesh.quantized, out.tokens);
       out.faces = mesh.quantized.face_count();

@@ -10,8 +10,7 @@ namespace edgebench {
 struct Table1Options {
   std::string input;     // what the corpus was made from (shown in the report)
   std::string out_dir;
-  std::vector<TokenizerKind> tokenizers{TokenizerKind::Amt, TokenizerKind::EdgeRunner, TokenizerKind::Meto,
-                                        TokenizerKind::Naive};
+  std::vector<TokenizerKind> tokenizers = all_tokenizers();
   double timing_seconds = 0.5;
   int threads = 0;       // loading threads (encoding is timed on one)
 };

@@ -5,7 +5,9 @@
 //   meto        bit-exact with the public EdgeRunner release (Engine_LR_ABSCO).
 //   amt         MeshAnythingV2's adjacent mesh tokenization, 128 bins, O(F) traversal.
 //   naive       9 coordinates per face, PolyGen ordering.
+//   edgerunner-opt  EdgeRunner's vocabulary and decoder, a walk that needs fewer sub-sequences.
 #pragma once
+#include <array>
 #include <optional>
 #include <span>
 #include <string>
@@ -18,7 +20,7 @@
 
 namespace edgebench {
 
-enum class TokenizerKind { EdgeRunner, Meto, Amt, Naive };
+enum class TokenizerKind { EdgeRunner, Meto, Amt, Naive, EdgeRunnerOpt };
 
 std::string_view tokenizer_name(TokenizerKind kind);
 std::optional<TokenizerKind> parse_tokenizer_name(std::string_view name);
@@ -60,6 +62,20 @@ class HalfEdgeEncoder {
   };
   TraversalPolicy policy_;
   Scratch s_;
+};
+
+// edgerunner-opt's encoder (traversal_opt.cpp): greedy generalized strips, lowest unvisited
+// degree first. Same vocabulary, grammar and decoder as edgerunner; every face keeps its
+// winding. Cost: O(V + F). Returns the number of sub-sequences.
+class OptimizedEncoder {
+ public:
+  size_t encode(const QuantizedMesh& mesh, Tokens& out);
+
+ private:
+  std::vector<int32_t> twin_;
+  std::vector<uint32_t> order_, tmp_, count_, group_, group_end_, degree_;
+  std::vector<uint8_t> visited_;
+  std::array<std::vector<uint32_t>, 4> buckets_;
 };
 
 // --- decoding --------------------------------------------------------------------------------

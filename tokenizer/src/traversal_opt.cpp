@@ -1,0 +1,135 @@
+// edgerunner-opt: a different walk for the same decoder. Any walk that moves from a face to an
+// unvisited neighbour across its next (N) or previous (P) edge decodes with the standard
+// detokenizer, so the encoder is free to choose where sub-sequences start and which way they
+// turn. We build long generalized triangle strips greedily (in the spirit of SGI's tomesh and
+// Warnsdorff's rule): start where the fewest unvisited neighbours remain, and always step to the
+// neighbour with the fewest unvisited neighbours left. Neighbours are faces that share an edge
+// in the opposite direction, every such face on a non-manifold edge included, so no face is
+// ever flipped. Linear time: a bucket queue by degree, updated as faces are visited.
+#include <algorithm>
+#include <array>
+
+#include "halfedge_mesh.h"
+
+namespace edgebench {
+namespace {
+using namespace detail;
+
+constexpr int kBuckets = 4;  // degrees 0, 1, 2, 3 or more
+
+}  // namespace
+
+size_t OptimizedEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
+  check_tokenizer_input(mesh);
+  out.clear();
+  const uint32_t F = uint32_t(mesh.face_count());
+  if (F == 0) return 0;
+  const uint32_t* tri = mesh.faces.data();
+  auto start = [tri](uint32_t h) { return tri[next_of(h)]; };
+  auto end = [tri](uint32_t h) { return tri[prev_of(h)]; };
+
+  // Half-edges grouped by undirected edge (stable: first sight first); partners of h are the
+  // members of its group that run the other way.
+  build_twins(mesh.faces, mesh.vertex_count(), TwinRule::OppositeDirectionOnly, twin_, order_, tmp_, count_);
+  group_.assign(3 * size_t(F), 0);  // half-edge -> position of its group's first member in order_
+  group_end_.clear();
+  for (uint32_t i = 0; i < order_.size();) {
+    uint32_t j = i + 1;
+    auto same = [&](uint32_t a, uint32_t b) {
+      return std::min(start(a), end(a)) == std::min(start(b), end(b)) && std::max(start(a), end(a)) == std::max(start(b), end(b));
+    };
+    while (j < order_.size() && same(order_[i], order_[j])) ++j;
+    for (uint32_t k = i; k < j; ++k) group_[order_[k]] = uint32_t(group_end_.size() / 2);
+    group_end_.push_back(i);  // begin, then end below
+    group_end_.push_back(j);
+    i = j;
+  }
+  auto for_each_partner = [&](uint32_t h, auto&& fn) {
+    const uint32_t g = group_[h];
+    for (uint32_t k = group_end_[2 * g]; k < group_end_[2 * g + 1]; ++k) {
+      const uint32_t p = order_[k];
+      if (face_of(p) != face_of(h) && start(p) == end(h) && end(p) == start(h)) fn(p);
+    }
+  };
+
+  visited_.assign(F, 0);
+  degree_.assign(F, 0);
+  for (uint32_t h = 0; h < 3 * F; ++h) for_each_partner(h, [&](uint32_t) { ++degree_[face_of(h)]; });
+  for (auto& b : buckets_) b.clear();
+  auto bucket_of = [&](uint32_t f) { return std::min<uint32_t>(degree_[f], kBuckets - 1); };
+  for (uint32_t f = F; f-- > 0;) buckets_[bucket_of(f)].push_back(f);  // face 0 on top among equals
+
+  auto visit = [&](uint32_t f) {
+    visited_[f] = 1;
+    for (uint32_t h = 3 * f; h < 3 * f + 3; ++h)
+      for_each_partner(h, [&](uint32_t p) {
+        const uint32_t g = face_of(p);
+        if (visited_[g]) return;
+        --degree_[g];
+        buckets_[bucket_of(g)].push_back(g);  // lazy: stale entries are skipped when popped
+      });
+  };
+  // The unvisited partner across h's edge with the fewest unvisited neighbours, or -1.
+  auto best_partner = [&](uint32_t h) {
+    int64_t best = -1;
+    for_each_partner(h, [&](uint32_t p) {
+      if (!visited_[face_of(p)] && (best < 0 || degree_[face_of(p)] < degree_[face_of(uint32_t(best))])) best = p;
+    });
+    return best;
+  };
+  // An unvisited face of the lowest degree; entries whose degree changed are refiled.
+  auto pick_start = [&]() -> uint32_t {
+    for (;;) {
+      int b = 0;
+      while (b < kBuckets && buckets_[b].empty()) ++b;
+      if (b == kBuckets) {  // unreachable: every unvisited face has an entry in its bucket
+        for (uint32_t f = 0; f < F; ++f)
+          if (!visited_[f]) return f;
+      }
+      const uint32_t f = buckets_[b].back();
+      buckets_[b].pop_back();
+      if (visited_[f]) continue;
+      if (int(bucket_of(f)) == b) return f;
+      buckets_[bucket_of(f)].push_back(f);
+    }
+  };
+  auto emit_vertex = [&](uint32_t v) {
+    const uint16_t* c = &mesh.coords[3 * size_t(v)];
+    out.insert(out.end(), {token::kCoord0 + c[0], token::kCoord0 + c[1], token::kCoord0 + c[2]});
+  };
+
+  out.reserve(size_t(F) * 5 + 16);
+  size_t subsequences = 0;
+  for (uint32_t remaining = F; remaining > 0;) {
+    const uint32_t f = pick_start();
+    // Start on the edge whose neighbour we can afford to leave: the start face's own edge cannot
+    // be crossed, so pick the one without an unvisited partner, else the busiest neighbour.
+    uint32_t c = 3 * f;
+    int64_t worst = -1;
+    for (uint32_t h = 3 * f; h < 3 * f + 3; ++h) {
+      const int64_t p = best_partner(h);
+      const int64_t score = p < 0 ? 1 << 30 : int64_t(degree_[face_of(uint32_t(p))]);
+      if (score > worst) worst = score, c = h;
+    }
+    out.push_back(token::kB);
+    emit_vertex(tri[c]);
+    emit_vertex(start(c));
+    emit_vertex(end(c));
+    ++subsequences;
+    visit(f);
+    --remaining;
+    for (;;) {
+      const int64_t right = best_partner(next_of(c)), left = best_partner(prev_of(c));
+      if (right < 0 && left < 0) break;
+      const bool go_n = left < 0 || (right >= 0 && degree_[face_of(uint32_t(right))] <= degree_[face_of(uint32_t(left))]);
+      out.push_back(go_n ? token::kN : token::kP);
+      c = uint32_t(go_n ? right : left);
+      emit_vertex(tri[c]);
+      visit(face_of(c));
+      --remaining;
+    }
+  }
+  return subsequences;
+}
+
+}  // namespace edgebench
