@@ -37,9 +37,9 @@ void set_rates(benchmark::State& state, size_t meshes, size_t faces) {
   state.counters["meshes_per_s"] = benchmark::Counter(double(meshes), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void encode_corpus(benchmark::State& state, TraversalPolicy policy) {
+template <typename Encoder>
+void encode_corpus(benchmark::State& state, Encoder encoder) {
   if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
-  HalfEdgeEncoder encoder(policy);
   Tokens tokens;
   for (auto _ : state)
     for (const auto& m : corpus().meshes) {
@@ -49,20 +49,9 @@ void encode_corpus(benchmark::State& state, TraversalPolicy policy) {
   set_rates(state, corpus().meshes.size(), corpus_faces());
 }
 
-void BM_EdgeRunnerEncodeCorpus(benchmark::State& state) { encode_corpus(state, TraversalPolicy::edgerunner()); }
-void BM_MetoEncodeCorpus(benchmark::State& state) { encode_corpus(state, TraversalPolicy::meto()); }
-
-void BM_EdgeRunnerOptEncodeCorpus(benchmark::State& state) {
-  if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
-  OptimizedEncoder encoder;
-  Tokens tokens;
-  for (auto _ : state)
-    for (const auto& m : corpus().meshes) {
-      encoder.encode(m.mesh.quantized, tokens);
-      benchmark::DoNotOptimize(tokens.data());
-    }
-  set_rates(state, corpus().meshes.size(), corpus_faces());
-}
+void BM_EdgeRunnerEncodeCorpus(benchmark::State& state) { encode_corpus(state, HalfEdgeEncoder(TraversalPolicy::edgerunner())); }
+void BM_MetoEncodeCorpus(benchmark::State& state) { encode_corpus(state, HalfEdgeEncoder(TraversalPolicy::meto())); }
+void BM_EdgeRunnerOptEncodeCorpus(benchmark::State& state) { encode_corpus(state, OptimizedEncoder()); }
 
 void BM_EdgeRunnerDecodeCorpus(benchmark::State& state) {
   if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");

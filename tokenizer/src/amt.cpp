@@ -165,16 +165,16 @@ std::vector<int32_t> amt_to_raw(std::span<const int32_t> tokens) {
 DecodeResult amt_decode(std::span<const int32_t> tokens) {
   DecodeResult r;
   r.mesh.bins = kAmtBins;
+  size_t i, end;
+  if ((r.error = detail::sequence_body(tokens, i, end))) return r;
   detail::VertexMerger merger(tokens.size() / 3 + 8);
-  size_t i = !tokens.empty() && tokens[0] == token::kBos ? 1 : 0;
   uint16_t group[3];
   int filled = 0;
   size_t strip_vertices = 0;
   uint32_t a = 0, b = 0;
   auto fail = [&](size_t at, std::string why) { r.error = DecodeError{at, std::move(why)}; return r; };
-  for (; i < tokens.size(); ++i) {
+  for (; i < end; ++i) {
     const int32_t t = tokens[i];
-    if (t == token::kEos) break;
     if (t == token::kB) {
       if (filled != 0 || strip_vertices < 3) return fail(i, "separator inside an incomplete strip");
       strip_vertices = 0;
@@ -191,9 +191,7 @@ DecodeResult amt_decode(std::span<const int32_t> tokens) {
     a = b;
     b = w;
   }
-  for (size_t j = i + (i < tokens.size() ? 1 : 0); j < tokens.size(); ++j)
-    if (tokens[j] != token::kPad) return fail(j, "only PAD may follow EOS");
-  if (filled != 0 || (strip_vertices > 0 && strip_vertices < 3)) return fail(i, "sequence ends inside a strip (truncated)");
+  if (filled != 0 || (strip_vertices > 0 && strip_vertices < 3)) return fail(end, "sequence ends inside a strip (truncated)");
   return r;
 }
 

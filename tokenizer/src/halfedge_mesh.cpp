@@ -5,26 +5,27 @@
 
 namespace edgebench::detail {
 
+void sort_halfedges_by_edge(std::span<const uint32_t> faces, size_t vertex_count, std::vector<uint32_t>& order,
+                            std::vector<uint32_t>& tmp, std::vector<uint32_t>& count) {
+  auto lo = [&](uint32_t h) { return std::min(faces[next_of(h)], faces[prev_of(h)]); };
+  auto hi = [&](uint32_t h) { return std::max(faces[next_of(h)], faces[prev_of(h)]); };
+  order.resize(faces.size());
+  for (uint32_t h = 0; h < order.size(); ++h) order[h] = h;
+  counting_sort(order, tmp, count, vertex_count, hi);
+  counting_sort(tmp, order, count, vertex_count, lo);
+}
+
 void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule rule, std::vector<int32_t>& twin,
                  std::vector<uint32_t>& order, std::vector<uint32_t>& tmp, std::vector<uint32_t>& count) {
+  sort_halfedges_by_edge(faces, vertex_count, order, tmp, count);
   const size_t n = faces.size();
-  auto start = [&](uint32_t h) { return faces[next_of(h)]; };
-  auto end = [&](uint32_t h) { return faces[prev_of(h)]; };
-  auto lo = [&](uint32_t h) { return std::min(start(h), end(h)); };
-  auto hi = [&](uint32_t h) { return std::max(start(h), end(h)); };
-
-  order.resize(n);
-  for (uint32_t h = 0; h < n; ++h) order[h] = h;
-  counting_sort(order, tmp, count, vertex_count, hi);
-  counting_sort(tmp, order, count, vertex_count, lo);  // now by (lo, hi, h): h = order of first sight
-
   twin.assign(n, -1);
   for (size_t i = 0; i < n;) {
     size_t j = i + 1;
-    while (j < n && lo(order[j]) == lo(order[i]) && hi(order[j]) == hi(order[i])) ++j;
+    while (j < n && same_edge(faces, order[i], order[j])) ++j;
     if (j - i >= 2) {
       const uint32_t a = order[i], b = order[i + 1];  // the first two faces seen on this edge
-      const bool opposite = start(a) == end(b);
+      const bool opposite = faces[next_of(a)] == faces[prev_of(b)];
       if (rule == TwinRule::FirstTwoAnyWinding || opposite) {
         twin[a] = int32_t(b);
         twin[b] = int32_t(a);

@@ -28,6 +28,17 @@ void counting_sort(const std::vector<uint32_t>& in, std::vector<uint32_t>& out, 
   for (uint32_t x : in) out[count[key(x)]++] = x;
 }
 
+// order = the half-edges sorted by (min vertex, max vertex) of their edge, ties in order of first
+// sight (h ascending): each undirected edge's half-edges end up next to each other. O(V + F).
+void sort_halfedges_by_edge(std::span<const uint32_t> faces, size_t vertex_count, std::vector<uint32_t>& order,
+                            std::vector<uint32_t>& tmp, std::vector<uint32_t>& count);
+
+// Whether half-edges a and b lie on the same undirected edge.
+inline bool same_edge(std::span<const uint32_t> faces, uint32_t a, uint32_t b) {
+  const uint32_t as = faces[next_of(a)], ae = faces[prev_of(a)], bs = faces[next_of(b)], be = faces[prev_of(b)];
+  return (as == bs && ae == be) || (as == be && ae == bs);
+}
+
 // twin[h] = paired half-edge or -1 (border). Linear time: two stable counting sorts of the
 // half-edges by (min vertex, max vertex), then one scan. The buffers are scratch space.
 void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule rule,

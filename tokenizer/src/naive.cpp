@@ -38,13 +38,13 @@ void naive_encode(const QuantizedMesh& m, Tokens& out) {
 DecodeResult naive_decode(std::span<const int32_t> tokens, int bins) {
   DecodeResult r;
   r.mesh.bins = bins;
+  size_t i, end;
+  if ((r.error = detail::sequence_body(tokens, i, end))) return r;
   detail::VertexMerger merger(tokens.size() / 3 + 8);
-  size_t i = !tokens.empty() && tokens[0] == token::kBos ? 1 : 0;
   uint16_t group[9];
   int filled = 0;
-  for (; i < tokens.size(); ++i) {
+  for (; i < end; ++i) {
     const int32_t t = tokens[i];
-    if (t == token::kEos) break;
     if (!token::is_coordinate(t, bins)) {
       r.error = DecodeError{i, "token " + std::to_string(t) + " is not a coordinate (6.." +
                                    std::to_string(token::kCoord0 + bins - 1) + ")"};
@@ -58,12 +58,7 @@ DecodeResult naive_decode(std::span<const int32_t> tokens, int bins) {
     r.dropped_degenerate += !detail::add_face(r.mesh.faces, a, b, c);
     ++r.subsequences;
   }
-  for (size_t j = i + 1; j < tokens.size(); ++j)
-    if (tokens[j] != token::kPad) {
-      r.error = DecodeError{j, "only PAD may follow EOS"};
-      return r;
-    }
-  if (filled != 0) r.error = DecodeError{tokens.size(), "sequence ends inside a face (truncated)"};
+  if (filled != 0) r.error = DecodeError{end, "sequence ends inside a face (truncated)"};
   return r;
 }
 

@@ -28,25 +28,22 @@ size_t OptimizedEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
   auto start = [tri](uint32_t h) { return tri[next_of(h)]; };
   auto end = [tri](uint32_t h) { return tri[prev_of(h)]; };
 
-  // Half-edges grouped by undirected edge (stable: first sight first); partners of h are the
-  // members of its group that run the other way.
-  build_twins(mesh.faces, mesh.vertex_count(), TwinRule::OppositeDirectionOnly, twin_, order_, tmp_, count_);
-  group_.assign(3 * size_t(F), 0);  // half-edge -> position of its group's first member in order_
-  group_end_.clear();
+  // Half-edges grouped by undirected edge; partners of h are the members of its group that
+  // run the other way.
+  sort_halfedges_by_edge(mesh.faces, mesh.vertex_count(), order_, tmp_, count_);
+  group_.assign(3 * size_t(F), 0);  // half-edge -> its group
+  group_begin_.clear();
   for (uint32_t i = 0; i < order_.size();) {
     uint32_t j = i + 1;
-    auto same = [&](uint32_t a, uint32_t b) {
-      return std::min(start(a), end(a)) == std::min(start(b), end(b)) && std::max(start(a), end(a)) == std::max(start(b), end(b));
-    };
-    while (j < order_.size() && same(order_[i], order_[j])) ++j;
-    for (uint32_t k = i; k < j; ++k) group_[order_[k]] = uint32_t(group_end_.size() / 2);
-    group_end_.push_back(i);  // begin, then end below
-    group_end_.push_back(j);
+    while (j < order_.size() && same_edge(mesh.faces, order_[i], order_[j])) ++j;
+    for (uint32_t k = i; k < j; ++k) group_[order_[k]] = uint32_t(group_begin_.size());
+    group_begin_.push_back(i);
     i = j;
   }
+  group_begin_.push_back(uint32_t(order_.size()));
   auto for_each_partner = [&](uint32_t h, auto&& fn) {
     const uint32_t g = group_[h];
-    for (uint32_t k = group_end_[2 * g]; k < group_end_[2 * g + 1]; ++k) {
+    for (uint32_t k = group_begin_[g]; k < group_begin_[g + 1]; ++k) {
       const uint32_t p = order_[k];
       if (face_of(p) != face_of(h) && start(p) == end(h) && end(p) == start(h)) fn(p);
     }

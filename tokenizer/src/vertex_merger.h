@@ -1,8 +1,12 @@
-// Maps quantized coordinates to vertex indices while decoding: open addressing, linear probing,
-// no allocation per vertex. Shared by every detokenizer.
+// What every detokenizer shares: merging vertices by coordinates (open addressing, linear
+// probing, no allocation per vertex), the sequence frame, and degenerate-face filtering.
 #pragma once
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <vector>
+
+#include "edgebench/tokenizer/tokenizer.h"
 
 namespace edgebench::detail {
 
@@ -48,6 +52,17 @@ class VertexMerger {
   std::vector<Slot> slots_;
   size_t count_ = 0;
 };
+
+// The part of a sequence the AMT and naive decoders read: a leading BOS is skipped, the body
+// ends at the first EOS, after which only PAD may follow. Returns the error for anything else.
+inline std::optional<DecodeError> sequence_body(std::span<const int32_t> t, size_t& begin, size_t& end) {
+  begin = !t.empty() && t[0] == token::kBos ? 1 : 0;
+  end = begin;
+  while (end < t.size() && t[end] != token::kEos) ++end;
+  for (size_t j = end + 1; j < t.size(); ++j)
+    if (t[j] != token::kPad) return DecodeError{j, "only PAD may follow EOS"};
+  return std::nullopt;
+}
 
 // Appends face (a, b, c) unless two of its corners are the same vertex; returns whether it did.
 inline bool add_face(std::vector<uint32_t>& faces, uint32_t a, uint32_t b, uint32_t c) {

@@ -72,8 +72,7 @@ class OptimizedEncoder {
   size_t encode(const QuantizedMesh& mesh, Tokens& out);
 
  private:
-  std::vector<int32_t> twin_;
-  std::vector<uint32_t> order_, tmp_, count_, group_, group_end_, degree_;
+  std::vector<uint32_t> order_, tmp_, count_, group_, group_begin_, degree_;
   std::vector<uint8_t> visited_;
   std::array<std::vector<uint32_t>, 4> buckets_;
 };
