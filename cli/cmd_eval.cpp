@@ -22,6 +22,9 @@ void add_eval(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--tokenizer", o->tokenizer, "tokenizer of .npy predictions")->capture_default_str();
   cmd->add_option("--seed", o->seed, "sampling seed")->capture_default_str();
+  cmd->add_option("--points", o->points, "custom preset: samples per mesh");
+  cmd->add_option("--fscore-tau", o->fscore_tau, "custom preset: F-score threshold (L2, normalized units)");
+  cmd->add_option("--squared", o->squared, "custom preset: squared L2 in the Chamfer terms (true/false)");
   cmd->callback([o] {
     const EvalSummary s = run_eval(*o);
     std::printf("%s", s.table.c_str());

@@ -243,6 +243,16 @@ TEST(Eval, MissingUndecodableAndEmptyPredictionsAreFailuresWithReasons) {
   EXPECT_LT(failed, scored) << "failures are listed before scored samples";
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_NE(run_cli("report eval --eval " + ref + " --out " + report).code, 0) << "not an eval folder";
+
+  // A custom preset from flags is named and described as such.
+  const std::string custom = scratch("eval_custom");
+  ASSERT_EQ(run_cli("eval --pred " + pred + " --ref " + ref + " --out " + custom +
+                    " --preset mav2 --points 500 --fscore-tau 0.01 --squared true").code, 0);
+  const auto c = nlohmann::json::parse(read_file(custom + "/summary.json"));
+  EXPECT_EQ(c["preset"]["name"], "mav2-custom");
+  EXPECT_EQ(c["preset"]["points"], 500);
+  EXPECT_EQ(c["preset"]["distance"], "squared L2");
+  EXPECT_EQ(c["preset"]["fscore_tau"], 0.01);
 }
 
 }  // namespace

@@ -146,8 +146,14 @@ json preset_json(const ChamferPreset& p) {
 }  // namespace
 
 EvalSummary run_eval(const EvalOptions& o) {
-  const ChamferPreset* preset = find_chamfer_preset(o.preset);
-  if (!preset) throw MeshError("unknown preset '" + o.preset + "' (ndc100k, mav2, bpt)");
+  const ChamferPreset* named = find_chamfer_preset(o.preset);
+  if (!named) throw MeshError("unknown preset '" + o.preset + "' (ndc100k, mav2, bpt)");
+  ChamferPreset custom = *named;
+  if (o.points) custom.points = *o.points;
+  if (o.fscore_tau) custom.fscore_tau = *o.fscore_tau;
+  if (o.squared) custom.squared = *o.squared;
+  if (o.points || o.fscore_tau || o.squared) custom.name += "-custom";
+  const ChamferPreset* preset = &custom;
   if (o.match != "uid" && o.match != "name") throw MeshError("--match must be uid or name");
   const auto refs = list_folder(o.ref_dir, o.match, false);
   const auto preds = list_folder(o.pred_dir, o.match, true);

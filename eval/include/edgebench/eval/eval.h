@@ -1,6 +1,7 @@
 // `edgebench eval`: scores a folder of model outputs against reference meshes with a named
 // metric preset, and says exactly what it did.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,7 +13,10 @@ struct EvalOptions {
   std::string match = "uid";      // uid: file name up to its first dot; name: file name without its last extension
   std::string tokenizer = "edgerunner";  // for token predictions (.npy, .json) without a tokenizer field
   uint64_t seed = 0;
-  bool quiet = false;
+  // A custom preset: the named one with these changes (reported under "<name>-custom").
+  std::optional<size_t> points;
+  std::optional<double> fscore_tau;
+  std::optional<bool> squared;
 };
 
 struct EvalSummary {
