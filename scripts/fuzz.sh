@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang (ASan + UBSan) into build-fuzz/ and runs one, or all,
+# for SECONDS each, starting from seed corpora made from generated files and the development
+# corpus (.cache/fuzz/TARGET, git-ignored). A crash leaves its input in .cache/fuzz/crashes/.
+# Usage: scripts/fuzz.sh TARGET|all SECONDS
+#   targets: fuzz_load fuzz_detokenize fuzz_shard fuzz_config fuzz_token_file
+set -euo pipefail
+cd "$(dirname "$0")/.."
+TARGET=${1:?usage: scripts/fuzz.sh TARGET|all SECONDS}
+SECONDS_EACH=${2:-60}
+TARGETS=(fuzz_load fuzz_detokenize fuzz_shard fuzz_config fuzz_token_file)
+[ "$TARGET" = all ] || TARGETS=("$TARGET")
+
+scripts/install-deps.sh
+scripts/build.sh >/dev/null  # the CLI makes the seeds
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEDGEBENCH_FUZZ=ON \
+  -DEDGEBENCH_TESTS=OFF -DEDGEBENCH_BENCH=OFF -DEDGEBENCH_PYTHON=OFF >/dev/null
+cmake --build build-fuzz -j "$(nproc)" --target "${TARGETS[@]}" >/dev/null
+CORPUS=$(scripts/fetch-corpus.sh)
+SEEDS=.cache/fuzz
+mkdir -p "$SEEDS/crashes"
+
+make_seeds() {  # target -> fills $SEEDS/target once
+  local t=$1 dir=$SEEDS/$1
+  [ -d "$dir" ] && return
+  mkdir -p "$dir"
+  local work
+  work=$(mktemp -d)
+  case $t in
+    fuzz_load)
+      /usr/bin/python3 - "$CORPUS" "$dir" <<'PY'
+import pathlib, sys
+exts = [".obj", ".ply", ".off", ".stl", ".glb", ".gltf", ".3ds", ".ac", ".b3d", ".ase", ".dae", ".fbx", ".x"]
+root, out = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+count = {}
+for p in sorted(root.rglob("*")):
+    e = p.suffix.lower()
+    if e in exts and p.stat().st_size < 200_000 and count.get(e, 0) < 25:
+        count[e] = count.get(e, 0) + 1
+        (out / f"{e[1:]}-{count[e]}").write_bytes(bytes([exts.index(e)]) + p.read_bytes())
+cube = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n"
+(out / "obj-cube").write_bytes(bytes([0]) + cube)
+(out / "off-quad").write_bytes(bytes([2]) + b"OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n")
+PY
+      ;;
+    fuzz_detokenize|fuzz_token_file)
+      local i=0
+      for f in $(find "$CORPUS" -name '*.obj' | sort | head -20); do
+        i=$((i + 1))
+        build/bin/edgebench tokenize --tokenizer edgerunner "$f" --out "$work/$i.npy" 2>/dev/null || continue
+        build/bin/edgebench tokenize --tokenizer amt "$f" --out "$work/$i.json" 2>/dev/null || true
+        if [ "$t" = fuzz_detokenize ]; then
+          tail -c +129 "$work/$i.npy" > "$dir/seq-$i"   # the int16 payload after the 128-byte header
+        else
+          cp "$work/$i.npy" "$work/$i.json" "$dir/" 2>/dev/null || true
+        fi
+      done
+      ;;
+    fuzz_shard)
+      mkdir -p "$work/in"
+      for f in $(find "$CORPUS" -name '*.obj' | sort | head -6); do cp "$f" "$work/in/"; done
+      build/bin/edgebench prep --quiet --input "$work/in" --out "$work/out" --points 8 --config <(echo '{"shard_max_samples": 2}') >/dev/null
+      cp "$work"/out/shard-*.tar "$dir/"
+      ;;
+    fuzz_config)
+      echo '{"points": 16, "augment": 2, "tokenizer": "meto"}' > "$dir/a.json"
+      echo '{"bound": 0.8, "bins": 256, "shard_max_samples": 3, "seed": 7}' > "$dir/b.json"
+      echo '{}' > "$dir/c.json"
+      ;;
+  esac
+  rm -rf "$work"
+}
+
+for t in "${TARGETS[@]}"; do
+  make_seeds "$t"
+  echo "== $t for ${SECONDS_EACH}s"
+  build-fuzz/fuzz/"$t" -max_total_time="$SECONDS_EACH" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
+    -artifact_prefix="$SEEDS/crashes/$t-" "$SEEDS/$t" 2>&1 | grep -E "^#[0-9]+.*(DONE|pulse)|stat::|ERROR|SUMMARY|Done" | tail -8
+done
