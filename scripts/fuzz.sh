@@ -15,7 +15,8 @@ scripts/install-deps.sh
 scripts/build.sh >/dev/null  # the CLI makes the seeds
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEDGEBENCH_FUZZ=ON \
   -DEDGEBENCH_TESTS=OFF -DEDGEBENCH_BENCH=OFF -DEDGEBENCH_PYTHON=OFF >/dev/null
-cmake --build build-fuzz -j "$(nproc)" --target "${TARGETS[@]}" >/dev/null
+cmake --build build-fuzz -j "$(nproc)" --target "${TARGETS[@]}" > build-fuzz.log 2>&1 ||
+  { tail -30 build-fuzz.log; exit 1; }
 CORPUS=$(scripts/fetch-corpus.sh)
 SEEDS=.cache/fuzz
 mkdir -p "$SEEDS/crashes"
@@ -74,6 +75,6 @@ PY
 for t in "${TARGETS[@]}"; do
   make_seeds "$t"
   echo "== $t for ${SECONDS_EACH}s"
-  build-fuzz/fuzz/"$t" -max_total_time="$SECONDS_EACH" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
+  build-fuzz/bin/"$t" -max_total_time="$SECONDS_EACH" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
     -artifact_prefix="$SEEDS/crashes/$t-" "$SEEDS/$t" 2>&1 | grep -E "^#[0-9]+.*(DONE|pulse)|stat::|ERROR|SUMMARY|Done" | tail -8
 done

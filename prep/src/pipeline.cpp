@@ -225,7 +225,8 @@ PrepSummary run_prep(const PrepOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   check_prep_config(o.config);
   const std::vector<InputItem> inputs = list_inputs(o.input);
-  const auto [begin, end] = part_range(inputs.size(), o.part);
+  const auto range = part_range(inputs.size(), o.part);
+  const size_t begin = range.first, end = range.second;  // plain names: lambdas below capture them
   const fs::path out(o.out);
   std::error_code ec;
   fs::create_directories(out, ec);
