@@ -11,7 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (size_t i = 0; i < tokens.size(); ++i) {  // mostly small ids, sometimes anything
     int16_t v;
     std::memcpy(&v, data + 2 * i, 2);
-    tokens[i] = (v & 0x4000) ? int32_t(v) * 65599 : (v & 0x3ff);
+    tokens[i] = (v & 0x4000) ? int32_t(int64_t(v) * 65536) : (v & 0x3ff);
   }
   for (auto kind : edgebench::all_tokenizers()) {
     const edgebench::DecodeResult d = edgebench::detokenize(kind, tokens);
