@@ -1,9 +1,13 @@
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
 #include "commands.h"
 
 int main(int argc, char** argv) {
+  // Over a file-size limit (ulimit -f), write() should fail with EFBIG and reach our error
+  // handling (a clear message, no half shard under a final name) instead of killing us.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"edgebench: tokenize, prepare and evaluate artistic meshes (EdgeRunner family)"};
   app.require_subcommand(1);
   edgebench::cli::add_tokenize(app);

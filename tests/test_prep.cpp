@@ -177,6 +177,31 @@ TEST_F(Prep, FourPartsMergedHoldTheSamplesOfOneFullRun) {
   EXPECT_EQ(read_file(full + "/failures.jsonl"), read_file(merged + "/failures.jsonl"));
 }
 
+TEST_F(Prep, FullDiskOrUnwritableOutputGivesAClearErrorAndNoHalfShard) {
+  const std::string out = scratch("prep_full_disk");
+  // ulimit -f: files may not grow past ~4 MB, as on a full disk.
+  const std::string cmd = "bash -c 'ulimit -f 4096; exec " + std::string(EDGEBENCH_CLI) + " prep --quiet --input " + kCorpus +
+                          " --out " + out + "' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string output;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) output.append(buf, n);
+  const int status = pclose(p);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << output;
+  EXPECT_NE(output.find("cannot write"), std::string::npos) << output;
+  EXPECT_NE(output.find("File too large"), std::string::npos) << output;
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_NE(e.path().extension(), ".tmp") << "temporary shard left behind";
+    if (e.path().extension() == ".tar") {
+      EXPECT_NO_THROW(read_shard(e.path().string()));
+    }
+  }
+  std::ofstream(scratch("prep_blocked") + "/file") << "x";
+  const auto blocked = run_cli("prep --quiet --input " + kCorpus + " --out " + std::string(EDGEBENCH_TEST_TMP) + "/prep_blocked/file/out");
+  EXPECT_EQ(blocked.code, 1);
+  EXPECT_NE(blocked.output.find("cannot create the output folder"), std::string::npos) << blocked.output;
+}
+
 TEST(PrepParts, SplitsAreContiguousAndCoverEverything) {
   size_t covered = 0;
   for (size_t i = 0; i < 7; ++i) {

@@ -4,6 +4,7 @@
 #include <archive_entry.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "edgebench/core/mesh.h"
@@ -12,7 +13,9 @@ namespace edgebench {
 namespace {
 std::string error_of(archive* a) {
   const char* e = archive_error_string(a);
-  return e ? e : "unknown error";
+  std::string out = e ? e : "unknown error";
+  if (archive_errno(a) > 0) out += std::string(" (") + std::strerror(archive_errno(a)) + ")";  // e.g. No space left on device
+  return out;
 }
 }  // namespace
 
