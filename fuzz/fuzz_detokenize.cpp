@@ -17,9 +17,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const edgebench::DecodeResult d = edgebench::detokenize(kind, tokens);
     if (d.error && d.error->index > tokens.size()) __builtin_trap();
   }
-  const auto v = edgebench::validate_sequence(tokens, 512, size % 2);
-  const auto d = edgebench::decode_edgerunner(tokens);
-  if (v.valid != d.ok()) __builtin_trap();  // one grammar for both
+  edgebench::validate_sequence(tokens, 512, /*require_bos_eos=*/true);
+  const auto v = edgebench::validate_sequence(tokens, 512, false);
+  const auto d = edgebench::decode_edgerunner(tokens);  // lenient, like the lenient validator
+  if (v.valid != d.ok() || (!v.valid && v.error_index != d.error->index)) __builtin_trap();  // one grammar for both
   edgebench::Grammar g;
   std::vector<uint8_t> mask(518);
   for (int32_t t : tokens) {

@@ -72,8 +72,12 @@ PY
   rm -rf "$work"
 }
 
+export LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp
 for t in "${TARGETS[@]}"; do
   make_seeds "$t"
+  for regression in tests/fuzz-regressions/"$t"-*; do  # inputs that once failed, replayed first
+    [ -f "$regression" ] && build-fuzz/bin/"$t" "$regression" >/dev/null 2>&1 || { [ -f "$regression" ] && echo "regression $regression fails" && exit 1; }
+  done
   echo "== $t for ${SECONDS_EACH}s"
   build-fuzz/bin/"$t" -max_total_time="$SECONDS_EACH" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
     -artifact_prefix="$SEEDS/crashes/$t-" "$SEEDS/$t" 2>&1 | grep -E "^#[0-9]+.*(DONE|pulse)|stat::|ERROR|SUMMARY|Done" | tail -8
