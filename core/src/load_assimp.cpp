@@ -158,6 +158,10 @@ Material convert_material(const aiMaterial* m) {
 
 }  // namespace
 
+std::string reason_without_path(const std::string& message, const std::string& path) {
+  return message.rfind(path + ": ", 0) == 0 ? message.substr(path.size() + 2) : message;
+}
+
 bool is_supported_mesh_file(const std::string& path) {
   // assimp's extension list, read once: building an Importer costs about a millisecond.
   static const std::set<std::string> extensions = [] {

@@ -88,9 +88,7 @@ json score(const std::string& uid, const fs::path& pred_path, const fs::path& re
   try {
     pred = load_prediction(pred_path, o.tokenizer);
   } catch (const std::exception& e) {
-    std::string why = e.what();
-    if (why.rfind(pred_path.string() + ": ", 0) == 0) why = why.substr(pred_path.string().size() + 2);
-    r["status"] = "failed", r["reason"] = why;
+    r["status"] = "failed", r["reason"] = reason_without_path(e.what(), pred_path.string());
     return r;
   }
   if (pred.sequence) r["sequence"] = sequence_json(*pred.sequence);

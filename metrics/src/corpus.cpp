@@ -55,8 +55,7 @@ Corpus load_corpus(const std::vector<std::string>& files, const CorpusOptions& o
       else
         slots[i].mesh = std::move(m);
     } catch (const std::exception& e) {
-      std::string what = e.what();
-      slots[i].error = what.rfind(files[i], 0) == 0 ? what.substr(files[i].size() + 2) : what;
+      slots[i].error = reason_without_path(e.what(), files[i]);
     }
   });
   Corpus corpus;

@@ -14,10 +14,6 @@
 namespace edgebench::prep {
 namespace {
 
-std::string strip_path(const std::string& message, const std::string& path) {
-  return message.rfind(path + ": ", 0) == 0 ? message.substr(path.size() + 2) : message;
-}
-
 // The face-count filter, or an empty string when the mesh passes.
 std::string face_count_problem(const QuantizedMesh& m, const PrepConfig& c) {
   const size_t f = m.face_count();
@@ -108,7 +104,7 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
     validate_mesh(welded);
   } catch (const std::exception& e) {
     {
-      fail("load", strip_path(e.what(), item.path));
+      fail("load", reason_without_path(e.what(), item.path));
       return out;
     }
   }

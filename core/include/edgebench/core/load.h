@@ -17,6 +17,9 @@ struct LoadOptions {
 // without triangles. Cost: one assimp import plus O(V + F) copying.
 Mesh load_mesh(const std::string& path, const LoadOptions& options = {});
 
+// A MeshError's message without its leading "<path>: " (for logs that name the file anyway).
+std::string reason_without_path(const std::string& message, const std::string& path);
+
 // True when assimp has an importer for the file's extension.
 bool is_supported_mesh_file(const std::string& path);
 
