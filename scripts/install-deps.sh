@@ -13,6 +13,7 @@ PACKAGES=(
   libopenmesh-dev libcgal-dev libembree-dev libopenimageio-dev libopenexr-dev libarchive-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
   chromium                           # the report test opens the HTML in headless Chromium
+  clang libclang-rt-14-dev           # libFuzzer targets (scripts/fuzz.sh)
 )
 
 missing=()
