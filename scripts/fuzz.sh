@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets with clang (ASan + UBSan) into build-fuzz/ and runs one, or all,
 # for SECONDS each, starting from seed corpora made from generated files and the development
 # corpus (.cache/fuzz/TARGET, git-ignored). A crash leaves its input in .cache/fuzz/crashes/.
-# Usage: scripts/fuzz.sh TARGET|all SECONDS
+# Usage: scripts/fuzz.sh TARGET|all SECONDS   (FUZZ_SEED=N fixes libFuzzer's random seed, as CI does)
 #   targets: fuzz_load fuzz_detokenize fuzz_shard fuzz_config fuzz_token_file
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -79,6 +79,6 @@ for t in "${TARGETS[@]}"; do
     [ -f "$regression" ] && build-fuzz/bin/"$t" "$regression" >/dev/null 2>&1 || { [ -f "$regression" ] && echo "regression $regression fails" && exit 1; }
   done
   echo "== $t for ${SECONDS_EACH}s"
-  build-fuzz/bin/"$t" -max_total_time="$SECONDS_EACH" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
+  build-fuzz/bin/"$t" -max_total_time="$SECONDS_EACH" -seed="${FUZZ_SEED:-0}" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
     -artifact_prefix="$SEEDS/crashes/$t-" "$SEEDS/$t" 2>&1 | grep -E "^#[0-9]+.*(DONE|pulse)|stat::|ERROR|SUMMARY|Done" | tail -8
 done
