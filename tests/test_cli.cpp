@@ -99,6 +99,20 @@ TEST(Cli, InvalidSequenceFailsWithAClearMessage) {
   EXPECT_NE(r.output.find("notjson.json"), std::string::npos) << r.output;
 }
 
+TEST(Cli, NumbersThatDoNotFitAreRefusedNotUndefined) {
+  // Found by fuzz_token_file / fuzz_config: get<int>() of 1e300 is undefined behaviour.
+  std::ofstream(tmp("huge.json")) << R"({"tokens": [5, 1e30]})";
+  CliRun r = run("detokenize " + tmp("huge.json") + " --out " + tmp("huge.obj"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("token 1: 1e+30 is out of range"), std::string::npos) << r.output;
+  std::ofstream(tmp("frac.json")) << R"({"tokens": [5, 6.5]})";
+  EXPECT_NE(run("detokenize " + tmp("frac.json") + " --out " + tmp("huge.obj")).output.find("not a whole number"), std::string::npos);
+  std::ofstream(tmp("bins.json")) << R"({"bins": 1e300})";
+  r = run("prep --input " + tmp("stats_in") + " --out " + tmp("never") + " --config " + tmp("bins.json"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("config key 'bins'"), std::string::npos) << r.output;
+}
+
 TEST(Cli, TokenizeReportsBadInput) {
   const CliRun r = run("tokenize --tokenizer edgerunner " + tmp("does-not-exist.obj") + " --out " + tmp("x.json"));
   EXPECT_EQ(r.code, 1);

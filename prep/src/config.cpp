@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "edgebench/core/json_number.h"
 #include "edgebench/tokenizer/tokenizer.h"
 
 namespace edgebench {
@@ -33,7 +34,9 @@ nlohmann::json to_json(const PrepConfig& c) {
 
 template <typename T>
 void take(const nlohmann::json& j, const char* key, T& field) {
-  if (j.contains(key)) field = j.at(key).get<T>();
+  if (!j.contains(key)) return;
+  if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string>) field = j.at(key).get<T>();
+  else field = json_number<T>(j.at(key), std::string("config key '") + key + "'");
 }
 
 }  // namespace
@@ -65,6 +68,8 @@ void apply_prep_config_json(PrepConfig& c, const std::string& text, const std::s
     take(j, "max_input_faces", c.max_input_faces);
     take(j, "seed", c.seed);
   } catch (const nlohmann::json::exception& e) {
+    throw MeshError(source + ": " + e.what());
+  } catch (const MeshError& e) {
     throw MeshError(source + ": " + e.what());
   }
 }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "edgebench/core/json_number.h"
 #include "edgebench/core/npy.h"
 
 namespace edgebench {
@@ -56,13 +57,17 @@ TokenFile read_token_file(const std::string& path, std::optional<TokenizerKind> 
     try {
       in >> j;
       const auto& tokens = j.is_array() ? j : j.at("tokens");
-      file.tokens = narrow(tokens.get<std::vector<int64_t>>(), path);
+      if (!tokens.is_array()) throw MeshError(path + ": \"tokens\" must be an array");
+      std::vector<int64_t> values;
+      values.reserve(tokens.size());
+      for (size_t i = 0; i < tokens.size(); ++i) values.push_back(json_number<int64_t>(tokens[i], path + ": token " + std::to_string(i)));
+      file.tokens = narrow(values, path);
       if (j.is_object() && j.contains("tokenizer")) {
         auto k = parse_tokenizer_name(j["tokenizer"].get<std::string>());
         if (!k) throw MeshError(path + ": unknown tokenizer '" + j["tokenizer"].get<std::string>() + "'");
         file.tokenizer = *k;
       }
-      if (j.is_object() && j.contains("bins")) file.bins = j["bins"].get<int>();
+      if (j.is_object() && j.contains("bins")) file.bins = json_number<int>(j["bins"], path + ": bins");
     } catch (const nlohmann::json::exception& e) {
       throw MeshError(path + ": not a token file: " + e.what());
     }
