@@ -5,7 +5,9 @@
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
+#include <atomic>
 #include <chrono>
+#include <exception>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -252,22 +254,34 @@ PrepSummary run_prep(const PrepOptions& o) {
     tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::info::default_concurrency());
     size_t next = state.next_input;
     const PrepConfig& config = o.config;
+    // A write error (disk full) stops the reader and lets the items in flight drain, instead of
+    // cancelling the pipeline (which would abandon them); it is rethrown after the pipeline.
+    std::exception_ptr write_error;
+    std::atomic<bool> failed{false};
     arena.execute([&] {
       using Item = std::shared_ptr<ProcessedInput>;
       tbb::parallel_pipeline(
           size_t(4 * arena.max_concurrency()),
           tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
                                          [&](tbb::flow_control& fc) -> size_t {
-                                           if (next >= end) fc.stop();
+                                           if (next >= end || failed.load(std::memory_order_acquire)) fc.stop();
                                            return next++;
                                          }) &
               tbb::make_filter<size_t, Item>(tbb::filter_mode::parallel,
                                              [&](size_t i) { return std::make_shared<ProcessedInput>(process_input(i, inputs[i], config)); }) &
               tbb::make_filter<Item, void>(tbb::filter_mode::serial_in_order, [&](const Item& p) {
-                writer.consume(*p);
+                if (failed.load(std::memory_order_relaxed)) return;
+                try {
+                  writer.consume(*p);
+                } catch (...) {
+                  write_error = std::current_exception();
+                  failed.store(true, std::memory_order_release);
+                  return;
+                }
                 progress.update(p->index + 1 - begin, writer.failures());
               }));
     });
+    if (write_error) std::rethrow_exception(write_error);
     writer.finish();
   }
   progress.finish(end - begin, writer.failures());
