@@ -18,13 +18,7 @@ std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inpu
   for (const std::string& input : inputs) {
     std::error_code ec;
     if (fs::is_directory(input, ec)) {
-      std::vector<std::string> found;
-      for (auto it = fs::recursive_directory_iterator(input, fs::directory_options::skip_permission_denied, ec);
-           it != fs::recursive_directory_iterator(); it.increment(ec)) {
-        if (ec) break;
-        if (it->is_regular_file(ec) && is_mesh_file_for_scan(it->path().string())) found.push_back(it->path().string());
-      }
-      std::sort(found.begin(), found.end());
+      const auto found = list_mesh_files(input);
       files.insert(files.end(), found.begin(), found.end());
     } else if (fs::exists(input, ec)) {
       files.push_back(input);

@@ -18,14 +18,8 @@ namespace {
 
 std::vector<InputItem> scan_folder(const fs::path& root) {
   std::vector<InputItem> items;
-  std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(root, fs::directory_options::skip_permission_denied, ec);
-       it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (ec) break;
-    if (it->is_regular_file(ec) && is_mesh_file_for_scan(it->path().string()))
-      items.push_back({fs::relative(it->path(), root).generic_string(), it->path().string()});
-  }
-  std::sort(items.begin(), items.end(), [](const InputItem& a, const InputItem& b) { return a.path < b.path; });
+  for (const std::string& path : list_mesh_files(root.string()))
+    items.push_back({fs::relative(path, root).generic_string(), path});
   return items;
 }
 

@@ -3,6 +3,7 @@
 // polygons are triangulated, points and lines are dropped.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "edgebench/core/mesh.h"
 
@@ -26,5 +27,8 @@ bool is_supported_mesh_file(const std::string& path);
 // What a folder scan picks up: supported extensions except generic ones (.xml, which assimp
 // claims for Ogre and Irrlicht scenes but which game folders use for configuration).
 bool is_mesh_file_for_scan(const std::string& path);
+
+// Every file below `folder` that is_mesh_file_for_scan accepts, sorted by path.
+std::vector<std::string> list_mesh_files(const std::string& folder);
 
 }  // namespace edgebench
