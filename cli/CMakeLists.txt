@@ -6,6 +6,7 @@ add_executable(edgebench
   cmd_prep.cpp
   cmd_eval.cpp
   cmd_report.cpp
+  cmd_render.cpp
 )
-target_link_libraries(edgebench PRIVATE edgebench_reports edgebench_eval edgebench_prep edgebench_metrics edgebench_tokenizer edgebench_core
+target_link_libraries(edgebench PRIVATE edgebench_render edgebench_reports edgebench_eval edgebench_prep edgebench_metrics edgebench_tokenizer edgebench_core
   CLI11::CLI11 nlohmann_json::nlohmann_json)

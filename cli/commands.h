@@ -13,6 +13,7 @@ void add_merge(CLI::App& app);
 void add_eval(CLI::App& app);
 void add_metrics(CLI::App& app);
 void add_report(CLI::App& app);
+void add_render(CLI::App& app);
 
 // Thrown by a subcommand to end the program with this exit code after printing the message.
 struct Exit {

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   edgebench::cli::add_detokenize(app);
   edgebench::cli::add_stats(app);
   edgebench::cli::add_prep(app);
+  edgebench::cli::add_render(app);
   edgebench::cli::add_merge(app);
   edgebench::cli::add_eval(app);
   edgebench::cli::add_metrics(app);

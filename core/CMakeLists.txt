@@ -5,6 +5,8 @@ add_library(edgebench_core
   src/quantize_mesh.cpp
   src/npy.cpp
   src/sample_surface.cpp
+  src/list_inputs.cpp
+  src/progress.cpp
 )
 target_include_directories(edgebench_core PUBLIC include)
-target_link_libraries(edgebench_core PRIVATE assimp::assimp)
+target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json)

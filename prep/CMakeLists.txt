@@ -10,7 +10,6 @@ add_library(edgebench_prep
   src/process_input.cpp
   src/pipeline.cpp
   src/merge.cpp
-  src/progress.cpp
   src/journal.cpp
 )
 target_include_directories(edgebench_prep PUBLIC include PRIVATE src)

@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <set>
 #include <filesystem>
 
@@ -142,18 +143,49 @@ void check_declared_counts(const std::string& path, const std::string& ext) {
   }
 }
 
-Material convert_material(const aiMaterial* m) {
+// A texture is kept when it is embedded or a file inside the input's folder; otherwise the
+// material keeps only its name and the renderer falls back to the base colour (and says so).
+Material convert_material(const aiScene* scene, const aiMaterial* m, ConfinedIOSystem& io, const fs::path& folder) {
   Material out;
   aiColor4D c;
-  if (m->Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS || m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) {
+  const bool pbr = m->Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS;
+  if (pbr || m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) {
     out.base_color[0] = c.r, out.base_color[1] = c.g, out.base_color[2] = c.b, out.base_color[3] = c.a;
   }
   aiString tex;
-  if (m->GetTexture(aiTextureType_BASE_COLOR, 0, &tex) == AI_SUCCESS ||
-      m->GetTexture(aiTextureType_DIFFUSE, 0, &tex) == AI_SUCCESS) {
-    out.base_color_texture = tex.C_Str();
-  }
+  if (m->GetTexture(aiTextureType_BASE_COLOR, 0, &tex) != AI_SUCCESS &&
+      m->GetTexture(aiTextureType_DIFFUSE, 0, &tex) != AI_SUCCESS)
+    return out;
+  out.base_color_texture = tex.C_Str();
+  // glTF's baseColorFactor multiplies its texture; a diffuse map in older formats (OBJ's
+  // map_Kd) replaces the diffuse colour, as Blender's importers read it (exporters often
+  // write Kd 0 next to a map).
+  if (!pbr) out.base_color[0] = out.base_color[1] = out.base_color[2] = 1.0f;
+  if (scene->GetEmbeddedTexture(tex.C_Str())) return out;  // resolved to an image by the caller
+  const std::string file = (folder / fs::path(out.base_color_texture)).lexically_normal().string();
+  if (io.Exists(file.c_str())) out.texture_file = file;
   return out;
+}
+
+// Compressed embedded textures (PNG/JPEG in a GLB) are kept as bytes; raw ARGB ones
+// (mHeight != 0, rare) are not, and their materials fall back to the base colour.
+void keep_embedded_textures(const aiScene* scene, Mesh& mesh) {
+  std::map<const aiTexture*, int> kept;
+  for (Material& material : mesh.materials) {
+    const aiTexture* t = material.base_color_texture.empty() ? nullptr : scene->GetEmbeddedTexture(material.base_color_texture.c_str());
+    if (!t || t->mHeight != 0 || !t->pcData) continue;
+    if (auto it = kept.find(t); it != kept.end()) {
+      material.texture_image = it->second;
+      continue;
+    }
+    kept[t] = int(mesh.images.size());
+    EncodedImage image;
+    image.format = t->achFormatHint;
+    const auto* bytes = reinterpret_cast<const uint8_t*>(t->pcData);
+    image.bytes.assign(bytes, bytes + t->mWidth);
+    material.texture_image = int(mesh.images.size());
+    mesh.images.push_back(std::move(image));
+  }
 }
 
 }  // namespace
@@ -236,8 +268,10 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   if (mesh.face_count() == 0) throw MeshError(path + ": no triangles in the file");
   validate_mesh(mesh);
   if (options.keep_attributes) {
+    const fs::path folder = fs::absolute(path).parent_path();
     for (unsigned i = 0; i < scene->mNumMaterials; ++i)
-      mesh.materials.push_back(convert_material(scene->mMaterials[i]));
+      mesh.materials.push_back(convert_material(scene, scene->mMaterials[i], *io, folder));
+    keep_embedded_textures(scene, mesh);
   }
   return mesh;
 } catch (const MeshError& e) {

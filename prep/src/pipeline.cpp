@@ -19,7 +19,7 @@
 #include "edgebench/prep/shard.h"
 #include "journal.h"
 #include "prep_internal.h"
-#include "progress.h"
+#include "edgebench/core/progress.h"
 
 namespace edgebench {
 namespace fs = std::filesystem;
@@ -249,7 +249,7 @@ PrepSummary run_prep(const PrepOptions& o) {
   summary.inputs = end - begin;
   summary.resumed_inputs = state.next_input - begin;
   OrderedWriter writer(out, o.config, state);
-  Progress progress(end - begin, state.next_input - begin, o.quiet);
+  Progress progress("prep", "meshes", end - begin, state.next_input - begin, o.quiet);
   if (!state.finished) {
     tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::info::default_concurrency());
     size_t next = state.next_input;

@@ -11,7 +11,15 @@ namespace edgebench {
 // Material data kept from the source file for later rendering.
 struct Material {
   float base_color[4] = {0.8f, 0.8f, 0.8f, 1.0f};  // linear RGBA (glTF baseColorFactor, diffuse)
-  std::string base_color_texture;                   // path relative to the source file, may be empty
+  std::string base_color_texture;  // as the file names it: a relative path, "*N" (embedded), or empty
+  std::string texture_file;        // that texture as a readable file inside the input's folder, or empty
+  int texture_image = -1;          // that texture as an index into Mesh::images (GLB), or -1
+};
+
+// An image embedded in the source file (GLB buffer views), still encoded.
+struct EncodedImage {
+  std::string format;          // file extension without the dot: "png", "jpg", ...
+  std::vector<uint8_t> bytes;
 };
 
 // Triangle mesh with float positions. Attribute arrays are either empty or sized per vertex.
@@ -23,6 +31,7 @@ struct Mesh {
   std::vector<float> colors;         // 4 per vertex (RGBA), or empty
   std::vector<uint32_t> face_material;  // 1 per triangle, or empty
   std::vector<Material> materials;
+  std::vector<EncodedImage> images;
 
   size_t vertex_count() const { return positions.size() / 3; }
   size_t face_count() const { return faces.size() / 3; }

@@ -1,22 +1,12 @@
-// What `prep` reads: a folder (searched recursively) or a manifest, split into parts for
-// cluster job arrays.
+// How `prep` splits its inputs (edgebench/core/inputs.h) into parts for cluster job arrays.
 #pragma once
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "edgebench/core/inputs.h"
+
 namespace edgebench {
-
-struct InputItem {
-  std::string uid;   // stable name of the input (folder: path below the folder; manifest: given or the path)
-  std::string path;
-};
-
-// A folder: every mesh file below it, sorted by path. A manifest (any other file): one input
-// per line, `PATH` or `PATH<TAB>UID`, `#` comments; or JSON Lines `{"uid": ..., "path": ...}`
-// (.jsonl). Relative manifest paths are relative to the manifest's folder.
-// Throws MeshError for a missing input or a malformed manifest line (naming the line).
-std::vector<InputItem> list_inputs(const std::string& folder_or_manifest);
 
 struct Part {
   size_t index = 0;

@@ -1,13 +1,13 @@
-#include "progress.h"
+#include "edgebench/core/progress.h"
 
 #include <unistd.h>
 
 #include <cstdio>
 
-namespace edgebench::prep {
+namespace edgebench {
 
-Progress::Progress(size_t total, size_t already_done, bool quiet)
-    : total_(total), start_done_(already_done), quiet_(quiet), tty_(isatty(STDERR_FILENO) == 1),
+Progress::Progress(const char* label, const char* unit, size_t total, size_t already_done, bool quiet)
+    : label_(label), unit_(unit), total_(total), start_done_(already_done), quiet_(quiet), tty_(isatty(STDERR_FILENO) == 1),
       start_(Clock::now()), last_(start_) {}
 
 void Progress::update(size_t done, size_t failures) {
@@ -26,9 +26,9 @@ void Progress::print(size_t done, size_t failures, bool final) {
   const double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
   const double rate = seconds > 0 ? double(done - start_done_) / seconds : 0;
   const double eta = rate > 0 ? double(total_ - done) / rate : 0;
-  std::fprintf(stderr, "%sprep: %zu/%zu inputs, %.1f meshes/s, ETA %.0f s, %zu failures%s", tty_ ? "\r" : "", done,
-               total_, rate, eta, failures, tty_ && !final ? "   " : "\n");
+  std::fprintf(stderr, "%s%s: %zu/%zu inputs, %.1f %s/s, ETA %.0f s, %zu failures%s", tty_ ? "\r" : "", label_, done,
+               total_, rate, unit_, eta, failures, tty_ && !final ? "   " : "\n");
   std::fflush(stderr);
 }
 
-}  // namespace edgebench::prep
+}  // namespace edgebench

@@ -3,20 +3,22 @@
 #include <chrono>
 #include <cstddef>
 
-namespace edgebench::prep {
+namespace edgebench {
 
 class Progress {
  public:
-  Progress(size_t total, size_t already_done, bool quiet);
+  // `label` starts each line ("prep", "render"); `unit` names what is counted per second.
+  Progress(const char* label, const char* unit, size_t total, size_t already_done, bool quiet);
   void update(size_t done, size_t failures);  // cheap when nothing is due
   void finish(size_t done, size_t failures);
 
  private:
   void print(size_t done, size_t failures, bool final);
   using Clock = std::chrono::steady_clock;
+  const char *label_, *unit_;
   size_t total_, start_done_;
   bool quiet_, tty_;
   Clock::time_point start_, last_;
 };
 
-}  // namespace edgebench::prep
+}  // namespace edgebench

@@ -1,0 +1,56 @@
+// edgebench render --input MESH|DIR|MANIFEST --out OUT [--views all|front|LIST] [--res 512]
+//                  [--spp N] [--distance D | --distance-range A,B] [--random-elevation] [--seed S]
+//                  [--cameras FILE...] [--threads N] [--preview] [--contact-sheet PNG] [--resume]
+#include <cstdio>
+#include <optional>
+#include <stdexcept>
+
+#include "commands.h"
+#include "edgebench/render/batch.h"
+
+namespace edgebench::cli {
+
+void add_render(CLI::App& app) {
+  struct Args {
+    render::RenderBatchOptions options;
+    std::string views = "all";
+    std::optional<double> distance;
+    std::vector<double> distance_range;
+    uint64_t seed = 0;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("render", "Render G-Objaverse-style conditioning views with Embree (SPEC 6)");
+  cmd->add_option("--input", a->options.input, "mesh file, folder (searched recursively) or manifest")->required();
+  cmd->add_option("--out", a->options.out, "output folder: OUT/<object>/NNNNN{.png,_albedo.png,_nd.exr,.json}")->required();
+  cmd->add_option("--views", a->views, "all (40), front (12-23, 33-39) or a list such as 0,5,12-23");
+  cmd->add_option("--res", a->options.layout.resolution, "image width and height in pixels (default 512)");
+  cmd->add_option("--spp", a->options.render.spp, "jittered samples per pixel for colour and alpha (default 4)");
+  auto* d = cmd->add_option("--distance", a->distance, "camera distance from the object's centre (default 2.0; the object is 1 across)");
+  cmd->add_option("--distance-range", a->distance_range, "A,B: one distance per object drawn from the seed")->delimiter(',')->expected(2)->excludes(d);
+  cmd->add_flag("--random-elevation", a->options.layout.random_elevation, "draw elevations in SPEC 6's ranges (default: ring A 20, ring B 0 degrees)");
+  cmd->add_option("--seed", a->seed, "seed of distances, elevations and jitter (default 0)");
+  cmd->add_option("--cameras", a->options.camera_files, "render exactly these camera JSON files (NNNNN.json names the view)");
+  cmd->add_option("--threads", a->options.threads, "threads (0 = all cores); images do not depend on it");
+  cmd->add_flag("--preview", a->options.render.preview, "wireframe with back faces tinted: NNNNN_preview.png only");
+  cmd->add_option("--contact-sheet", a->options.contact_sheet, "also write one PNG with a preview tile per object");
+  cmd->add_option("--sheet-res", a->options.sheet_resolution, "tile size of the contact sheet (default 256)");
+  cmd->add_flag("--resume", a->options.resume, "keep objects whose folder is complete");
+  cmd->add_flag("--quiet", a->options.quiet, "no progress output");
+  cmd->callback([a] {
+    render::RenderBatchOptions o = a->options;
+    try {
+      if (o.camera_files.empty()) o.views = render::parse_views(a->views);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("--") + e.what());
+    }
+    if (a->distance) o.layout.distance_min = o.layout.distance_max = *a->distance;
+    if (!a->distance_range.empty()) o.layout.distance_min = a->distance_range[0], o.layout.distance_max = a->distance_range[1];
+    o.layout.seed = o.render.seed = a->seed;
+    const render::RenderBatchSummary s = render::render_batch(o);
+    std::printf("render: %zu inputs -> %zu objects (%zu views), %zu kept from an earlier run, %zu failures (%s/failures.jsonl), %.2f s\n",
+                s.inputs, s.objects - s.skipped, s.views, s.skipped, s.failures, o.out.c_str(), s.seconds);
+    std::printf("render: time summed over threads: trace %.2f s, shade %.2f s, encode %.2f s\n", s.trace_s, s.shade_s, s.encode_s);
+  });
+}
+
+}  // namespace edgebench::cli

@@ -1,0 +1,21 @@
+// What a batch command (prep, render) reads: a folder (searched recursively), a manifest, or
+// one mesh file.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace edgebench {
+
+struct InputItem {
+  std::string uid;   // stable name of the input (folder: path below the folder; manifest: given or the path)
+  std::string path;
+};
+
+// A folder: every mesh file below it, sorted by path. A mesh file: that file alone (uid = its
+// file name). A manifest (any other file): one input per line, `PATH` or `PATH<TAB>UID`, `#`
+// comments; or JSON Lines `{"uid": ..., "path": ...}` (.jsonl). Relative manifest paths are
+// relative to the manifest's folder.
+// Throws MeshError for a missing input or a malformed manifest line (naming the line).
+std::vector<InputItem> list_inputs(const std::string& folder_manifest_or_mesh);
+
+}  // namespace edgebench

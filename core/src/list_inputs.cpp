@@ -1,0 +1,65 @@
+#include "edgebench/core/inputs.h"
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "edgebench/core/load.h"
+#include "edgebench/core/mesh.h"
+
+namespace edgebench {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<InputItem> scan_folder(const fs::path& root) {
+  std::vector<InputItem> items;
+  for (const std::string& path : list_mesh_files(root.string()))
+    items.push_back({fs::relative(path, root).generic_string(), path});
+  return items;
+}
+
+std::vector<InputItem> read_manifest(const fs::path& manifest) {
+  std::ifstream in(manifest);
+  if (!in) throw MeshError(manifest.string() + ": cannot open manifest");
+  const bool jsonl = manifest.extension() == ".jsonl";
+  const fs::path base = manifest.parent_path();
+  std::vector<InputItem> items;
+  std::string line;
+  for (size_t number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    const std::string where = manifest.string() + ":" + std::to_string(number) + ": ";
+    InputItem item;
+    if (jsonl) {
+      try {
+        const auto j = nlohmann::json::parse(line);
+        item.path = j.at("path").get<std::string>();
+        item.uid = j.contains("uid") ? j["uid"].get<std::string>() : item.path;
+      } catch (const nlohmann::json::exception& e) {
+        throw MeshError(where + "expected {\"uid\": ..., \"path\": ...}: " + e.what());
+      }
+    } else {
+      const size_t tab = line.find('\t');
+      item.path = line.substr(0, tab);
+      item.uid = tab == std::string::npos ? item.path : line.substr(tab + 1);
+    }
+    if (item.path.empty()) throw MeshError(where + "empty path");
+    if (fs::path(item.path).is_relative()) item.path = (base / item.path).string();
+    items.push_back(item);
+  }
+  return items;
+}
+
+}  // namespace
+
+std::vector<InputItem> list_inputs(const std::string& input) {
+  std::error_code ec;
+  if (fs::is_directory(input, ec)) return scan_folder(input);
+  if (fs::is_regular_file(input, ec) && is_mesh_file_for_scan(input))
+    return {{fs::path(input).filename().string(), input}};
+  if (fs::is_regular_file(input, ec)) return read_manifest(input);
+  throw MeshError(input + ": no such folder, manifest or mesh file");
+}
+
+}  // namespace edgebench

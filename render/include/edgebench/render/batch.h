@@ -1,0 +1,41 @@
+// `edgebench render`: views of every input (a mesh, a folder or a manifest) written in the
+// G-Objaverse layout OUT/<object>/NNNNN{.png,_albedo.png,_nd.exr,.json}, plus OUT/index.json
+// (objects, their views and warnings, the effective options) and OUT/failures.jsonl.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "edgebench/render/camera.h"
+#include "edgebench/render/render.h"
+
+namespace edgebench::render {
+
+struct RenderBatchOptions {
+  std::string input, out;
+  std::vector<int> views;                 // empty: all 40
+  std::vector<std::string> camera_files;  // instead of views: exactly these cameras
+  ViewLayoutOptions layout;
+  RenderOptions render;
+  int threads = 0;                        // 0: all cores
+  bool resume = false;                    // keep objects whose folder is complete
+  bool quiet = false;
+  std::string contact_sheet;              // PNG path: one preview tile per object
+  int sheet_resolution = 256;
+};
+
+struct RenderBatchSummary {
+  size_t inputs = 0, objects = 0, skipped = 0, views = 0, failures = 0;
+  double seconds = 0;
+  double trace_s = 0, shade_s = 0, encode_s = 0;  // summed over threads
+};
+
+// Each object is rendered into OUT/<folder>.partial and renamed when complete, so a folder
+// under its final name always holds every view. A bad input is logged and skipped.
+// Throws std::runtime_error for a bad input list, options or an unusable output folder.
+RenderBatchSummary render_batch(const RenderBatchOptions& options);
+
+// OUT/<folder> of a uid: the uid where it is a safe file name ([A-Za-z0-9._-], not starting
+// with '.'), otherwise a cleaned form (dots too) plus 8 hex digits of its hash.
+std::string object_folder_name(const std::string& uid);
+
+}  // namespace edgebench::render

@@ -1,0 +1,73 @@
+// Conditioning views of one object with Embree: shaded colour, albedo, normal + depth (SPEC 6).
+//
+// Cost of a view: (spp + 1) rays per pixel inside the object's projected bounding box (the
+// rest is background without a ray), one shading evaluation per hit, O(width * height)
+// memory for the images. The BVH is built once per object (O(F log F)).
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "edgebench/core/mesh.h"
+#include "edgebench/render/camera.h"
+
+namespace edgebench::render {
+
+// The mesh in the render frame: centred on its bounding box, longest side 1 (so inside
+// [-0.5, 0.5]^3), glTF's +Y up turned to +Z up, front +Z to -Y. Attributes are kept.
+Mesh to_render_frame(Mesh mesh);
+
+struct RenderOptions {
+  int spp = 4;           // jittered samples per pixel for colour, albedo and alpha (stratified when square)
+  bool preview = false;  // wireframe overlay, back faces tinted (a report's picture, not training data)
+  uint64_t seed = 0;     // jitter; images are a pure function of (mesh, camera, options)
+};
+
+// One view's images, row-major, top row first, 4 channels per pixel.
+struct ViewImages {
+  int width = 0, height = 0;
+  std::vector<uint8_t> color;       // sRGB, straight alpha = coverage
+  std::vector<uint8_t> albedo;      // sRGB base colour, same alpha
+  std::vector<float> normal_depth;  // world normal as (-X, +Z, -Y) of the render frame, planar z-depth; 0 = background
+};
+
+// Seconds spent per phase, summed over threads (so they can exceed wall time).
+struct RenderTimes {
+  std::atomic<int64_t> trace_ns{0}, shade_ns{0}, encode_ns{0};
+};
+
+// One object ready to render: its BVH and textures. Thread-safe: render views concurrently.
+class ObjectScene {
+ public:
+  // `mesh` is in the render frame. Texture problems (missing file, outside the input's
+  // folder, undecodable image) do not throw: the material falls back to its base colour and
+  // a sentence is appended to `warnings`. Throws MeshError when Embree cannot build the scene.
+  ObjectScene(Mesh mesh, std::vector<std::string>* warnings);
+  ~ObjectScene();
+  ObjectScene(const ObjectScene&) = delete;
+  ObjectScene& operator=(const ObjectScene&) = delete;
+
+  ViewImages render(const Camera& camera, const RenderOptions& options, RenderTimes* times = nullptr) const;
+  const double* bbox_min() const;
+  const double* bbox_max() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Writes `folder/NNNNN.png`, `NNNNN_albedo.png`, `NNNNN_nd.exr` and `NNNNN.json` for view
+// `index` (the preview writes only `NNNNN_preview.png` and the JSON). Throws
+// std::runtime_error naming the file on a write failure.
+void write_view(const std::string& folder, int index, const Camera& camera, const ViewImages& images,
+                const ObjectScene& scene, bool preview);
+
+// 8-bit RGBA PNG (straight alpha) through OpenImageIO.
+void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba);
+
+// Tiles equally sized RGBA images left to right, top to bottom, `columns` per row, on white.
+std::vector<uint8_t> contact_sheet(const std::vector<const ViewImages*>& tiles, int columns, int* width, int* height);
+
+}  // namespace edgebench::render

@@ -1,0 +1,69 @@
+#include "embree_scene.h"
+
+#include <cstring>
+#include <limits>
+#include <string>
+
+namespace edgebench::render {
+namespace {
+
+RTCDevice shared_device() {
+  static RTCDevice device = [] {
+    RTCDevice d = rtcNewDevice(nullptr);
+    if (!d) throw MeshError("cannot create an Embree device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+    return d;
+  }();
+  return device;
+}
+
+}  // namespace
+
+EmbreeScene::EmbreeScene(const Mesh& mesh) {
+  RTCDevice device = shared_device();
+  scene_ = rtcNewScene(device);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                               3 * sizeof(float), mesh.vertex_count()));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(unsigned), mesh.face_count()));
+  if (!vertices || !indices) {
+    rtcReleaseGeometry(geometry);
+    rtcReleaseScene(scene_);
+    throw MeshError("Embree cannot allocate buffers for " + std::to_string(mesh.face_count()) + " faces");
+  }
+  std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(float));
+  std::memcpy(indices, mesh.faces.data(), mesh.faces.size() * sizeof(uint32_t));
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(scene_, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(scene_);
+  if (RTCError e = rtcGetDeviceError(device); e != RTC_ERROR_NONE) {
+    rtcReleaseScene(scene_);
+    throw MeshError("Embree cannot build the scene (error " + std::to_string(int(e)) + ")");
+  }
+}
+
+EmbreeScene::~EmbreeScene() { rtcReleaseScene(scene_); }
+
+bool EmbreeScene::intersect(const float org[3], const float dir[3], unsigned& face, float& u, float& v, float& t) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  rh.ray.org_x = org[0], rh.ray.org_y = org[1], rh.ray.org_z = org[2];
+  rh.ray.dir_x = dir[0], rh.ray.dir_y = dir[1], rh.ray.dir_z = dir[2];
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.time = 0.0f;
+  rh.ray.mask = ~0u;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene_, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  face = rh.hit.primID, u = rh.hit.u, v = rh.hit.v, t = rh.ray.tfar;
+  return true;
+}
+
+}  // namespace edgebench::render

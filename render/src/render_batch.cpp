@@ -1,0 +1,210 @@
+// Objects one after another (each a BVH plus textures); the views of an object in parallel,
+// and the tiles of a view in parallel inside that.
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "edgebench/core/inputs.h"
+#include "edgebench/core/load.h"
+#include "edgebench/core/progress.h"
+#include "edgebench/core/random.h"
+#include "edgebench/render/batch.h"
+
+namespace edgebench::render {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open camera file");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Cameras given as files: the view index is the file's numeric name (00012.json -> 12),
+// otherwise its position in the list.
+std::vector<std::pair<int, Camera>> cameras_from_files(const std::vector<std::string>& files, int resolution) {
+  std::vector<std::pair<int, Camera>> out;
+  std::set<int> seen;
+  for (size_t i = 0; i < files.size(); ++i) {
+    const std::string stem = fs::path(files[i]).stem().string();
+    const bool numeric = !stem.empty() && stem.size() < 9 && std::all_of(stem.begin(), stem.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+    const int index = numeric ? std::stoi(stem) : int(i);
+    if (!seen.insert(index).second) throw std::runtime_error(files[i] + ": a second camera for view " + std::to_string(index));
+    try {
+      out.emplace_back(index, camera_from_json(read_file(files[i]), resolution));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(files[i] + ": " + e.what());
+    }
+  }
+  return out;
+}
+
+json options_json(const RenderBatchOptions& o) {
+  json j;
+  j["views"] = o.views;
+  j["camera_files"] = o.camera_files;
+  j["resolution"] = o.layout.resolution;
+  j["distance"] = {o.layout.distance_min, o.layout.distance_max};
+  j["random_elevation"] = o.layout.random_elevation;
+  j["seed"] = o.layout.seed;
+  j["spp"] = o.render.spp;
+  j["preview"] = o.render.preview;
+  return j;
+}
+
+struct ObjectResult {
+  json entry;                      // index.json record
+  std::string failure_stage, failure_reason;
+  ViewImages sheet_tile;
+};
+
+int64_t elapsed_ns(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - since).count();
+}
+
+// Renders one object into `folder`.partial and renames it into place.
+ObjectResult render_object(const InputItem& item, const fs::path& folder, const std::vector<std::pair<int, Camera>>& fixed,
+                           const RenderBatchOptions& o, RenderTimes& times) {
+  ObjectResult r;
+  std::string stage = "load";
+  try {
+    Mesh mesh = to_render_frame(load_mesh(item.path));
+    stage = "scene";
+    std::vector<std::string> warnings;
+    const ObjectScene scene(std::move(mesh), &warnings);
+    std::vector<std::pair<int, Camera>> cameras = fixed;
+    if (cameras.empty())
+      for (const Camera& c : make_view_cameras(o.views, item.uid, o.layout)) cameras.emplace_back(c.view, c);
+    stage = "write";
+    const fs::path partial = folder.string() + ".partial";
+    fs::remove_all(partial);
+    fs::create_directories(partial);
+    tbb::parallel_for(size_t(0), cameras.size(), [&](size_t i) {
+      const ViewImages images = scene.render(cameras[i].second, o.render, &times);
+      const auto t0 = std::chrono::steady_clock::now();
+      write_view(partial.string(), cameras[i].first, cameras[i].second, images, scene, o.render.preview);
+      times.encode_ns += elapsed_ns(t0);
+    });
+    fs::remove_all(folder);
+    fs::rename(partial, folder);
+    json views = json::array();
+    for (const auto& [index, camera] : cameras) views.push_back(index);
+    r.entry = {{"uid", item.uid}, {"path", item.path}, {"folder", folder.filename().string()}, {"views", views}, {"warnings", warnings}};
+    for (const std::string& w : warnings) std::fprintf(stderr, "render: warning: %s: %s\n", item.path.c_str(), w.c_str());
+    if (!o.contact_sheet.empty()) {
+      Camera c = cameras.front().second;
+      const double s = double(o.sheet_resolution) / c.width;
+      c.width = c.height = o.sheet_resolution, c.fx *= s, c.fy *= s, c.cx *= s, c.cy *= s;
+      r.sheet_tile = scene.render(c, {o.render.spp, true, o.render.seed});
+    }
+  } catch (const std::exception& e) {
+    r.failure_stage = stage;
+    r.failure_reason = reason_without_path(e.what(), item.path);
+    std::error_code ec;
+    fs::remove_all(folder.string() + ".partial", ec);
+  }
+  return r;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  const fs::path partial = path.string() + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary);
+    out << text;
+    if (!out.flush()) throw std::runtime_error(path.string() + ": cannot write");
+  }
+  fs::rename(partial, path);
+}
+
+}  // namespace
+
+std::string object_folder_name(const std::string& uid) {
+  std::string name;
+  for (char c : uid) name += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ? c : '_';
+  if (!name.empty() && name == uid && name[0] != '.' && name.size() <= 200 && name.find(".partial") == std::string::npos) return name;
+  char hash[24];
+  std::snprintf(hash, sizeof hash, "_%08llx", static_cast<unsigned long long>(fnv1a(uid) & 0xFFFFFFFFull));
+  for (char& c : name) c = c == '.' ? '_' : c;  // no leading dot, no ".partial"
+  return name.substr(0, 180) + hash;
+}
+
+RenderBatchSummary render_batch(const RenderBatchOptions& options) {
+  RenderBatchOptions o = options;
+  if (o.views.empty() && o.camera_files.empty()) o.views = parse_views("all");
+  if (o.render.spp < 1 || o.render.spp > 1024) throw std::runtime_error("--spp must be 1..1024");
+  if (o.sheet_resolution < 8 || o.sheet_resolution > 4096) throw std::runtime_error("--sheet-res must be 8..4096");
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<InputItem> inputs = list_inputs(o.input);
+  const auto fixed = cameras_from_files(o.camera_files, o.layout.resolution);
+  make_view_cameras(o.views, "", o.layout);  // checks the layout options before any work
+  const fs::path out(o.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out)) throw std::runtime_error(o.out + ": cannot create the output folder" + (ec ? ": " + ec.message() : ""));
+
+  const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  RenderBatchSummary summary;
+  summary.inputs = inputs.size();
+  RenderTimes times;
+  json objects = json::array();
+  std::string failures;
+  std::set<std::string> folders;
+  std::vector<ViewImages> sheet;
+  Progress progress("render", "objects", inputs.size(), 0, o.quiet);
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const InputItem& item = inputs[i];
+    const std::string name = object_folder_name(item.uid);
+    ObjectResult r;
+    if (!folders.insert(name).second) {
+      r.failure_stage = "input", r.failure_reason = "duplicate uid '" + item.uid + "' (its folder is taken)";
+    } else if (o.resume && fs::is_directory(out / name) && o.contact_sheet.empty()) {
+      ++summary.skipped;
+      r.entry = {{"uid", item.uid}, {"path", item.path}, {"folder", name}, {"resumed", true}};
+    } else {
+      r = render_object(item, out / name, fixed, o, times);
+    }
+    if (!r.failure_stage.empty()) {
+      failures += json{{"uid", item.uid}, {"path", item.path}, {"stage", r.failure_stage}, {"reason", r.failure_reason}}.dump() + "\n";
+      std::fprintf(stderr, "render: skipped %s: %s\n", item.path.c_str(), r.failure_reason.c_str());
+      ++summary.failures;
+    } else {
+      summary.views += r.entry.contains("views") ? r.entry["views"].size() : 0;
+      objects.push_back(r.entry);
+      if (!r.sheet_tile.color.empty()) sheet.push_back(std::move(r.sheet_tile));
+    }
+    progress.update(i + 1, summary.failures);
+  }
+  progress.finish(inputs.size(), summary.failures);
+  summary.objects = objects.size();
+  write_text(out / "index.json", json{{"options", options_json(o)}, {"objects", objects}}.dump(2) + "\n");
+  write_text(out / "failures.jsonl", failures);
+  if (!sheet.empty()) {
+    std::vector<const ViewImages*> tiles;
+    for (const ViewImages& v : sheet) tiles.push_back(&v);
+    int w = 0, h = 0;
+    const auto pixels = contact_sheet(tiles, int(std::ceil(std::sqrt(double(tiles.size())))), &w, &h);
+    write_png(o.contact_sheet, w, h, pixels);
+  }
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.trace_s = times.trace_ns * 1e-9, summary.shade_s = times.shade_ns * 1e-9, summary.encode_s = times.encode_ns * 1e-9;
+  return summary;
+}
+
+}  // namespace edgebench::render

@@ -1,0 +1,257 @@
+// Tracing and shading of one view: tiles of 16 x 16 pixels in parallel, each traced first
+// (all its rays) and shaded second, so the two phases can be timed apart.
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "edgebench/core/random.h"
+#include "edgebench/render/render.h"
+#include "embree_scene.h"
+#include "textures.h"
+
+namespace edgebench::render {
+namespace {
+
+constexpr int kTile = 16;
+constexpr float kAmbient = 0.2f;
+// Lights fixed to the camera (so every view is lit alike), as directions toward the light in
+// camera axes (x right, y down, z forward): a key light above left, a fill light right.
+constexpr float kLights[2][4] = {{-0.45f, -0.55f, -0.70f, 0.65f}, {0.70f, -0.10f, -0.70f, 0.25f}};
+constexpr float kBackTint[3] = {0.90f, 0.15f, 0.35f};  // preview: back faces
+constexpr float kWire[3] = {0.02f, 0.02f, 0.02f};      // preview: edges
+
+struct Hit {
+  unsigned face = 0;
+  float u = 0, v = 0, t = -1;  // t < 0: miss
+};
+
+struct Vec {
+  float x, y, z;
+};
+Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec cross(Vec a, Vec b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+float dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+float length(Vec a) { return std::sqrt(dot(a, a)); }
+
+uint8_t to_srgb8(float linear) {
+  // 8-bit output needs 1/4096 steps of linear input only above ~0.003; a 16k table is exact
+  // to the 8-bit rounding everywhere and avoids one pow() per channel.
+  static const auto table = [] {
+    std::vector<uint8_t> t(16385);
+    for (size_t i = 0; i < t.size(); ++i) {
+      const double c = double(i) / 16384;
+      const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
+      t[i] = uint8_t(std::lround(std::clamp(s, 0.0, 1.0) * 255));
+    }
+    return t;
+  }();
+  return table[size_t(std::clamp(linear, 0.0f, 1.0f) * 16384 + 0.5f)];
+}
+
+struct PixelRect {
+  int x0, y0, x1, y1;  // [x0, x1) x [y0, y1)
+};
+
+// Pixels the object's bounding box can cover; the whole image when a corner is not in front
+// of the camera.
+PixelRect projected_bbox(const Camera& c, const double* bmin, const double* bmax) {
+  double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
+  for (int corner = 0; corner < 8; ++corner) {
+    double p[3], q[3];
+    for (int i = 0; i < 3; ++i) p[i] = ((corner >> i) & 1 ? bmax[i] : bmin[i]) - c.origin[i];
+    q[0] = p[0] * c.x[0] + p[1] * c.x[1] + p[2] * c.x[2];
+    q[1] = p[0] * c.y[0] + p[1] * c.y[1] + p[2] * c.y[2];
+    q[2] = p[0] * c.z[0] + p[1] * c.z[1] + p[2] * c.z[2];
+    if (q[2] <= 1e-9) return {0, 0, c.width, c.height};
+    const double u = c.fx * q[0] / q[2] + c.cx, v = c.fy * q[1] / q[2] + c.cy;
+    u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+  }
+  auto clampi = [](double x, int hi) { return int(std::clamp(x, 0.0, double(hi))); };
+  return {clampi(std::floor(u0) - 1, c.width), clampi(std::floor(v0) - 1, c.height), clampi(std::ceil(u1) + 1, c.width),
+          clampi(std::ceil(v1) + 1, c.height)};
+}
+
+}  // namespace
+
+struct ObjectScene::Impl {
+  Mesh mesh;
+  EmbreeScene bvh;
+  TextureSet textures;
+  std::vector<Vec> face_normals;  // unit, counter-clockwise; zero for degenerate faces
+  double bmin[3], bmax[3];
+
+  Impl(Mesh m, std::vector<std::string>* warnings) : mesh(std::move(m)), bvh(mesh), textures(mesh, warnings) {
+    for (int i = 0; i < 3; ++i) bmin[i] = std::numeric_limits<double>::infinity(), bmax[i] = -bmin[i];
+    for (size_t v = 0; v < mesh.vertex_count(); ++v)
+      for (int i = 0; i < 3; ++i) bmin[i] = std::min(bmin[i], double(mesh.positions[3 * v + i])), bmax[i] = std::max(bmax[i], double(mesh.positions[3 * v + i]));
+    face_normals.resize(mesh.face_count());
+    for (size_t f = 0; f < mesh.face_count(); ++f) {
+      const Vec a = corner(f, 0), b = corner(f, 1), c = corner(f, 2);
+      const Vec n = cross(b - a, c - a);
+      const float len = length(n);
+      face_normals[f] = len > 0 ? Vec{n.x / len, n.y / len, n.z / len} : Vec{0, 0, 0};
+    }
+  }
+
+  Vec corner(size_t f, int k) const {
+    const float* p = &mesh.positions[3 * size_t(mesh.faces[3 * f + k])];
+    return {p[0], p[1], p[2]};
+  }
+
+  // Material colour at a hit: base colour x texture x vertex colour, linear.
+  void base_color(const Hit& h, float out[3]) const {
+    const float w[3] = {1 - h.u - h.v, h.u, h.v};
+    const uint32_t* tri = &mesh.faces[3 * size_t(h.face)];
+    float rgb[3] = {0.8f, 0.8f, 0.8f};
+    const size_t material = h.face < mesh.face_material.size() ? mesh.face_material[h.face] : mesh.materials.size();
+    if (material < mesh.materials.size()) {
+      for (int c = 0; c < 3; ++c) rgb[c] = mesh.materials[material].base_color[c];
+      if (textures.has_texture(material) && !mesh.uvs.empty()) {
+        float uv[2] = {0, 0}, texel[4];
+        for (int k = 0; k < 3; ++k) uv[0] += w[k] * mesh.uvs[2 * tri[k]], uv[1] += w[k] * mesh.uvs[2 * tri[k] + 1];
+        textures.lookup(material, uv[0], uv[1], texel);
+        for (int c = 0; c < 3; ++c) rgb[c] *= texel[c];
+      }
+    }
+    if (!mesh.colors.empty())
+      for (int c = 0; c < 3; ++c) rgb[c] *= w[0] * mesh.colors[4 * tri[0] + c] + w[1] * mesh.colors[4 * tri[1] + c] + w[2] * mesh.colors[4 * tri[2] + c];
+    for (int c = 0; c < 3; ++c) out[c] = std::clamp(rgb[c], 0.0f, 1.0f);
+  }
+
+  // Distance from the hit to the face's nearest edge, in world units.
+  float edge_distance(const Hit& h) const {
+    const Vec a = corner(h.face, 0), b = corner(h.face, 1), c = corner(h.face, 2);
+    const float twice_area = length(cross(b - a, c - a));
+    const float w[3] = {1 - h.u - h.v, h.u, h.v};
+    const float opposite[3] = {length(c - b), length(a - c), length(b - a)};
+    float d = std::numeric_limits<float>::infinity();
+    for (int k = 0; k < 3; ++k)
+      if (opposite[k] > 0) d = std::min(d, w[k] * twice_area / opposite[k]);
+    return d;
+  }
+
+  // Two-sided shading of one sample; `normal` is the face normal turned toward the camera.
+  void shade(const Hit& h, const Vec& dir, const Vec lights[2], const Camera& cam, const RenderOptions& o, float color[3],
+             float albedo[3]) const {
+    Vec n = face_normals[h.face];
+    const bool back = dot(n, dir) > 0;
+    if (back) n = {-n.x, -n.y, -n.z};
+    // The preview shows geometry and orientation: flat grey fronts, tinted backs, no texture.
+    if (o.preview)
+      for (int c = 0; c < 3; ++c) albedo[c] = back ? kBackTint[c] : 0.8f;
+    else
+      base_color(h, albedo);
+    float light = kAmbient;
+    for (int i = 0; i < 2; ++i) light += kLights[i][3] * std::max(0.0f, dot(n, lights[i]));
+    for (int c = 0; c < 3; ++c) color[c] = albedo[c] * light;
+    if (o.preview && edge_distance(h) < 0.8f * h.t / float(cam.fx))  // h.t is the planar depth
+      for (int c = 0; c < 3; ++c) color[c] = kWire[c];
+  }
+};
+
+ObjectScene::ObjectScene(Mesh mesh, std::vector<std::string>* warnings)
+    : impl_(std::make_unique<Impl>(std::move(mesh), warnings)) {}
+ObjectScene::~ObjectScene() = default;
+const double* ObjectScene::bbox_min() const { return impl_->bmin; }
+const double* ObjectScene::bbox_max() const { return impl_->bmax; }
+
+namespace {
+
+// Camera ray through image point (u, v), with the camera-frame direction (.., .., 1): the
+// hit distance t is then the planar depth.
+Vec ray_direction(const Camera& c, double u, double v) {
+  const double a = (u - c.cx) / c.fx, b = (v - c.cy) / c.fy;
+  return {float(c.x[0] * a + c.y[0] * b + c.z[0]), float(c.x[1] * a + c.y[1] * b + c.z[1]), float(c.x[2] * a + c.y[2] * b + c.z[2])};
+}
+
+// Sample s of spp inside a pixel: stratified on a k x k grid when spp = k^2, else uniform.
+void jitter(Random& r, int s, int spp, int grid, double& dx, double& dy) {
+  dx = r.uniform(), dy = r.uniform();
+  if (grid > 0) dx = (s % grid + dx) / grid, dy = (s / grid + dy) / grid;
+}
+
+}  // namespace
+
+ViewImages ObjectScene::render(const Camera& cam, const RenderOptions& o, RenderTimes* times) const {
+  if (o.spp < 1 || o.spp > 1024) throw std::invalid_argument("spp must be 1..1024");
+  ViewImages img;
+  img.width = cam.width, img.height = cam.height;
+  const size_t pixels = size_t(cam.width) * cam.height;
+  img.color.assign(4 * pixels, 0), img.albedo.assign(4 * pixels, 0), img.normal_depth.assign(4 * pixels, 0.0f);
+  const PixelRect rect = projected_bbox(cam, impl_->bmin, impl_->bmax);
+  if (rect.x1 <= rect.x0 || rect.y1 <= rect.y0) return img;
+  const int tiles_x = (rect.x1 - rect.x0 + kTile - 1) / kTile, tiles_y = (rect.y1 - rect.y0 + kTile - 1) / kTile;
+  const int grid = int(std::lround(std::sqrt(double(o.spp))));
+  const int stratified = grid * grid == o.spp ? grid : 0;
+  Vec lights[2];
+  for (int i = 0; i < 2; ++i) {
+    const float* l = kLights[i];
+    Vec w{float(cam.x[0] * l[0] + cam.y[0] * l[1] + cam.z[0] * l[2]), float(cam.x[1] * l[0] + cam.y[1] * l[1] + cam.z[1] * l[2]),
+          float(cam.x[2] * l[0] + cam.y[2] * l[1] + cam.z[2] * l[2])};
+    const float len = length(w);
+    lights[i] = {w.x / len, w.y / len, w.z / len};
+  }
+  const float origin[3] = {float(cam.origin[0]), float(cam.origin[1]), float(cam.origin[2])};
+  const int rays = o.spp + 1;  // the last ray of a pixel goes through its centre (normal, depth)
+
+  tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    const int x0 = rect.x0 + (tile % tiles_x) * kTile, y0 = rect.y0 + (tile / tiles_x) * kTile;
+    const int x1 = std::min(x0 + kTile, rect.x1), y1 = std::min(y0 + kTile, rect.y1);
+    std::vector<Hit> tile_hits(size_t(kTile) * kTile * rays);  // one allocation per tile, not per ray
+    std::vector<Vec> dirs(tile_hits.size());
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) {
+        Random r(o.seed ^ (uint64_t(y) * uint64_t(cam.width) + uint64_t(x)) * 0x9E3779B97F4A7C15ull);
+        const size_t base = size_t((y - y0) * kTile + (x - x0)) * rays;
+        for (int s = 0; s < rays; ++s) {
+          double dx = 0.5, dy = 0.5;
+          if (s < o.spp) jitter(r, s, o.spp, stratified, dx, dy);
+          const Vec d = ray_direction(cam, x + dx, y + dy);
+          dirs[base + s] = d;
+          const float dir[3] = {d.x, d.y, d.z};
+          Hit& h = tile_hits[base + s];
+          if (!impl_->bvh.intersect(origin, dir, h.face, h.u, h.v, h.t)) h.t = -1;
+        }
+      }
+    const auto t1 = Clock::now();
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) {
+        const size_t base = size_t((y - y0) * kTile + (x - x0)) * rays, p = size_t(y) * cam.width + x;
+        float color[3] = {0, 0, 0}, albedo[3] = {0, 0, 0};
+        int covered = 0;
+        for (int s = 0; s < o.spp; ++s) {
+          const Hit& h = tile_hits[base + s];
+          if (h.t < 0) continue;
+          float c[3], a[3];
+          impl_->shade(h, dirs[base + s], lights, cam, o, c, a);
+          for (int k = 0; k < 3; ++k) color[k] += c[k], albedo[k] += a[k];
+          ++covered;
+        }
+        if (covered > 0) {
+          const uint8_t alpha = uint8_t(std::lround(255.0 * covered / o.spp));
+          for (int k = 0; k < 3; ++k) img.color[4 * p + k] = to_srgb8(color[k] / covered), img.albedo[4 * p + k] = to_srgb8(albedo[k] / covered);
+          img.color[4 * p + 3] = img.albedo[4 * p + 3] = alpha;
+        }
+        const Hit& centre = tile_hits[base + o.spp];
+        if (centre.t >= 0) {
+          Vec n = impl_->face_normals[centre.face];
+          if (dot(n, dirs[base + o.spp]) > 0) n = {-n.x, -n.y, -n.z};
+          float* nd = &img.normal_depth[4 * p];
+          nd[0] = -n.x, nd[1] = n.z, nd[2] = -n.y, nd[3] = centre.t;
+        }
+      }
+    if (times) {
+      const auto t2 = Clock::now();
+      times->trace_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+      times->shade_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
+    }
+  });
+  return img;
+}
+
+}  // namespace edgebench::render

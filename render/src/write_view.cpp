@@ -1,0 +1,79 @@
+#include <OpenImageIO/imageio.h>
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include "edgebench/render/render.h"
+
+namespace edgebench::render {
+namespace {
+namespace OIIO = OIIO_NAMESPACE;
+
+void write_image(const std::string& path, int width, int height, OIIO::TypeDesc type, const void* pixels) {
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw std::runtime_error(path + ": cannot create an image writer: " + OIIO::geterror());
+  OIIO::ImageSpec spec(width, height, 4, type);
+  if (type == OIIO::TypeDesc::UINT8) {
+    spec.attribute("oiio:UnassociatedAlpha", 1);  // our colour is straight already: write it as is
+    spec.attribute("png:compressionLevel", 3);   // 3: within a few % of 6's size at a third of its time
+  } else {
+    spec.attribute("compression", "zip");
+  }
+  // Written under a temporary name and renamed: a killed run leaves no truncated image under
+  // a final name.
+  const std::string partial = path + ".partial" + std::string(type == OIIO::TypeDesc::UINT8 ? ".png" : ".exr");
+  if (!out->open(partial, spec) || !out->write_image(type, pixels) || !out->close())
+    throw std::runtime_error(path + ": cannot write: " + out->geterror());
+  if (std::rename(partial.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename the finished image into place");
+}
+
+std::string view_name(int index) {
+  char name[16];
+  std::snprintf(name, sizeof name, "%05d", index);
+  return name;
+}
+
+}  // namespace
+
+void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba) {
+  write_image(path, width, height, OIIO::TypeDesc::UINT8, rgba.data());
+}
+
+void write_view(const std::string& folder, int index, const Camera& camera, const ViewImages& images,
+                const ObjectScene& scene, bool preview) {
+  const std::string base = folder + "/" + view_name(index);
+  if (preview) {
+    write_png(base + "_preview.png", images.width, images.height, images.color);
+  } else {
+    write_png(base + ".png", images.width, images.height, images.color);
+    write_png(base + "_albedo.png", images.width, images.height, images.albedo);
+    write_image(base + "_nd.exr", images.width, images.height, OIIO::TypeDesc::FLOAT, images.normal_depth.data());
+  }
+  std::ofstream json(base + ".json");
+  json << camera_to_json(camera, scene.bbox_min(), scene.bbox_max());
+  if (!json.flush()) throw std::runtime_error(base + ".json: cannot write");
+}
+
+std::vector<uint8_t> contact_sheet(const std::vector<const ViewImages*>& tiles, int columns, int* width, int* height) {
+  if (tiles.empty() || columns < 1) throw std::invalid_argument("contact sheet: no images");
+  const int tw = tiles[0]->width, th = tiles[0]->height;
+  const int rows = int((tiles.size() + columns - 1) / columns);
+  *width = tw * columns, *height = th * rows;
+  std::vector<uint8_t> sheet(size_t(*width) * *height * 4, 255);
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    if (tiles[i]->width != tw || tiles[i]->height != th) throw std::invalid_argument("contact sheet: images differ in size");
+    const int ox = int(i % columns) * tw, oy = int(i / columns) * th;
+    for (int y = 0; y < th; ++y)
+      for (int x = 0; x < tw; ++x) {
+        const uint8_t* s = &tiles[i]->color[4 * (size_t(y) * tw + x)];
+        uint8_t* d = &sheet[4 * (size_t(oy + y) * *width + ox + x)];
+        // Over white, in sRGB space: a picture, not data.
+        for (int c = 0; c < 3; ++c) d[c] = uint8_t((s[c] * s[3] + 255 * (255 - s[3]) + 127) / 255);
+        d[3] = 255;
+      }
+  }
+  return sheet;
+}
+
+}  // namespace edgebench::render

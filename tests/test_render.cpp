@@ -1,0 +1,460 @@
+// Renderer: analytic silhouettes, depths and normals; the 40-view layout and camera JSON;
+// textures through GLB and glTF; bad input in a batch; determinism over thread counts.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+#include "edgebench/core/load.h"
+#include "edgebench/render/batch.h"
+#include "edgebench/render/camera.h"
+#include "edgebench/render/render.h"
+
+namespace edgebench::render {
+namespace {
+namespace fs = std::filesystem;
+using testing::folder_contents;
+using testing::read_file;
+using testing::run_cli;
+constexpr double kPi = 3.14159265358979323846;
+
+fs::path tmp_dir(const std::string& name) {
+  const fs::path d = fs::path(EDGEBENCH_TEST_TMP) / ("render-" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Axis-aligned cube [-h, h]^3 with outward (counter-clockwise) faces, in the render frame.
+Mesh cube(float h = 0.5f) {
+  Mesh m;
+  for (int i = 0; i < 8; ++i) m.positions.insert(m.positions.end(), {i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h});
+  m.faces = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+  return m;
+}
+
+// UV sphere of radius r with its poles on the Y axis (one pole faces a camera on -Y).
+Mesh sphere(float r, int rings, int segments) {
+  Mesh m;
+  for (int i = 0; i <= rings; ++i) {
+    const double theta = kPi * i / rings;
+    for (int j = 0; j < segments; ++j) {
+      const double phi = 2 * kPi * j / segments;
+      m.positions.insert(m.positions.end(), {float(r * std::sin(theta) * std::cos(phi)), float(-r * std::cos(theta)),
+                                             float(r * std::sin(theta) * std::sin(phi))});
+    }
+  }
+  auto id = [&](int i, int j) { return uint32_t(i * segments + (j % segments)); };
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      m.faces.insert(m.faces.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.faces.insert(m.faces.end(), {id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+
+Camera camera_at(double x, double y, double z, int res = 512) {
+  const double origin[3] = {x, y, z}, target[3] = {0, 0, 0};
+  const double up_z[3] = {0, 0, 1}, up_y[3] = {0, 1, 0};
+  return look_at(origin, target, x == 0 && y == 0 ? up_y : up_z, res);
+}
+
+double coverage(const ViewImages& v) {
+  double sum = 0;
+  for (size_t p = 0; p < size_t(v.width) * v.height; ++p) sum += v.color[4 * p + 3] / 255.0;
+  return sum;
+}
+
+const float* nd_at(const ViewImages& v, int x, int y) { return &v.normal_depth[4 * (size_t(y) * v.width + x)]; }
+
+TEST(RenderLayout, FortyViewsHaveTheDocumentedAzimuthsAndElevations) {
+  const auto views = parse_views("all");
+  ASSERT_EQ(views.size(), 40u);
+  const auto cams = make_view_cameras(views, "obj", {});
+  for (int k = 0; k < 24; ++k) EXPECT_DOUBLE_EQ(cams[k].azimuth_deg, 15.0 * k);
+  for (int k = 27; k < 39; ++k) EXPECT_DOUBLE_EQ(cams[k].azimuth_deg, 30.0 * (k - 27));
+  EXPECT_DOUBLE_EQ(cams[25].elevation_deg, 90.0);
+  EXPECT_DOUBLE_EQ(cams[26].elevation_deg, -90.0);
+  // Position agrees with azimuth/elevation; view 18 (EdgeRunner's relative azimuth 0) looks at the front (-Y side).
+  for (const Camera& c : cams) {
+    const double az = c.azimuth_deg * kPi / 180, el = c.elevation_deg * kPi / 180;
+    if (std::abs(c.elevation_deg) != 90) {
+      EXPECT_NEAR(c.origin[0], c.distance * std::cos(el) * std::cos(az), 1e-12);
+      EXPECT_NEAR(c.origin[1], c.distance * std::cos(el) * std::sin(az), 1e-12);
+    }
+    EXPECT_NEAR(c.origin[2], c.distance * std::sin(el), 1e-12);
+  }
+  EXPECT_NEAR(cams[18].origin[1], -cams[18].distance * std::cos(20 * kPi / 180), 1e-12);
+  EXPECT_NEAR(std::fmod(cams[18].azimuth_deg + 90, 360), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(cams[0].fx, 512 * 50.0 / 36.0);
+  EXPECT_NEAR(2 * std::atan(256 / cams[0].fx) * 180 / kPi, 39.598, 1e-3);
+}
+
+TEST(RenderLayout, DuplicateViewsRepeatTheirPoseExactly) {
+  ViewLayoutOptions o;
+  o.random_elevation = true, o.distance_min = 1.5, o.distance_max = 2.5, o.seed = 7;
+  const auto cams = make_view_cameras(parse_views("all"), "some/uid", o);
+  for (auto [dup, of] : {std::pair{24, 0}, std::pair{39, 27}}) {
+    EXPECT_EQ(std::memcmp(cams[dup].origin, cams[of].origin, sizeof cams[of].origin), 0);
+    EXPECT_EQ(std::memcmp(cams[dup].z, cams[of].z, sizeof cams[of].z), 0);
+    EXPECT_EQ(cams[dup].elevation_deg, cams[of].elevation_deg);
+  }
+  for (int k = 0; k < 24; ++k) EXPECT_TRUE(cams[k].elevation_deg >= 5 && cams[k].elevation_deg <= 30) << k;
+  for (int k = 27; k < 40; ++k) EXPECT_TRUE(cams[k].elevation_deg >= -5 && cams[k].elevation_deg <= 5) << k;
+  EXPECT_NE(cams[1].elevation_deg, cams[2].elevation_deg);
+  EXPECT_TRUE(cams[0].distance >= 1.5 && cams[0].distance <= 2.5);
+  // Seeded per object: the same uid draws the same, another uid draws differently.
+  EXPECT_EQ(make_view_cameras({5}, "some/uid", o)[0].elevation_deg, cams[5].elevation_deg);
+  EXPECT_NE(make_view_cameras({5}, "other", o)[0].elevation_deg, cams[5].elevation_deg);
+}
+
+TEST(RenderLayout, ViewListsParseAndBadOnesAreRefused) {
+  EXPECT_EQ(parse_views("front"), (std::vector<int>{12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 33, 34, 35, 36, 37, 38, 39}));
+  EXPECT_EQ(parse_views("0,5,12-14"), (std::vector<int>{0, 5, 12, 13, 14}));
+  for (const char* bad : {"40", "-1", "3-1", "a", "1,,2", "5-", ""}) EXPECT_THROW(parse_views(bad), std::invalid_argument) << bad;
+}
+
+TEST(RenderAnalytic, CubeSilhouetteDepthAndNormalMatchTheGeometry) {
+  const ObjectScene scene(cube(), nullptr);
+  const double d = 2.0;
+  const Camera cam = camera_at(0, -d, 0);
+  const ViewImages v = scene.render(cam, {});
+  const double half = cam.fx * 0.5 / (d - 0.5);  // the front face's half-width in pixels
+  const double area = 4 * half * half, perimeter = 8 * half;
+  EXPECT_NEAR(coverage(v), area, 0.05 * perimeter);
+  // Edges: the first covered pixel centre of the middle row lies within a pixel of the analytic edge.
+  int first = -1;
+  for (int x = 0; x < 512 && first < 0; ++x)
+    if (nd_at(v, x, 256)[3] > 0) first = x;
+  EXPECT_NEAR(first + 0.5, 256 - half, 1.0);
+  // Every pixel centre on the front face: planar depth d - 0.5, normal -Y stored as (-X, +Z, -Y) = (0, 0, 1).
+  for (int y = int(257 - half) + 1; y < int(256 + half) - 1; y += 7)
+    for (int x = int(257 - half) + 1; x < int(256 + half) - 1; x += 7) {
+      const float* nd = nd_at(v, x, y);
+      ASSERT_NEAR(nd[3], d - 0.5, 1e-4) << x << "," << y;
+      ASSERT_NEAR(nd[0], 0, 1e-6);
+      ASSERT_NEAR(nd[1], 0, 1e-6);
+      ASSERT_NEAR(nd[2], 1, 1e-6);
+    }
+  EXPECT_EQ(nd_at(v, 2, 2)[3], 0.0f);  // background
+  EXPECT_EQ(v.color[3], 0);
+}
+
+TEST(RenderAnalytic, CubeFacesEncodeNormalsInTheDatasetAxisOrder) {
+  const ObjectScene scene(cube(), nullptr);
+  struct Case {
+    double cam[3];
+    float expected[3];  // (-X, +Z, -Y) of the face's outward normal
+  };
+  const Case cases[] = {{{2, 0, 0}, {-1, 0, 0}}, {{-2, 0, 0}, {1, 0, 0}}, {{0, 2, 0}, {0, 0, -1}},
+                        {{0, -2, 0}, {0, 0, 1}}, {{0, 0, 2}, {0, 1, 0}},  {{0, 0, -2}, {0, -1, 0}}};
+  for (const Case& c : cases) {
+    const ViewImages v = scene.render(camera_at(c.cam[0], c.cam[1], c.cam[2]), {.spp = 1});
+    const float* nd = nd_at(v, 256, 256);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(nd[k], c.expected[k], 1e-6) << c.cam[0] << c.cam[1] << c.cam[2];
+    EXPECT_NEAR(nd[3], 1.5, 1e-4);
+  }
+}
+
+TEST(RenderAnalytic, SphereSilhouetteAndDepthMatchTheSphere) {
+  const float r = 0.5f;
+  const double d = 2.5;
+  const ObjectScene scene(sphere(r, 128, 128), nullptr);
+  const ViewImages v = scene.render(camera_at(0, -d, 0), {});
+  const double rho = focal_pixels(512) * r / std::sqrt(d * d - r * r);  // image radius of the tangent cone
+  // The tessellation is inscribed: its silhouette lies within 0.05% of the radius inside the circle.
+  EXPECT_NEAR(coverage(v), kPi * rho * rho * (1 - 0.0005), 0.05 * 2 * kPi * rho);
+  const float* centre = nd_at(v, 256, 256);
+  EXPECT_NEAR(centre[3], d - r, 1e-4);
+  EXPECT_NEAR(centre[2], 1.0, 1e-3);
+  // Off-centre: depth of the sphere along the pixel's ray, planar.
+  const Camera cam = camera_at(0, -d, 0);
+  for (int x : {300, 350, 380}) {
+    const double a = (x + 0.5 - 256) / cam.fx, b = 0.5 / cam.fx;  // ray (a, b, 1) in camera axes
+    const double len2 = a * a + b * b + 1;
+    const double t = (d - std::sqrt(d * d - len2 * (d * d - r * r))) / len2;  // nearest root, planar
+    EXPECT_NEAR(nd_at(v, x, 256)[3], t, 2e-3 * t) << x;
+  }
+}
+
+TEST(RenderCameraJson, WrittenCamerasProjectVerticesOntoTheSilhouette) {
+  const fs::path dir = tmp_dir("json");
+  const ObjectScene scene(sphere(0.45f, 12, 16), nullptr);
+  ViewLayoutOptions layout;
+  layout.random_elevation = true, layout.seed = 3, layout.resolution = 256;
+  for (const Camera& cam : make_view_cameras(parse_views("0,7,25,26,33"), "x", layout)) {
+    const ViewImages v = scene.render(cam, {});
+    write_view(dir.string(), cam.view, cam, v, scene, false);
+    char name[16];
+    std::snprintf(name, sizeof name, "%05d", cam.view);
+    const Camera back = camera_from_json(read_file(dir / (std::string(name) + ".json")), 512);
+    EXPECT_EQ(back.width, 256);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(back.origin[k], cam.origin[k], 1e-12);
+      EXPECT_NEAR(back.z[k], cam.z[k], 1e-12);
+    }
+    EXPECT_NEAR(back.fx, cam.fx, 1e-9);
+    // Read the PNG back and project every vertex with the camera read from the JSON.
+    auto in = OIIO::ImageInput::open((dir / (std::string(name) + ".png")).string());
+    ASSERT_TRUE(in);
+    std::vector<uint8_t> png(size_t(256) * 256 * 4);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, png.data()));
+    const Mesh s = sphere(0.45f, 12, 16);
+    for (size_t i = 0; i < s.vertex_count(); ++i) {
+      double p[3], q[3] = {0, 0, 0};
+      for (int k = 0; k < 3; ++k) p[k] = s.positions[3 * i + k] - back.origin[k];
+      for (int k = 0; k < 3; ++k) q[0] += p[k] * back.x[k], q[1] += p[k] * back.y[k], q[2] += p[k] * back.z[k];
+      const int u = int(std::floor(back.fx * q[0] / q[2] + back.cx)), w = int(std::floor(back.fy * q[1] / q[2] + back.cy));
+      int alpha = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (u + dx >= 0 && u + dx < 256 && w + dy >= 0 && w + dy < 256) alpha = std::max<int>(alpha, png[4 * ((w + dy) * 256 + u + dx) + 3]);
+      ASSERT_GT(alpha, 0) << "view " << cam.view << " vertex " << i;
+    }
+  }
+}
+
+TEST(RenderCameraJson, MalformedCameraFilesAreRefused) {
+  const double bmin[3] = {-0.5, -0.5, -0.5}, bmax[3] = {0.5, 0.5, 0.5};
+  const std::string good = camera_to_json(camera_at(0, -2, 0), bmin, bmax);
+  EXPECT_NO_THROW(camera_from_json(good, 512));
+  auto with = [&](const std::string& key, const nlohmann::json& value) {
+    nlohmann::json j = nlohmann::json::parse(good);
+    if (value.is_null()) j.erase(key); else j[key] = value;
+    return j.dump();
+  };
+  EXPECT_THROW(camera_from_json("not json", 512), std::invalid_argument);
+  EXPECT_THROW(camera_from_json("[1,2,3]", 512), std::invalid_argument);
+  EXPECT_THROW(camera_from_json(with("origin", nullptr), 512), std::invalid_argument);
+  EXPECT_THROW(camera_from_json(with("x", {1, 0}), 512), std::invalid_argument);
+  EXPECT_THROW(camera_from_json(with("x", {2, 0, 0}), 512), std::invalid_argument);
+  EXPECT_THROW(camera_from_json(with("y", {0, 0, 1}), 512), std::invalid_argument);  // left-handed
+  EXPECT_THROW(camera_from_json(with("x_fov", 0), 512), std::invalid_argument);
+  EXPECT_THROW(camera_from_json(with("y_fov", "wide"), 512), std::invalid_argument);
+  EXPECT_THROW(camera_from_json(with("width", 1e12), 512), std::invalid_argument);
+  EXPECT_THROW(camera_from_json(with("width", 0.5), 512), std::invalid_argument);
+}
+
+// --- textures --------------------------------------------------------------------------
+
+// A 64 x 64 texture: top-left red, top-right green, bottom-left blue, bottom-right white.
+std::vector<uint8_t> quadrant_texture() {
+  std::vector<uint8_t> t(64 * 64 * 4);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const uint8_t colors[4][3] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 255}};
+      const uint8_t* c = colors[(y >= 32) * 2 + (x >= 32)];
+      for (int k = 0; k < 3; ++k) t[4 * (y * 64 + x) + k] = c[k];
+      t[4 * (y * 64 + x) + 3] = 255;
+    }
+  return t;
+}
+
+// A unit quad facing glTF's front (+Z), UV (0, 0) at its top-left corner as glTF defines.
+nlohmann::json quad_gltf(const nlohmann::json& image, size_t png_bytes, const std::string& buffer_uri) {
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+    "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+    "textures": [{"source": 0}],
+    "accessors": [
+      {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-0.5, -0.5, 0], "max": [0.5, 0.5, 0]},
+      {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+      {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+    "bufferViews": [
+      {"buffer": 0, "byteOffset": 0, "byteLength": 48},
+      {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+      {"buffer": 0, "byteOffset": 80, "byteLength": 12}]
+  })");
+  j["images"] = nlohmann::json::array({image});
+  j["buffers"] = nlohmann::json::array({{{"byteLength", 92 + png_bytes}}});
+  if (!buffer_uri.empty()) j["buffers"][0]["uri"] = buffer_uri;
+  if (png_bytes) j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 92}, {"byteLength", png_bytes}});
+  return j;
+}
+
+std::string quad_geometry() {
+  const float pos[12] = {-0.5f, 0.5f, 0, 0.5f, 0.5f, 0, 0.5f, -0.5f, 0, -0.5f, -0.5f, 0};
+  const float uv[8] = {0, 0, 1, 0, 1, 1, 0, 1};
+  const uint16_t idx[6] = {0, 3, 2, 0, 2, 1};
+  std::string bin(reinterpret_cast<const char*>(pos), sizeof pos);
+  bin.append(reinterpret_cast<const char*>(uv), sizeof uv);
+  bin.append(reinterpret_cast<const char*>(idx), sizeof idx);
+  return bin;  // 92 bytes
+}
+
+void write_glb(const fs::path& path, const std::string& png) {
+  std::string json = quad_gltf({{"bufferView", 3}, {"mimeType", "image/png"}}, png.size(), "").dump();
+  std::string bin = quad_geometry() + png;
+  while (json.size() % 4) json += ' ';
+  while (bin.size() % 4) bin += '\0';
+  auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const std::string glb = u32(0x46546C67) + u32(2) + u32(uint32_t(12 + 8 + json.size() + 8 + bin.size())) + u32(uint32_t(json.size())) +
+                          u32(0x4E4F534A) + json + u32(uint32_t(bin.size())) + u32(0x004E4942) + bin;
+  std::ofstream(path, std::ios::binary) << glb;
+}
+
+void write_gltf(const fs::path& path, const std::string& texture_uri) {
+  std::ofstream(path.parent_path() / "quad.bin", std::ios::binary) << quad_geometry();
+  std::ofstream(path) << quad_gltf({{"uri", texture_uri}}, 0, "quad.bin").dump();
+}
+
+// The albedo's four quadrants, seen from the front, show the texture's four quadrants.
+void expect_quadrants(const ViewImages& v) {
+  const int q = v.width / 4;
+  const uint8_t* tl = &v.albedo[4 * (size_t(q) * v.width + q)];
+  const uint8_t* tr = &v.albedo[4 * (size_t(q) * v.width + 3 * q)];
+  const uint8_t* bl = &v.albedo[4 * (size_t(3 * q) * v.width + q)];
+  const uint8_t* br = &v.albedo[4 * (size_t(3 * q) * v.width + 3 * q)];
+  EXPECT_TRUE(tl[0] > 200 && tl[1] < 30 && tl[2] < 30) << int(tl[0]) << "," << int(tl[1]) << "," << int(tl[2]);
+  EXPECT_TRUE(tr[1] > 200 && tr[0] < 30 && tr[2] < 30) << int(tr[0]) << "," << int(tr[1]) << "," << int(tr[2]);
+  EXPECT_TRUE(bl[2] > 200 && bl[0] < 30 && bl[1] < 30) << int(bl[0]) << "," << int(bl[1]) << "," << int(bl[2]);
+  EXPECT_TRUE(br[0] > 200 && br[1] > 200 && br[2] > 200);
+}
+
+// Distance at which the unit quad fills the image exactly.
+Camera quad_camera() {
+  Camera c = camera_at(0, -focal_pixels(256) / 256 * 0.5 * 2, 0, 256);
+  return c;
+}
+
+TEST(RenderTexture, EmbeddedGlbTextureIsRenderedNotGrey) {
+  const fs::path dir = tmp_dir("glb");
+  write_png((dir / "tex.png").string(), 64, 64, quadrant_texture());
+  write_glb(dir / "quad.glb", read_file(dir / "tex.png"));
+  fs::remove(dir / "tex.png");  // the GLB holds its own copy
+  Mesh m = load_mesh((dir / "quad.glb").string());
+  ASSERT_EQ(m.images.size(), 1u);
+  ASSERT_EQ(m.materials.at(0).texture_image, 0);
+  std::vector<std::string> warnings;
+  const ObjectScene scene(to_render_frame(std::move(m)), &warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  expect_quadrants(scene.render(quad_camera(), {}));
+}
+
+TEST(RenderTexture, GltfTextureFileIsRendered) {
+  const fs::path dir = tmp_dir("gltf");
+  write_png((dir / "tex.png").string(), 64, 64, quadrant_texture());
+  write_gltf(dir / "quad.gltf", "tex.png");
+  std::vector<std::string> warnings;
+  const ObjectScene scene(to_render_frame(load_mesh((dir / "quad.gltf").string())), &warnings);
+  EXPECT_TRUE(warnings.empty());
+  expect_quadrants(scene.render(quad_camera(), {}));
+}
+
+TEST(RenderTexture, MissingBrokenOrOutsideTexturesFallBackToTheBaseColourWithAWarning) {
+  const fs::path root = tmp_dir("badtex");
+  std::ofstream(root / "secret.png") << "not reachable";
+  int case_number = 0;
+  for (const std::string uri : {"missing.png", "../secret.png", "broken.png"}) {
+    const fs::path dir = root / std::to_string(case_number++);
+    fs::create_directories(dir);
+    std::ofstream(dir / "broken.png") << "this is not a PNG";
+    write_gltf(dir / "quad.gltf", uri);
+    std::vector<std::string> warnings;
+    const ObjectScene scene(to_render_frame(load_mesh((dir / "quad.gltf").string())), &warnings);
+    ASSERT_EQ(warnings.size(), 1u) << uri;
+    EXPECT_NE(warnings[0].find(uri), std::string::npos) << warnings[0];
+    const ViewImages v = scene.render(quad_camera(), {});
+    const uint8_t* centre = &v.albedo[4 * (128 * 256 + 128)];
+    EXPECT_TRUE(centre[0] == centre[1] && centre[1] == centre[2] && centre[3] == 255) << uri;  // grey/white, opaque
+  }
+}
+
+// --- preview, batch, CLI --------------------------------------------------------------
+
+TEST(RenderPreview, BackFacesAreTintedAndEdgesDrawn) {
+  Mesh m = cube();
+  std::swap(m.faces[3 * 0 + 1], m.faces[3 * 0 + 2]);  // flip both triangles of the -Z face
+  std::swap(m.faces[3 * 1 + 1], m.faces[3 * 1 + 2]);
+  const ObjectScene scene(std::move(m), nullptr);
+  // Camera below (-Z) sees the flipped face; camera at +Z sees a correct one.
+  const ViewImages below = scene.render(camera_at(0, 0, -2), {.spp = 1, .preview = true});
+  const ViewImages above = scene.render(camera_at(0, 0, 2), {.spp = 1, .preview = true});
+  const auto at = [](const ViewImages& v, int x, int y) { return &v.color[4 * (size_t(y) * v.width + x)]; };
+  const uint8_t* tinted = at(below, 300, 220);
+  const uint8_t* grey = at(above, 300, 220);
+  EXPECT_GT(tinted[0], tinted[1] + 60);
+  EXPECT_EQ(grey[0], grey[1]);
+  EXPECT_GT(grey[0], 100);
+  // The diagonal edge of the face's two triangles runs through the image centre.
+  int darkest = 255;
+  for (int y = 255; y <= 257; ++y)
+    for (int x = 255; x <= 257; ++x) darkest = std::min<int>(darkest, at(above, x, y)[0]);
+  EXPECT_LT(darkest, 40);
+}
+
+TEST(RenderBatch, BadInputsAreLoggedAndTheBatchGoesOn) {
+  const fs::path in = tmp_dir("batch-in"), out = tmp_dir("batch-out");
+  write_png((in / "tex.png").string(), 64, 64, quadrant_texture());
+  write_gltf(in / "good.gltf", "tex.png");
+  std::ofstream(in / "garbage.obj") << "\x7f\x45garbage\n v 1 2\n f 9 9 9\n";
+  std::ofstream(in / "truncated.ply") << "ply\nformat ascii 1.0\nelement vertex 1000\nproperty float x\n";
+  const auto r = run_cli("render --input " + in.string() + " --out " + out.string() + " --views 18,25 --res 64 --quiet");
+  EXPECT_EQ(r.code, 0) << r.output;
+  const auto index = nlohmann::json::parse(read_file(out / "index.json"));
+  ASSERT_EQ(index["objects"].size(), 1u);
+  EXPECT_EQ(index["objects"][0]["uid"], "good.gltf");
+  for (const char* f : {"00018.png", "00018_albedo.png", "00018_nd.exr", "00018.json", "00025.png"})
+    EXPECT_TRUE(fs::exists(out / "good.gltf" / f)) << f;
+  const std::string failures = read_file(out / "failures.jsonl");
+  EXPECT_NE(failures.find("garbage.obj"), std::string::npos);
+  EXPECT_NE(failures.find("truncated.ply"), std::string::npos);
+  EXPECT_EQ(std::count(failures.begin(), failures.end(), '\n'), 2);
+  EXPECT_NE(r.output.find("garbage.obj"), std::string::npos);  // named on stderr too
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_EQ(e.path().string().find(".partial"), std::string::npos);
+}
+
+TEST(RenderBatch, OutputsAreIdenticalForOneAndTwoThreads) {
+  const fs::path in = tmp_dir("det-in");
+  write_png((in / "tex.png").string(), 64, 64, quadrant_texture());
+  write_glb(in / "quad.glb", read_file(in / "tex.png"));
+  std::ofstream obj(in / "tetra.obj");
+  obj << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  obj.close();
+  std::map<std::string, std::string> runs[2];
+  for (int threads : {1, 2}) {
+    const fs::path out = tmp_dir("det-out" + std::to_string(threads));
+    const auto r = run_cli("render --input " + in.string() + " --out " + out.string() +
+                           " --views 0,18,25 --res 96 --spp 4 --random-elevation --distance-range 1.8,2.4 --seed 5 --quiet --threads " +
+                           std::to_string(threads) + " --contact-sheet " + (out / "sheet.png").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    runs[threads - 1] = folder_contents(out);
+  }
+  EXPECT_EQ(runs[0].size(), 2u * (3 * 4) + 3);  // 2 objects x 3 views x 4 files, index, failures, sheet
+  EXPECT_TRUE(runs[0] == runs[1]);
+}
+
+TEST(RenderBatch, ReRendersExactlyTheCamerasOfGivenFiles) {
+  const fs::path in = tmp_dir("cams-in"), first = tmp_dir("cams-a"), second = tmp_dir("cams-b");
+  std::ofstream(in / "tetra.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  ASSERT_EQ(run_cli("render --input " + (in / "tetra.obj").string() + " --out " + first.string() +
+                    " --views 3,30 --res 64 --random-elevation --seed 9 --quiet").code, 0);
+  const fs::path a = first / "tetra.obj";
+  const auto r = run_cli("render --input " + (in / "tetra.obj").string() + " --out " + second.string() + " --res 64 --seed 9 --quiet --cameras " +
+                         (a / "00003.json").string() + " " + (a / "00030.json").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"00003.png", "00030.png", "00003_nd.exr"})
+    EXPECT_EQ(read_file(second / "tetra.obj" / f), read_file(a / f)) << f;
+}
+
+TEST(RenderBatch, ObjectFolderNamesStaySafe) {
+  EXPECT_EQ(object_folder_name("abc-123_x.glb"), "abc-123_x.glb");
+  for (const std::string& uid : std::vector<std::string>{"../up", "a/b", "..", ".", std::string("nul\0x", 5), "x.partial", ""}) {
+    const std::string n = object_folder_name(uid);
+    EXPECT_EQ(n.find('/'), std::string::npos);
+    EXPECT_NE(n[0], '.');
+    EXPECT_EQ(n.find('\0'), std::string::npos);
+    EXPECT_EQ(n.find(".partial"), std::string::npos);
+  }
+  EXPECT_NE(object_folder_name("a/b"), object_folder_name("a_b"));
+}
+
+}  // namespace
+}  // namespace edgebench::render
