@@ -3,3 +3,6 @@ target_link_libraries(bench_tokenizer PRIVATE edgebench_metrics edgebench_testin
 target_compile_definitions(bench_tokenizer PRIVATE EDGEBENCH_CORPUS="${PROJECT_SOURCE_DIR}/.cache/corpus")
 add_executable(bench_metrics bench_metrics.cpp)
 target_link_libraries(bench_metrics PRIVATE edgebench_metrics edgebench_testing benchmark::benchmark)
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE edgebench_render edgebench_metrics benchmark::benchmark)
+target_compile_definitions(bench_render PRIVATE EDGEBENCH_CORPUS="${PROJECT_SOURCE_DIR}/.cache/corpus")

@@ -66,4 +66,32 @@ bool EmbreeScene::intersect(const float org[3], const float dir[3], unsigned& fa
   return true;
 }
 
+void EmbreeScene::intersect8(const float org[3], const float (*dir)[3], int count, unsigned face[8], float u[8], float v[8],
+                             float t[8]) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(32) int valid[8];
+  alignas(32) RTCRayHit8 rh;
+  for (int i = 0; i < 8; ++i) {
+    valid[i] = i < count ? -1 : 0;
+    const float* d = dir[i < count ? i : 0];
+    rh.ray.org_x[i] = org[0], rh.ray.org_y[i] = org[1], rh.ray.org_z[i] = org[2];
+    rh.ray.dir_x[i] = d[0], rh.ray.dir_y[i] = d[1], rh.ray.dir_z[i] = d[2];
+    rh.ray.tnear[i] = 0.0f;
+    rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
+    rh.ray.time[i] = 0.0f;
+    rh.ray.mask[i] = ~0u;
+    rh.ray.id[i] = unsigned(i);
+    rh.ray.flags[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect8(valid, scene_, &context, &rh);
+  for (int i = 0; i < count; ++i) {
+    const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    face[i] = rh.hit.primID[i], u[i] = rh.hit.u[i], v[i] = rh.hit.v[i], t[i] = hit ? rh.ray.tfar[i] : -1.0f;
+  }
+}
+
 }  // namespace edgebench::render

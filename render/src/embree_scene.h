@@ -19,6 +19,10 @@ class EmbreeScene {
   // and the barycentrics (u, v) of its 2nd and 3rd corners and t.
   bool intersect(const float org[3], const float dir[3], unsigned& face, float& u, float& v, float& t) const;
 
+  // Eight rays from one origin as a packet (coherent camera rays trace about twice as fast).
+  // Lanes i < count are traced; t[i] < 0 marks a miss.
+  void intersect8(const float org[3], const float (*dir)[3], int count, unsigned face[8], float u[8], float v[8], float t[8]) const;
+
  private:
   RTCScene scene_ = nullptr;
 };

@@ -211,13 +211,24 @@ ViewImages ObjectScene::render(const Camera& cam, const RenderOptions& o, Render
         for (int s = 0; s < rays; ++s) {
           double dx = 0.5, dy = 0.5;
           if (s < o.spp) jitter(r, s, o.spp, stratified, dx, dy);
-          const Vec d = ray_direction(cam, x + dx, y + dy);
-          dirs[base + s] = d;
-          const float dir[3] = {d.x, d.y, d.z};
-          Hit& h = tile_hits[base + s];
-          if (!impl_->bvh.intersect(origin, dir, h.face, h.u, h.v, h.t)) h.t = -1;
+          dirs[base + s] = ray_direction(cam, x + dx, y + dy);
         }
       }
+    // Packets of 8: sample s of 8 neighbouring pixels in a row (coherent rays).
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; x += 8)
+        for (int s = 0; s < rays; ++s) {
+          const int count = std::min(8, x1 - x);
+          float dir[8][3];
+          unsigned face[8];
+          float u[8], v[8], t[8];
+          for (int i = 0; i < count; ++i) {
+            const Vec& d = dirs[size_t((y - y0) * kTile + (x + i - x0)) * rays + s];
+            dir[i][0] = d.x, dir[i][1] = d.y, dir[i][2] = d.z;
+          }
+          impl_->bvh.intersect8(origin, dir, count, face, u, v, t);
+          for (int i = 0; i < count; ++i) tile_hits[size_t((y - y0) * kTile + (x + i - x0)) * rays + s] = {face[i], u[i], v[i], t[i]};
+        }
     const auto t1 = Clock::now();
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x) {

@@ -16,9 +16,11 @@ void write_image(const std::string& path, int width, int height, OIIO::TypeDesc 
   OIIO::ImageSpec spec(width, height, 4, type);
   if (type == OIIO::TypeDesc::UINT8) {
     spec.attribute("oiio:UnassociatedAlpha", 1);  // our colour is straight already: write it as is
-    spec.attribute("png:compressionLevel", 3);   // 3: within a few % of 6's size at a third of its time
+    spec.attribute("png:compressionLevel", 6);
+    spec.attribute("png:filter", 8);            // PNG_FILTER_NONE: flat renders compress smaller and 30% faster unfiltered
   } else {
     spec.attribute("compression", "zip");
+    spec.attribute("DateTime", "");  // OpenImageIO would stamp the time: outputs must be a pure function of inputs
   }
   // Written under a temporary name and renamed: a killed run leaves no truncated image under
   // a final name.
