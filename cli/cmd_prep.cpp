@@ -27,6 +27,7 @@ void add_prep(CLI::App& app) {
     std::optional<size_t> part_index, part_count, max_faces, points;
     std::optional<int> augment;
     std::optional<std::string> tokenizer;
+    bool in_process = false;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("prep", "Prepare training shards (WebDataset tar) from raw meshes");
@@ -42,6 +43,9 @@ void add_prep(CLI::App& app) {
   cmd->add_option("--max-faces", a->max_faces, "skip meshes with more faces after cleaning (default 4000)");
   cmd->add_option("--points", a->points, "surface samples per sample (default 8192)");
   cmd->add_flag("--resume", a->options.resume, "continue a killed run: keep finished shards, redo the rest");
+  cmd->add_option("--load-timeout", a->options.isolation.time_budget_s, "seconds one file may take to load before it is skipped (default 60)");
+  cmd->add_option("--load-memory-mb", a->options.isolation.memory_limit_mb, "address-space limit of each loader helper (default 8192)");
+  cmd->add_flag("--no-isolation", a->in_process, "load in this process (faster to debug; a crashing importer then ends the run)");
   cmd->add_flag("--quiet", a->options.quiet, "no progress output");
   cmd->callback([a] {
     PrepOptions o = a->options;
@@ -52,6 +56,7 @@ void add_prep(CLI::App& app) {
     if (a->max_faces) o.config.max_faces = *a->max_faces;
     if (a->points) o.config.points = *a->points;
     o.part = resolve_part(a->part_index, a->part_count);
+    if (!a->in_process) o.isolation.worker_command = load_worker_command();
     print_summary("prep", run_prep(o), o.out);
   });
 }

@@ -1,4 +1,4 @@
-// edgebench render --input MESH|DIR|MANIFEST --out OUT [--views all|front|LIST] [--res 512]
+// edgebench render (the edgebench-render binary) --input MESH|DIR|MANIFEST --out OUT [--views all|front|LIST] [--res 512]
 //                  [--spp N] [--distance D | --distance-range A,B] [--random-elevation] [--seed S]
 //                  [--cameras FILE...] [--threads N] [--preview] [--contact-sheet PNG] [--resume]
 #include <cstdio>
@@ -17,9 +17,10 @@ void add_render(CLI::App& app) {
     std::optional<double> distance;
     std::vector<double> distance_range;
     uint64_t seed = 0;
+    bool in_process = false;
   };
   auto a = std::make_shared<Args>();
-  auto* cmd = app.add_subcommand("render", "Render G-Objaverse-style conditioning views with Embree (SPEC 6)");
+  auto* cmd = &app;
   cmd->add_option("--input", a->options.input, "mesh file, folder (searched recursively) or manifest")->required();
   cmd->add_option("--out", a->options.out, "output folder: OUT/<object>/NNNNN{.png,_albedo.png,_nd.exr,.json}")->required();
   cmd->add_option("--views", a->views, "all (40), front (12-23, 33-39) or a list such as 0,5,12-23");
@@ -35,6 +36,8 @@ void add_render(CLI::App& app) {
   cmd->add_option("--contact-sheet", a->options.contact_sheet, "also write one PNG with a preview tile per object");
   cmd->add_option("--sheet-res", a->options.sheet_resolution, "tile size of the contact sheet (default 256)");
   cmd->add_flag("--resume", a->options.resume, "keep objects whose folder is complete");
+  cmd->add_option("--load-timeout", a->options.isolation.time_budget_s, "seconds one file may take to load before it is skipped (default 60)");
+  cmd->add_flag("--no-isolation", a->in_process, "load in this process (a crashing importer then ends the run)");
   cmd->add_flag("--quiet", a->options.quiet, "no progress output");
   cmd->callback([a] {
     render::RenderBatchOptions o = a->options;
@@ -46,6 +49,7 @@ void add_render(CLI::App& app) {
     if (a->distance) o.layout.distance_min = o.layout.distance_max = *a->distance;
     if (!a->distance_range.empty()) o.layout.distance_min = a->distance_range[0], o.layout.distance_max = a->distance_range[1];
     o.layout.seed = o.render.seed = a->seed;
+    if (!a->in_process) o.isolation.worker_command = load_worker_command();
     const render::RenderBatchSummary s = render::render_batch(o);
     std::printf("render: %zu inputs -> %zu objects (%zu views), %zu kept from an earlier run, %zu failures (%s/failures.jsonl), %.2f s\n",
                 s.inputs, s.objects - s.skipped, s.views, s.skipped, s.failures, o.out.c_str(), s.seconds);

@@ -7,6 +7,7 @@ add_library(edgebench_core
   src/sample_surface.cpp
   src/list_inputs.cpp
   src/progress.cpp
+  src/load_isolated.cpp
 )
 target_include_directories(edgebench_core PUBLIC include)
 target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json)

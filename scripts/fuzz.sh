@@ -3,12 +3,12 @@
 # for SECONDS each, starting from seed corpora made from generated files and the development
 # corpus (.cache/fuzz/TARGET, git-ignored). A crash leaves its input in .cache/fuzz/crashes/.
 # Usage: scripts/fuzz.sh TARGET|all SECONDS   (FUZZ_SEED=N fixes libFuzzer's random seed, as CI does)
-#   targets: fuzz_load fuzz_detokenize fuzz_shard fuzz_config fuzz_token_file
+#   targets: fuzz_load fuzz_detokenize fuzz_shard fuzz_config fuzz_token_file fuzz_camera_json
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TARGET=${1:?usage: scripts/fuzz.sh TARGET|all SECONDS}
 SECONDS_EACH=${2:-60}
-TARGETS=(fuzz_load fuzz_detokenize fuzz_shard fuzz_config fuzz_token_file)
+TARGETS=(fuzz_load fuzz_detokenize fuzz_shard fuzz_config fuzz_token_file fuzz_camera_json)
 [ "$TARGET" = all ] || TARGETS=("$TARGET")
 
 scripts/install-deps.sh
@@ -62,6 +62,11 @@ PY
       for f in $(find "$CORPUS" -name '*.obj' | sort | head -6); do cp "$f" "$work/in/"; done
       build/bin/edgebench prep --quiet --input "$work/in" --out "$work/out" --points 8 --config <(echo '{"shard_max_samples": 2}') >/dev/null
       cp "$work"/out/shard-*.tar "$dir/"
+      ;;
+    fuzz_camera_json)
+      build/bin/edgebench render --quiet --input "$(find "$CORPUS" -name '*.obj' | sort | head -1)" --out "$work/r" --views 0,18,25,33 --res 16 --spp 1 >/dev/null
+      cp "$work"/r/*/*.json "$dir/"
+      echo '{"origin": [0, -2, 0], "x": [1, 0, 0], "y": [0, 0, -1], "z": [0, 1, 0], "x_fov": 0.6911, "y_fov": 0.6911, "bbox": [[-0.5, -0.5, -0.5], [0.5, 0.5, 0.5]]}' > "$dir/gobjaverse.json"
       ;;
     fuzz_config)
       echo '{"points": 16, "augment": 2, "tokenizer": "meto"}' > "$dir/a.json"

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "cli_runner.h"
+#include "edgebench/core/load_isolated.h"
 #include "edgebench/core/npy.h"
 #include "edgebench/core/write.h"
 #include "edgebench/prep/inputs.h"
@@ -278,6 +279,57 @@ TEST(PrepHostile, BadFilesAreLoggedAndTheRunGoesOn) {
   EXPECT_NE(failures.find("outside its folder"), std::string::npos) << failures;
   EXPECT_NE(failures.find("NaN or infinite"), std::string::npos) << failures;
   EXPECT_NE(failures.find("header declares 2147483647 elements"), std::string::npos) << failures;
+}
+
+// A crash or a hang inside the importer costs one input: loading runs in helper processes.
+// The helper's test hook (EDGEBENCH_LOAD_WORKER_FAULT) raises a real SIGSEGV or sleeps.
+TEST(PrepIsolation, ImporterCrashOrHangCostsOneInput) {
+  const std::string in = scratch("isolation_in");
+  for (const char* name : {"a_good.obj", "b_crash_me.obj", "c_hang_me.obj", "d_good.obj"})
+    std::ofstream(in + "/" + name) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv " << (name[0] - 'a' + 1) << " 1 1\nf 1 2 3\nf 1 3 4\n";
+  for (const std::string fault : {"crash:crash_me", "hang:hang_me"}) {
+    const std::string out = scratch("isolation_out");
+    ::setenv("EDGEBENCH_LOAD_WORKER_FAULT", fault.c_str(), 1);
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = run_cli("prep --quiet --points 16 --load-timeout 2 --input " + in + " --out " + out);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ::unsetenv("EDGEBENCH_LOAD_WORKER_FAULT");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto index = nlohmann::json::parse(read_file(out + "/index.json"));
+    const std::string failures = read_file(out + "/failures.jsonl");
+    EXPECT_EQ(index["samples"], 3) << failures;
+    ASSERT_EQ(lines(failures), 1u) << failures;
+    if (fault[0] == 'c') {
+      EXPECT_NE(failures.find("b_crash_me.obj"), std::string::npos) << failures;
+      EXPECT_NE(failures.find("the importer crashed (signal 11"), std::string::npos) << failures;
+    } else {
+      EXPECT_NE(failures.find("c_hang_me.obj"), std::string::npos) << failures;
+      EXPECT_NE(failures.find("exceeded the time budget of 2"), std::string::npos) << failures;
+      EXPECT_LT(seconds, 30.0);  // the hung helper was stopped, not waited for (it sleeps an hour)
+    }
+  }
+}
+
+// The helper returns the same mesh, attributes and errors as loading in process.
+TEST(PrepIsolation, HelperLoadsTheSameMeshAsInProcess) {
+  const std::string in = scratch("isolation_same");
+  std::ofstream(in + "/m.obj") << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl red\nf 1/1 2/2 3/3\n";
+  std::ofstream(in + "/m.mtl") << "newmtl red\nKd 1 0 0\n";
+  IsolationOptions isolation;
+  isolation.worker_command = {(fs::path(EDGEBENCH_CLI).parent_path() / "edgebench-load-worker").string()};
+  const MeshLoader helper(isolation), local;
+  ASSERT_TRUE(helper.isolated());
+  const Mesh a = helper.load(in + "/m.obj"), b = local.load(in + "/m.obj");
+  EXPECT_EQ(a.positions, b.positions);
+  EXPECT_EQ(a.faces, b.faces);
+  EXPECT_EQ(a.uvs, b.uvs);
+  ASSERT_EQ(a.materials.size(), b.materials.size());
+  for (size_t i = 0; i < a.materials.size(); ++i) EXPECT_EQ(a.materials[i].base_color[0], b.materials[i].base_color[0]);
+  std::string ea, eb;
+  try { helper.load(in + "/missing.obj"); } catch (const MeshError& e) { ea = e.what(); }
+  try { local.load(in + "/missing.obj"); } catch (const MeshError& e) { eb = e.what(); }
+  EXPECT_FALSE(ea.empty());
+  EXPECT_EQ(ea, eb);
 }
 
 }  // namespace

@@ -254,6 +254,7 @@ PrepSummary run_prep(const PrepOptions& o) {
     tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::info::default_concurrency());
     size_t next = state.next_input;
     const PrepConfig& config = o.config;
+    const MeshLoader loader(o.isolation);
     // A write error (disk full) stops the reader and lets the items in flight drain, instead of
     // cancelling the pipeline (which would abandon them); it is rethrown after the pipeline.
     std::exception_ptr write_error;
@@ -268,7 +269,7 @@ PrepSummary run_prep(const PrepOptions& o) {
                                            return next++;
                                          }) &
               tbb::make_filter<size_t, Item>(tbb::filter_mode::parallel,
-                                             [&](size_t i) { return std::make_shared<ProcessedInput>(process_input(i, inputs[i], config)); }) &
+                                             [&](size_t i) { return std::make_shared<ProcessedInput>(process_input(i, inputs[i], config, loader)); }) &
               tbb::make_filter<Item, void>(tbb::filter_mode::serial_in_order, [&](const Item& p) {
                 if (failed.load(std::memory_order_relaxed)) return;
                 try {

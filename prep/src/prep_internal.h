@@ -1,5 +1,6 @@
 // Pieces of the prep pipeline shared by pipeline.cpp and merge.cpp.
 #pragma once
+#include "edgebench/core/load_isolated.h"
 #include <string>
 #include <vector>
 
@@ -35,7 +36,7 @@ struct ProcessedInput {
 };
 
 // A pure function of its arguments: load, clean, quantize, filter, augment, tokenize, sample.
-ProcessedInput process_input(size_t index, const InputItem& item, const PrepConfig& config);
+ProcessedInput process_input(size_t index, const InputItem& item, const PrepConfig& config, const MeshLoader& loader);
 
 std::string failure_json_line(const Failure& f);  // one JSON object and '\n'
 std::string hex64(uint64_t v);

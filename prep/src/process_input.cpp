@@ -78,7 +78,7 @@ std::string failure_json_line(const Failure& f) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-ProcessedInput process_input(size_t index, const InputItem& item, const PrepConfig& c) {
+ProcessedInput process_input(size_t index, const InputItem& item, const PrepConfig& c, const MeshLoader& loader) {
   ProcessedInput out;
   out.index = index;
   out.item = item;
@@ -90,23 +90,22 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
   try {
     std::error_code ec;
     const auto size = std::filesystem::file_size(item.path, ec);
-    if (!ec && size > c.max_file_bytes)
-      {
+    if (!ec && size > c.max_file_bytes) {
       fail("load", "file too large (" + std::to_string(size) + " bytes > max_file_bytes " + std::to_string(c.max_file_bytes) + ")");
       return out;
     }
-    welded = load_mesh(item.path, {.keep_attributes = false});
-    if (welded.face_count() > c.max_input_faces)
-      {
+    welded = loader.load(item.path, {.keep_attributes = false});
+    if (welded.face_count() > c.max_input_faces) {
       fail("load", "too many faces in the file (" + std::to_string(welded.face_count()) + " > max_input_faces)");
       return out;
     }
     validate_mesh(welded);
-  } catch (const std::exception& e) {
-    {
-      fail("load", reason_without_path(e.what(), item.path));
-      return out;
-    }
+  } catch (const MeshError& e) {
+    fail("load", reason_without_path(e.what(), item.path));
+    return out;
+  } catch (const std::bad_alloc&) {  // in-process loading; a helper reports it as a MeshError
+    fail("load", "ran out of memory while loading");
+    return out;
   }
   clean_mesh(welded);
 

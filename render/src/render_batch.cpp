@@ -80,11 +80,11 @@ int64_t elapsed_ns(std::chrono::steady_clock::time_point since) {
 
 // Renders one object into `folder`.partial and renames it into place.
 ObjectResult render_object(const InputItem& item, const fs::path& folder, const std::vector<std::pair<int, Camera>>& fixed,
-                           const RenderBatchOptions& o, RenderTimes& times) {
+                           const RenderBatchOptions& o, const MeshLoader& loader, RenderTimes& times) {
   ObjectResult r;
   std::string stage = "load";
   try {
-    Mesh mesh = to_render_frame(load_mesh(item.path));
+    Mesh mesh = to_render_frame(loader.load(item.path));
     stage = "scene";
     std::vector<std::string> warnings;
     const ObjectScene scene(std::move(mesh), &warnings);
@@ -167,6 +167,7 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   std::string failures;
   std::set<std::string> folders;
   std::vector<ViewImages> sheet;
+  const MeshLoader loader(o.isolation);
   Progress progress("render", "objects", inputs.size(), 0, o.quiet);
   for (size_t i = 0; i < inputs.size(); ++i) {
     const InputItem& item = inputs[i];
@@ -178,7 +179,7 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
       ++summary.skipped;
       r.entry = {{"uid", item.uid}, {"path", item.path}, {"folder", name}, {"resumed", true}};
     } else {
-      r = render_object(item, out / name, fixed, o, times);
+      r = render_object(item, out / name, fixed, o, loader, times);
     }
     if (!r.failure_stage.empty()) {
       failures += json{{"uid", item.uid}, {"path", item.path}, {"stage", r.failure_stage}, {"reason", r.failure_reason}}.dump() + "\n";

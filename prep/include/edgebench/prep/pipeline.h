@@ -6,6 +6,7 @@
 #pragma once
 #include <string>
 
+#include "edgebench/core/load_isolated.h"
 #include "edgebench/prep/config.h"
 #include "edgebench/prep/inputs.h"
 
@@ -19,6 +20,7 @@ struct PrepOptions {
   Part part;
   bool resume = false;
   bool quiet = false;
+  IsolationOptions isolation;  // loading in helper processes (the CLI turns it on); no effect on outputs
 };
 
 struct PrepSummary {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "edgebench/core/load_isolated.h"
 #include "edgebench/render/camera.h"
 #include "edgebench/render/render.h"
 
@@ -21,6 +22,7 @@ struct RenderBatchOptions {
   bool quiet = false;
   std::string contact_sheet;              // PNG path: one preview tile per object
   int sheet_resolution = 256;
+  IsolationOptions isolation;             // loading in helper processes (the CLI turns it on)
 };
 
 struct RenderBatchSummary {

@@ -1,0 +1,46 @@
+// Loading in helper processes: a crash, a hang or a runaway allocation inside an importer
+// (third-party code: assimp) costs one input, not the run.
+//
+// Each helper is a long-lived process running `worker_command` (the CLI's hidden
+// `edgebench __load-worker`), connected by a Unix socket pair; requests are paths, replies are
+// meshes. Cost per load: one round trip plus copying the mesh (~1 GB/s), no process start.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "edgebench/core/load.h"
+
+namespace edgebench {
+
+struct IsolationOptions {
+  std::vector<std::string> worker_command;  // argv of the helper; empty: load in this process
+  double time_budget_s = 60;                // per load; a helper over it is killed
+  size_t memory_limit_mb = 8192;            // address-space limit of each helper (RLIMIT_AS)
+};
+
+class MeshLoader {
+ public:
+  explicit MeshLoader(IsolationOptions options = {});
+  ~MeshLoader();
+  MeshLoader(const MeshLoader&) = delete;
+  MeshLoader& operator=(const MeshLoader&) = delete;
+
+  // load_mesh, in a helper when isolation is on. Thread-safe: concurrent calls use separate
+  // helpers (started on demand, restarted after a crash or a timeout). Throws MeshError naming
+  // the file for what load_mesh throws, and for "the importer crashed (signal N)", "exceeded the
+  // time budget" or "ran out of memory". Throws std::runtime_error when no helper can start.
+  Mesh load(const std::string& path, const LoadOptions& options = {}) const;
+
+  bool isolated() const;
+
+ private:
+  struct Pool;
+  std::unique_ptr<Pool> pool_;
+};
+
+// The helper's side: reads requests from `in_fd`, writes replies to `out_fd`, until end of
+// input. Sets the address-space limit first. Returns the process exit code.
+int run_load_worker(int in_fd, int out_fd, size_t memory_limit_mb);
+
+}  // namespace edgebench

@@ -1,0 +1,292 @@
+#include "edgebench/core/load_isolated.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace edgebench {
+namespace {
+
+// --- a tiny binary format for meshes (native endianness: both ends are the same binary) ---
+
+struct Writer {
+  std::string bytes;
+  template <class T>
+  void put(const T& v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void put(const std::string& s) { put(uint64_t(s.size())), bytes.append(s); }
+  template <class T>
+  void put(const std::vector<T>& v) {
+    put(uint64_t(v.size()));
+    bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+};
+
+struct Reader {
+  const std::string& bytes;
+  size_t at = 0;
+  void take(void* out, size_t n) {
+    if (n > bytes.size() - at) throw std::runtime_error("truncated reply from the loader helper");
+    std::memcpy(out, bytes.data() + at, n);
+    at += n;
+  }
+  template <class T>
+  void get(T& v) { take(&v, sizeof v); }
+  void get(std::string& s) {
+    uint64_t n = 0;
+    get(n);
+    if (n > bytes.size() - at) throw std::runtime_error("truncated reply from the loader helper");
+    s.assign(bytes.data() + at, n);
+    at += n;
+  }
+  template <class T>
+  void get(std::vector<T>& v) {
+    uint64_t n = 0;
+    get(n);
+    if (n > (bytes.size() - at) / sizeof(T)) throw std::runtime_error("truncated reply from the loader helper");
+    v.resize(n);
+    take(v.data(), n * sizeof(T));
+  }
+};
+
+std::string encode_mesh(const Mesh& m) {
+  Writer w;
+  w.put(m.positions), w.put(m.faces), w.put(m.normals), w.put(m.uvs), w.put(m.colors), w.put(m.face_material);
+  w.put(uint64_t(m.materials.size()));
+  for (const Material& x : m.materials) w.put(x.base_color), w.put(x.base_color_texture), w.put(x.texture_file), w.put(x.texture_image);
+  w.put(uint64_t(m.images.size()));
+  for (const EncodedImage& x : m.images) w.put(x.format), w.put(x.bytes);
+  return std::move(w.bytes);
+}
+
+Mesh decode_mesh(const std::string& bytes) {
+  Reader r{bytes};
+  Mesh m;
+  r.get(m.positions), r.get(m.faces), r.get(m.normals), r.get(m.uvs), r.get(m.colors), r.get(m.face_material);
+  uint64_t n = 0;
+  r.get(n);
+  if (n > bytes.size()) throw std::runtime_error("malformed reply from the loader helper");
+  m.materials.resize(n);
+  for (Material& x : m.materials) r.get(x.base_color), r.get(x.base_color_texture), r.get(x.texture_file), r.get(x.texture_image);
+  r.get(n);
+  if (n > bytes.size()) throw std::runtime_error("malformed reply from the loader helper");
+  m.images.resize(n);
+  for (EncodedImage& x : m.images) r.get(x.format), r.get(x.bytes);
+  return m;
+}
+
+// --- socket I/O ---
+
+bool send_all(int fd, const std::string& bytes) {
+  for (size_t sent = 0; sent < bytes.size();) {
+    const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    sent += size_t(n);
+  }
+  return true;
+}
+
+enum class Received { ok, closed, timed_out };
+
+// Reads exactly `n` bytes before `deadline` (none: wait forever).
+Received recv_all(int fd, char* out, size_t n, const std::chrono::steady_clock::time_point* deadline) {
+  for (size_t got = 0; got < n;) {
+    if (deadline) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(*deadline - std::chrono::steady_clock::now()).count();
+      if (left <= 0) return Received::timed_out;
+      pollfd p{fd, POLLIN, 0};
+      const int ready = ::poll(&p, 1, int(std::min<long long>(left, 1 << 30)));
+      if (ready < 0 && errno == EINTR) continue;
+      if (ready == 0) return Received::timed_out;
+    }
+    const ssize_t k = ::recv(fd, out + got, n - got, 0);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return Received::closed;
+    got += size_t(k);
+  }
+  return Received::ok;
+}
+
+struct Helper {
+  pid_t pid = -1;
+  int fd = -1;
+};
+
+Helper spawn_helper(const IsolationOptions& o) {
+  int sv[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0)
+    throw std::runtime_error(std::string("cannot create a socket for the loader helper: ") + std::strerror(errno));
+  std::vector<std::string> args = o.worker_command;
+  args.push_back("--memory-limit-mb");
+  args.push_back(std::to_string(o.memory_limit_mb));
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, sv[1], 0);  // dup2 clears close-on-exec on 0 and 1
+  posix_spawn_file_actions_adddup2(&actions, sv[1], 1);
+  Helper h;
+  const int error = ::posix_spawn(&h.pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(sv[1]);
+  if (error != 0) {
+    ::close(sv[0]);
+    throw std::runtime_error("cannot start the loader helper " + args[0] + ": " + std::strerror(error));
+  }
+  h.fd = sv[0];
+  return h;
+}
+
+// Ends a helper and says how it ended ("" when it exited cleanly).
+std::string reap(Helper& h, bool kill_first) {
+  if (kill_first) ::kill(h.pid, SIGKILL);
+  ::close(h.fd);
+  int status = 0;
+  while (::waitpid(h.pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  h = {};
+  if (WIFSIGNALED(status)) return "the importer crashed (signal " + std::to_string(WTERMSIG(status)) + ", " + strsignal(WTERMSIG(status)) + ")";
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0) return "the loader helper exited with code " + std::to_string(WEXITSTATUS(status));
+  return "";
+}
+
+}  // namespace
+
+struct MeshLoader::Pool {
+  IsolationOptions options;
+  std::mutex mutex;
+  std::vector<Helper> idle;
+
+  Helper borrow() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!idle.empty()) {
+        Helper h = idle.back();
+        idle.pop_back();
+        return h;
+      }
+    }
+    return spawn_helper(options);
+  }
+  void give_back(Helper h) {
+    std::lock_guard<std::mutex> lock(mutex);
+    idle.push_back(h);
+  }
+  ~Pool() {
+    for (Helper& h : idle) reap(h, false);  // end of input: the helper's loop returns
+  }
+};
+
+MeshLoader::MeshLoader(IsolationOptions options) {
+  if (!options.worker_command.empty()) {
+    pool_ = std::make_unique<Pool>();
+    pool_->options = std::move(options);
+  }
+}
+MeshLoader::~MeshLoader() = default;
+bool MeshLoader::isolated() const { return pool_ != nullptr; }
+
+Mesh MeshLoader::load(const std::string& path, const LoadOptions& options) const {
+  if (!pool_) return load_mesh(path, options);
+  Writer request;
+  request.put(path), request.put(uint8_t(options.keep_attributes));
+  Helper h = pool_->borrow();
+  if (!send_all(h.fd, request.bytes)) {
+    reap(h, true);  // it died while idle: one fresh helper, once
+    h = spawn_helper(pool_->options);
+    if (!send_all(h.fd, request.bytes)) throw std::runtime_error(path + ": cannot talk to the loader helper: " + reap(h, true));
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                                std::chrono::duration<double>(pool_->options.time_budget_s));
+  char header[9];
+  Received got = recv_all(h.fd, header, sizeof header, &deadline);
+  std::string payload;
+  if (got == Received::ok) {
+    uint64_t size = 0;
+    std::memcpy(&size, header + 1, sizeof size);
+    payload.resize(size);
+    got = recv_all(h.fd, payload.data(), size, &deadline);
+  }
+  if (got == Received::timed_out) {
+    reap(h, true);
+    throw MeshError(path + ": loading exceeded the time budget of " + std::to_string(pool_->options.time_budget_s) + " s (helper stopped)");
+  }
+  if (got == Received::closed) {
+    const std::string how = reap(h, false);
+    throw MeshError(path + ": " + (how.empty() ? "the loader helper ended without a reply" : how));
+  }
+  pool_->give_back(h);
+  if (header[0] != 0) throw MeshError(payload);
+  try {
+    return decode_mesh(payload);
+  } catch (const std::runtime_error& e) {
+    throw MeshError(path + ": " + e.what());
+  }
+}
+
+namespace {
+
+// Test hook (tests/test_prep.cpp): EDGEBENCH_LOAD_WORKER_FAULT=crash:TEXT or hang:TEXT makes
+// the helper crash or hang on paths containing TEXT, so the isolation is tested with real
+// signals and timeouts without shipping a file that crashes a particular assimp version.
+void injected_fault(const std::string& path) {
+  const char* fault = std::getenv("EDGEBENCH_LOAD_WORKER_FAULT");
+  if (!fault) return;
+  const std::string f = fault;
+  const size_t colon = f.find(':');
+  if (colon == std::string::npos || path.find(f.substr(colon + 1)) == std::string::npos) return;
+  if (f.compare(0, colon, "crash") == 0) ::raise(SIGSEGV);
+  if (f.compare(0, colon, "hang") == 0) std::this_thread::sleep_for(std::chrono::hours(1));
+}
+
+}  // namespace
+
+int run_load_worker(int in_fd, int out_fd, size_t memory_limit_mb) {
+  if (memory_limit_mb > 0) {
+    const rlimit limit{rlim_t(memory_limit_mb) << 20, rlim_t(memory_limit_mb) << 20};
+    ::setrlimit(RLIMIT_AS, &limit);
+  }
+  for (;;) {
+    uint64_t size = 0;
+    if (recv_all(in_fd, reinterpret_cast<char*>(&size), sizeof size, nullptr) != Received::ok) return 0;
+    if (size > (1u << 20)) return 2;  // a path longer than 1 MB is not a request
+    std::string path(size, '\0');
+    uint8_t keep = 0;
+    if (recv_all(in_fd, path.data(), size, nullptr) != Received::ok || recv_all(in_fd, reinterpret_cast<char*>(&keep), 1, nullptr) != Received::ok)
+      return 2;
+    uint8_t status = 0;
+    std::string payload;
+    try {
+      injected_fault(path);
+      payload = encode_mesh(load_mesh(path, {.keep_attributes = keep != 0}));
+    } catch (const MeshError& e) {
+      status = 1, payload = e.what();
+    } catch (const std::bad_alloc&) {
+      status = 1, payload = path + ": ran out of memory (loader helper limit " + std::to_string(memory_limit_mb) + " MB)";
+    } catch (const std::exception& e) {
+      status = 1, payload = path + ": " + e.what();
+    }
+    std::string reply(1, char(status));
+    const uint64_t n = payload.size();
+    reply.append(reinterpret_cast<const char*>(&n), sizeof n);
+    reply += payload;
+    if (!send_all(out_fd, reply)) return 0;
+  }
+}
+
+}  // namespace edgebench
