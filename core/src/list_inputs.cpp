@@ -13,9 +13,13 @@ namespace fs = std::filesystem;
 namespace {
 
 std::vector<InputItem> scan_folder(const fs::path& root) {
+  // Lexical: the scan yields root / relative, and fs::relative would resolve both on disk
+  // (a dozen system calls per file).
+  fs::path base = root.lexically_normal();
+  if (!base.has_filename()) base = base.parent_path();  // "dir/" -> "dir"
   std::vector<InputItem> items;
   for (const std::string& path : list_mesh_files(root.string()))
-    items.push_back({fs::relative(path, root).generic_string(), path});
+    items.push_back({fs::path(path).lexically_normal().lexically_relative(base).generic_string(), path});
   return items;
 }
 

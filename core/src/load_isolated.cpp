@@ -153,7 +153,7 @@ Helper spawn_helper(const IsolationOptions& o) {
 }
 
 // Ends a helper and says how it ended ("" when it exited cleanly).
-std::string reap(Helper& h, bool kill_first) {
+std::string reap(Helper& h, bool kill_first, int* exit_code = nullptr) {
   if (kill_first) ::kill(h.pid, SIGKILL);
   ::close(h.fd);
   int status = 0;
@@ -161,7 +161,8 @@ std::string reap(Helper& h, bool kill_first) {
   }
   h = {};
   if (WIFSIGNALED(status)) return "the importer crashed (signal " + std::to_string(WTERMSIG(status)) + ", " + strsignal(WTERMSIG(status)) + ")";
-  if (WIFEXITED(status) && WEXITSTATUS(status) != 0) return "the loader helper exited with code " + std::to_string(WEXITSTATUS(status));
+  if (exit_code) *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 0;
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0) return "exited with code " + std::to_string(WEXITSTATUS(status));
   return "";
 }
 
@@ -209,7 +210,7 @@ Mesh MeshLoader::load(const std::string& path, const LoadOptions& options) const
   if (!send_all(h.fd, request.bytes)) {
     reap(h, true);  // it died while idle: one fresh helper, once
     h = spawn_helper(pool_->options);
-    if (!send_all(h.fd, request.bytes)) throw std::runtime_error(path + ": cannot talk to the loader helper: " + reap(h, true));
+    if (!send_all(h.fd, request.bytes)) throw std::runtime_error(path + ": cannot talk to the loader helper (it " + reap(h, true) + ")");
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                                 std::chrono::duration<double>(pool_->options.time_budget_s));
@@ -227,7 +228,11 @@ Mesh MeshLoader::load(const std::string& path, const LoadOptions& options) const
     throw MeshError(path + ": loading exceeded the time budget of " + std::to_string(pool_->options.time_budget_s) + " s (helper stopped)");
   }
   if (got == Received::closed) {
-    const std::string how = reap(h, false);
+    int code = 0;
+    const std::string how = reap(h, false, &code);
+    // A signal is the input's doing; an exit code is not (no input makes the helper exit): the
+    // helper is broken (wrong binary, cannot map memory), and every input would fail alike.
+    if (code != 0) throw std::runtime_error("the loader helper " + pool_->options.worker_command[0] + " " + how + " before replying");
     throw MeshError(path + ": " + (how.empty() ? "the loader helper ended without a reply" : how));
   }
   pool_->give_back(h);
@@ -257,6 +262,9 @@ void injected_fault(const std::string& path) {
 }  // namespace
 
 int run_load_worker(int in_fd, int out_fd, size_t memory_limit_mb) {
+#if defined(__SANITIZE_ADDRESS__)
+  memory_limit_mb = 0;  // AddressSanitizer reserves terabytes of address space for its shadow
+#endif
   if (memory_limit_mb > 0) {
     const rlimit limit{rlim_t(memory_limit_mb) << 20, rlim_t(memory_limit_mb) << 20};
     ::setrlimit(RLIMIT_AS, &limit);
