@@ -332,5 +332,25 @@ TEST(PrepIsolation, HelperLoadsTheSameMeshAsInProcess) {
   EXPECT_EQ(ea, eb);
 }
 
+// A helper that cannot work (missing binary, exits at once) stops the run with a clear error
+// instead of failing every input alike.
+TEST(PrepIsolation, BrokenHelperIsAnErrorOfTheRunNotOfTheInputs) {
+  const std::string in = scratch("isolation_broken");
+  std::ofstream(in + "/t.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  for (const std::string helper : {"/bin/false", "/nonexistent/edgebench-load-worker"}) {
+    IsolationOptions isolation;
+    isolation.worker_command = {helper};
+    const MeshLoader loader(isolation);
+    try {
+      loader.load(in + "/t.obj");
+      ADD_FAILURE() << helper << " loaded a mesh";
+    } catch (const MeshError& e) {
+      ADD_FAILURE() << helper << " was blamed on the input: " << e.what();
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("helper"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace edgebench
