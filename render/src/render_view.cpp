@@ -74,6 +74,65 @@ PixelRect projected_bbox(const Camera& c, const double* bmin, const double* bmax
           clampi(std::ceil(v1) + 1, c.height)};
 }
 
+Vec camera_to_world(const Camera& c, double a, double b, double d) {
+  return {float(c.x[0] * a + c.y[0] * b + c.z[0] * d), float(c.x[1] * a + c.y[1] * b + c.z[1] * d), float(c.x[2] * a + c.y[2] * b + c.z[2] * d)};
+}
+
+// Camera ray through image point (u, v), with the camera-frame direction (.., .., 1): the
+// hit distance t is then the planar depth.
+Vec ray_direction(const Camera& c, double u, double v) { return camera_to_world(c, (u - c.cx) / c.fx, (v - c.cy) / c.fy, 1); }
+
+// Sample s of spp inside a pixel: stratified on a k x k grid when spp = k^2, else uniform.
+void jitter(Random& r, int s, int spp, int grid, double& dx, double& dy) {
+  dx = r.uniform(), dy = r.uniform();
+  if (grid > 0) dx = (s % grid + dx) / grid, dy = (s / grid + dy) / grid;
+}
+
+// What every tile of one view shares.
+struct ViewSetup {
+  const Camera& cam;
+  const RenderOptions& options;
+  PixelRect rect;
+  int tiles_x, stratified, rays;  // rays per pixel: spp jittered + 1 through the centre (normal, depth)
+  float origin[3];
+  Vec lights[2];                  // unit, world frame
+
+  ViewSetup(const Camera& c, const RenderOptions& o, PixelRect r) : cam(c), options(o), rect(r) {
+    tiles_x = (rect.x1 - rect.x0 + kTile - 1) / kTile;
+    const int grid = int(std::lround(std::sqrt(double(o.spp))));
+    stratified = grid * grid == o.spp ? grid : 0;
+    rays = o.spp + 1;
+    for (int k = 0; k < 3; ++k) origin[k] = float(c.origin[k]);
+    for (int i = 0; i < 2; ++i) {
+      const float* l = kLights[i];
+      const Vec w = camera_to_world(c, l[0], l[1], l[2]);
+      const float len = length(w);
+      lights[i] = {w.x / len, w.y / len, w.z / len};
+    }
+  }
+};
+
+struct Tile {
+  int x0, y0, x1, y1;
+  std::vector<Vec> dirs;  // per pixel (row-major within kTile x kTile), per ray
+  std::vector<Hit> hits;
+  size_t at(int x, int y, int ray, int rays) const { return size_t((y - y0) * kTile + (x - x0)) * rays + ray; }
+};
+
+// Ray directions of a tile; the jitter of a pixel is seeded by (seed, pixel), so images do not
+// depend on how pixels are split among threads.
+void make_rays(const ViewSetup& v, Tile& t) {
+  for (int y = t.y0; y < t.y1; ++y)
+    for (int x = t.x0; x < t.x1; ++x) {
+      Random r(v.options.seed ^ (uint64_t(y) * uint64_t(v.cam.width) + uint64_t(x)) * 0x9E3779B97F4A7C15ull);
+      for (int s = 0; s < v.rays; ++s) {
+        double dx = 0.5, dy = 0.5;
+        if (s < v.options.spp) jitter(r, s, v.options.spp, v.stratified, dx, dy);
+        t.dirs[t.at(x, y, s, v.rays)] = ray_direction(v.cam, x + dx, y + dy);
+      }
+    }
+}
+
 }  // namespace
 
 struct ObjectScene::Impl {
@@ -133,6 +192,9 @@ struct ObjectScene::Impl {
     return d;
   }
 
+  void trace(const ViewSetup& v, Tile& t) const;
+  void resolve(const ViewSetup& v, const Tile& t, ViewImages& img) const;
+
   // Two-sided shading of one sample; `normal` is the face normal turned toward the camera.
   void shade(const Hit& h, const Vec& dir, const Vec lights[2], const Camera& cam, const RenderOptions& o, float color[3],
              float albedo[3]) const {
@@ -158,22 +220,55 @@ ObjectScene::~ObjectScene() = default;
 const double* ObjectScene::bbox_min() const { return impl_->bmin; }
 const double* ObjectScene::bbox_max() const { return impl_->bmax; }
 
-namespace {
 
-// Camera ray through image point (u, v), with the camera-frame direction (.., .., 1): the
-// hit distance t is then the planar depth.
-Vec ray_direction(const Camera& c, double u, double v) {
-  const double a = (u - c.cx) / c.fx, b = (v - c.cy) / c.fy;
-  return {float(c.x[0] * a + c.y[0] * b + c.z[0]), float(c.x[1] * a + c.y[1] * b + c.z[1]), float(c.x[2] * a + c.y[2] * b + c.z[2])};
+
+// Packets of 8: ray s of 8 neighbouring pixels in a row (coherent rays).
+void ObjectScene::Impl::trace(const ViewSetup& v, Tile& t) const {
+  for (int y = t.y0; y < t.y1; ++y)
+    for (int x = t.x0; x < t.x1; x += 8)
+      for (int s = 0; s < v.rays; ++s) {
+        const int count = std::min(8, t.x1 - x);
+        float dir[8][3], u[8], w[8], hit_t[8];
+        unsigned face[8];
+        for (int i = 0; i < count; ++i) {
+          const Vec& d = t.dirs[t.at(x + i, y, s, v.rays)];
+          dir[i][0] = d.x, dir[i][1] = d.y, dir[i][2] = d.z;
+        }
+        bvh.intersect8(v.origin, dir, count, face, u, w, hit_t);
+        for (int i = 0; i < count; ++i) t.hits[t.at(x + i, y, s, v.rays)] = {face[i], u[i], w[i], hit_t[i]};
+      }
 }
 
-// Sample s of spp inside a pixel: stratified on a k x k grid when spp = k^2, else uniform.
-void jitter(Random& r, int s, int spp, int grid, double& dx, double& dy) {
-  dx = r.uniform(), dy = r.uniform();
-  if (grid > 0) dx = (s % grid + dx) / grid, dy = (s / grid + dy) / grid;
+// Colour and albedo: the mean of the covered samples (straight alpha); normal and depth: the
+// centre ray.
+void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& img) const {
+  const int spp = v.options.spp;
+  for (int y = t.y0; y < t.y1; ++y)
+    for (int x = t.x0; x < t.x1; ++x) {
+      const size_t base = t.at(x, y, 0, v.rays), p = size_t(y) * v.cam.width + x;
+      float color[3] = {0, 0, 0}, albedo[3] = {0, 0, 0};
+      int covered = 0;
+      for (int s = 0; s < spp; ++s) {
+        const Hit& h = t.hits[base + s];
+        if (h.t < 0) continue;
+        float c[3], a[3];
+        shade(h, t.dirs[base + s], v.lights, v.cam, v.options, c, a);
+        for (int k = 0; k < 3; ++k) color[k] += c[k], albedo[k] += a[k];
+        ++covered;
+      }
+      if (covered > 0) {
+        for (int k = 0; k < 3; ++k) img.color[4 * p + k] = to_srgb8(color[k] / covered), img.albedo[4 * p + k] = to_srgb8(albedo[k] / covered);
+        img.color[4 * p + 3] = img.albedo[4 * p + 3] = uint8_t(std::lround(255.0 * covered / spp));
+      }
+      const Hit& centre = t.hits[base + spp];
+      if (centre.t >= 0) {
+        Vec n = face_normals[centre.face];
+        if (dot(n, t.dirs[base + spp]) > 0) n = {-n.x, -n.y, -n.z};
+        float* nd = &img.normal_depth[4 * p];
+        nd[0] = -n.x, nd[1] = n.z, nd[2] = -n.y, nd[3] = centre.t;  // SPEC 6 axis order; t is planar depth
+      }
+    }
 }
-
-}  // namespace
 
 ViewImages ObjectScene::render(const Camera& cam, const RenderOptions& o, RenderTimes* times) const {
   if (o.spp < 1 || o.spp > 1024) throw std::invalid_argument("spp must be 1..1024");
@@ -183,83 +278,23 @@ ViewImages ObjectScene::render(const Camera& cam, const RenderOptions& o, Render
   img.color.assign(4 * pixels, 0), img.albedo.assign(4 * pixels, 0), img.normal_depth.assign(4 * pixels, 0.0f);
   const PixelRect rect = projected_bbox(cam, impl_->bmin, impl_->bmax);
   if (rect.x1 <= rect.x0 || rect.y1 <= rect.y0) return img;
-  const int tiles_x = (rect.x1 - rect.x0 + kTile - 1) / kTile, tiles_y = (rect.y1 - rect.y0 + kTile - 1) / kTile;
-  const int grid = int(std::lround(std::sqrt(double(o.spp))));
-  const int stratified = grid * grid == o.spp ? grid : 0;
-  Vec lights[2];
-  for (int i = 0; i < 2; ++i) {
-    const float* l = kLights[i];
-    Vec w{float(cam.x[0] * l[0] + cam.y[0] * l[1] + cam.z[0] * l[2]), float(cam.x[1] * l[0] + cam.y[1] * l[1] + cam.z[1] * l[2]),
-          float(cam.x[2] * l[0] + cam.y[2] * l[1] + cam.z[2] * l[2])};
-    const float len = length(w);
-    lights[i] = {w.x / len, w.y / len, w.z / len};
-  }
-  const float origin[3] = {float(cam.origin[0]), float(cam.origin[1]), float(cam.origin[2])};
-  const int rays = o.spp + 1;  // the last ray of a pixel goes through its centre (normal, depth)
-
-  tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+  const ViewSetup v(cam, o, rect);
+  const int tiles = v.tiles_x * ((rect.y1 - rect.y0 + kTile - 1) / kTile);
+  tbb::parallel_for(0, tiles, [&](int index) {
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
-    const int x0 = rect.x0 + (tile % tiles_x) * kTile, y0 = rect.y0 + (tile / tiles_x) * kTile;
-    const int x1 = std::min(x0 + kTile, rect.x1), y1 = std::min(y0 + kTile, rect.y1);
-    std::vector<Hit> tile_hits(size_t(kTile) * kTile * rays);  // one allocation per tile, not per ray
-    std::vector<Vec> dirs(tile_hits.size());
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x) {
-        Random r(o.seed ^ (uint64_t(y) * uint64_t(cam.width) + uint64_t(x)) * 0x9E3779B97F4A7C15ull);
-        const size_t base = size_t((y - y0) * kTile + (x - x0)) * rays;
-        for (int s = 0; s < rays; ++s) {
-          double dx = 0.5, dy = 0.5;
-          if (s < o.spp) jitter(r, s, o.spp, stratified, dx, dy);
-          dirs[base + s] = ray_direction(cam, x + dx, y + dy);
-        }
-      }
-    // Packets of 8: sample s of 8 neighbouring pixels in a row (coherent rays).
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; x += 8)
-        for (int s = 0; s < rays; ++s) {
-          const int count = std::min(8, x1 - x);
-          float dir[8][3];
-          unsigned face[8];
-          float u[8], v[8], t[8];
-          for (int i = 0; i < count; ++i) {
-            const Vec& d = dirs[size_t((y - y0) * kTile + (x + i - x0)) * rays + s];
-            dir[i][0] = d.x, dir[i][1] = d.y, dir[i][2] = d.z;
-          }
-          impl_->bvh.intersect8(origin, dir, count, face, u, v, t);
-          for (int i = 0; i < count; ++i) tile_hits[size_t((y - y0) * kTile + (x + i - x0)) * rays + s] = {face[i], u[i], v[i], t[i]};
-        }
+    Tile t;
+    t.x0 = rect.x0 + (index % v.tiles_x) * kTile, t.y0 = rect.y0 + (index / v.tiles_x) * kTile;
+    t.x1 = std::min(t.x0 + kTile, rect.x1), t.y1 = std::min(t.y0 + kTile, rect.y1);
+    t.dirs.resize(size_t(kTile) * kTile * v.rays);  // one allocation per tile, not per ray
+    t.hits.resize(t.dirs.size());
+    make_rays(v, t);
+    impl_->trace(v, t);
     const auto t1 = Clock::now();
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x) {
-        const size_t base = size_t((y - y0) * kTile + (x - x0)) * rays, p = size_t(y) * cam.width + x;
-        float color[3] = {0, 0, 0}, albedo[3] = {0, 0, 0};
-        int covered = 0;
-        for (int s = 0; s < o.spp; ++s) {
-          const Hit& h = tile_hits[base + s];
-          if (h.t < 0) continue;
-          float c[3], a[3];
-          impl_->shade(h, dirs[base + s], lights, cam, o, c, a);
-          for (int k = 0; k < 3; ++k) color[k] += c[k], albedo[k] += a[k];
-          ++covered;
-        }
-        if (covered > 0) {
-          const uint8_t alpha = uint8_t(std::lround(255.0 * covered / o.spp));
-          for (int k = 0; k < 3; ++k) img.color[4 * p + k] = to_srgb8(color[k] / covered), img.albedo[4 * p + k] = to_srgb8(albedo[k] / covered);
-          img.color[4 * p + 3] = img.albedo[4 * p + 3] = alpha;
-        }
-        const Hit& centre = tile_hits[base + o.spp];
-        if (centre.t >= 0) {
-          Vec n = impl_->face_normals[centre.face];
-          if (dot(n, dirs[base + o.spp]) > 0) n = {-n.x, -n.y, -n.z};
-          float* nd = &img.normal_depth[4 * p];
-          nd[0] = -n.x, nd[1] = n.z, nd[2] = -n.y, nd[3] = centre.t;
-        }
-      }
+    impl_->resolve(v, t, img);
     if (times) {
-      const auto t2 = Clock::now();
       times->trace_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
-      times->shade_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
+      times->shade_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t1).count();
     }
   });
   return img;
