@@ -301,7 +301,7 @@ TEST(PrepIsolation, ImporterCrashOrHangCostsOneInput) {
     ASSERT_EQ(lines(failures), 1u) << failures;
     if (fault[0] == 'c') {
       EXPECT_NE(failures.find("b_crash_me.obj"), std::string::npos) << failures;
-      EXPECT_NE(failures.find("the importer crashed (signal 11"), std::string::npos) << failures;
+      EXPECT_NE(failures.find("the importer crashed (signal "), std::string::npos) << failures;  // 11, or 6 under ASan
     } else {
       EXPECT_NE(failures.find("c_hang_me.obj"), std::string::npos) << failures;
       EXPECT_NE(failures.find("exceeded the time budget of 2"), std::string::npos) << failures;

@@ -31,7 +31,7 @@ struct Writer {
   template <class T>
   void put(const std::vector<T>& v) {
     put(uint64_t(v.size()));
-    bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
 };
 
@@ -39,6 +39,7 @@ struct Reader {
   const std::string& bytes;
   size_t at = 0;
   void take(void* out, size_t n) {
+    if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not see
     if (n > bytes.size() - at) throw std::runtime_error("truncated reply from the loader helper");
     std::memcpy(out, bytes.data() + at, n);
     at += n;
