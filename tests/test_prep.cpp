@@ -33,7 +33,8 @@ size_t lines(const std::string& text) { return size_t(std::count(text.begin(), t
 
 // A prep run of the whole corpus with small shards, so resume has shards to keep.
 std::string prep_args(const std::string& input, const std::string& out, const std::string& extra = "") {
-  const std::string config = std::string(EDGEBENCH_TEST_TMP) + "/prep_small_shards.json";
+  // Per process: tests run in parallel processes, and one must not read while another writes.
+  const std::string config = std::string(EDGEBENCH_TEST_TMP) + "/prep_small_shards_" + std::to_string(::getpid()) + ".json";
   std::ofstream(config) << R"({"shard_max_samples": 60, "points": 1024})";
   return "prep --quiet --input " + input + " --out " + out + " --config " + config + " " + extra;
 }

@@ -1,5 +1,6 @@
 // Reports: Table 1 on real meshes, baseline comparison exit codes, the HTML in headless Chromium.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -18,7 +19,8 @@ using testing::scratch;
 // A small real corpus: the first 60 mesh files of the development corpus, linked into a folder.
 std::string small_corpus() {
   static const std::string dir = [] {
-    const std::string d = scratch("reports_corpus");
+    // Per process: ctest runs each test in its own process, in parallel, and they all build this.
+    const std::string d = scratch("reports_corpus_" + std::to_string(::getpid()));
     std::vector<fs::path> files;
     for (const auto& e : fs::recursive_directory_iterator(EDGEBENCH_CORPUS))
       if (e.is_regular_file() && (e.path().extension() == ".obj" || e.path().extension() == ".ac")) files.push_back(e.path());
@@ -32,7 +34,7 @@ std::string small_corpus() {
 
 std::string table1_dir() {
   static const std::string out = [] {
-    const std::string o = scratch("reports_table1");
+    const std::string o = scratch("reports_table1_" + std::to_string(::getpid()));
     const auto r = run_cli("report table1 --input " + small_corpus() + " --out " + o + " --timing-seconds 0.02");
     EXPECT_EQ(r.code, 0) << r.output;
     return o;
