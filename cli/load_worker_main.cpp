@@ -2,6 +2,7 @@
 // by prep and render, not by people). Requests arrive on stdin and replies leave on stdout,
 // which is why stdout is moved out of the way of any library that prints.
 #include <fcntl.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -10,6 +11,10 @@
 #include "edgebench/core/load_isolated.h"
 
 int main(int argc, char** argv) {
+  // Keep freed memory for the next file instead of returning it to the kernel after each one
+  // (which made every load pay page faults again: +30% for a corpus of small meshes).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum on 64-bit
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   size_t limit = 0;
   if (argc == 3 && std::strcmp(argv[1], "--memory-limit-mb") == 0) limit = std::strtoull(argv[2], nullptr, 10);
   const int in = ::dup(0), out = ::dup(1);

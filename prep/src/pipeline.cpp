@@ -261,8 +261,11 @@ PrepSummary run_prep(const PrepOptions& o) {
     std::atomic<bool> failed{false};
     arena.execute([&] {
       using Item = std::shared_ptr<ProcessedInput>;
+      // 32 inputs in flight per thread: the writer takes inputs in order, so one slow input
+      // (a large file) stalls the others once the window is full; 4 per thread cost 20% of the
+      // 2-thread speed on the corpus. Memory stays bounded (an item is one processed mesh).
       tbb::parallel_pipeline(
-          size_t(4 * arena.max_concurrency()),
+          size_t(32 * arena.max_concurrency()),
           tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
                                          [&](tbb::flow_control& fc) -> size_t {
                                            if (next >= end || failed.load(std::memory_order_acquire)) fc.stop();

@@ -1,6 +1,6 @@
 // `edgebench prep`: raw meshes in, WebDataset shards out (SPEC 8), as one TBB parallel_pipeline:
 // an ordered reader, parallel processing (load, clean, quantize, filter, augment, tokenize,
-// sample), an ordered writer. At most 4 x threads inputs are in flight, so memory does not grow
+// sample), an ordered writer. At most 32 x threads inputs are in flight, so memory does not grow
 // with the dataset. Outputs are a pure function of (inputs, config, seed, part): byte-identical
 // with any thread count and after a killed run is resumed.
 #pragma once
