@@ -93,7 +93,7 @@ for t in "${TARGETS[@]}"; do
   status=0
   build-fuzz/bin/"$t" -max_total_time="$SECONDS_EACH" -seed="${FUZZ_SEED:-0}" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
     "${extra[@]}" -artifact_prefix="$SEEDS/crashes/$t-" "$SEEDS/$t" > "$SEEDS/$t.log" 2>&1 || status=$?
-  grep -E "^#[0-9]+.*(DONE|pulse)|stat::|ERROR|SUMMARY|Done|crashes:" "$SEEDS/$t.log" | tail -8
+  { grep -E "^#[0-9]+.*(DONE|pulse)|stat::|ERROR|SUMMARY|Done|crashes:|INFO: fuzzed" "$SEEDS/$t.log" || true; } | tail -8
   echo "$t: $(( $(ls "$SEEDS/crashes" | wc -l) - before )) new crash/leak inputs in $SEEDS/crashes"
   # In fork mode libFuzzer exits 1 when it saw crashes; for fuzz_load those are listed above.
   [ "$t" = fuzz_load ] && [ "$status" -eq 1 ] && status=0
