@@ -4,6 +4,8 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -442,6 +444,22 @@ TEST(RenderBatch, ReRendersExactlyTheCamerasOfGivenFiles) {
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"00003.png", "00030.png", "00003_nd.exr"})
     EXPECT_EQ(read_file(second / "tetra.obj" / f), read_file(a / f)) << f;
+}
+
+TEST(RenderBatch, AWriteErrorStopsTheRunAndLeavesNoHalfObject) {
+  const fs::path in = tmp_dir("full-in"), out = tmp_dir("full-out");
+  std::ofstream(in / "tetra.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  // ulimit -f 1: no file may grow past 1 KB, as on a full disk.
+  const std::string cmd = "bash -c 'ulimit -f 1; exec " + std::string(EDGEBENCH_CLI) + " render --quiet --views 0,1 --res 256 --input " +
+                          in.string() + " --out " + out.string() + "' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string output;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) output.append(buf, n);
+  const int status = pclose(p);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << output;
+  EXPECT_NE(output.find("cannot write"), std::string::npos) << output;
+  for (const auto& e : fs::directory_iterator(out)) ADD_FAILURE() << "left behind: " << e.path();
 }
 
 TEST(RenderBatch, ObjectFolderNamesStaySafe) {

@@ -113,12 +113,19 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
       c.width = c.height = o.sheet_resolution, c.fx *= s, c.fy *= s, c.cx *= s, c.cy *= s;
       r.sheet_tile = scene.render(c, {o.render.spp, true, o.render.seed});
     }
-  } catch (const std::exception& e) {
+  } catch (const MeshError& e) {  // the input's fault: logged, the batch goes on
     r.failure_stage = stage;
     r.failure_reason = reason_without_path(e.what(), item.path);
+  } catch (const std::bad_alloc&) {
+    r.failure_stage = stage;
+    r.failure_reason = "ran out of memory";
+  } catch (...) {  // the run's fault (a write error, a broken loader helper): it stops, as prep does
     std::error_code ec;
     fs::remove_all(folder.string() + ".partial", ec);
+    throw;
   }
+  std::error_code ec;
+  if (!r.failure_stage.empty()) fs::remove_all(folder.string() + ".partial", ec);
   return r;
 }
 

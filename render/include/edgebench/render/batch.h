@@ -33,7 +33,8 @@ struct RenderBatchSummary {
 
 // Each object is rendered into OUT/<folder>.partial and renamed when complete, so a folder
 // under its final name always holds every view. A bad input is logged and skipped.
-// Throws std::runtime_error for a bad input list, options or an unusable output folder.
+// Throws std::runtime_error for a bad input list, options, an unusable output folder, a write
+// error (disk full) or a loader helper that cannot run; the objects finished before stay.
 RenderBatchSummary render_batch(const RenderBatchOptions& options);
 
 // OUT/<folder> of a uid: the uid where it is a safe file name ([A-Za-z0-9._-], not starting
