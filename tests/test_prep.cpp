@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <random>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -109,12 +110,18 @@ TEST_F(Prep, SameBytesWithOneOrTwoThreads) {
   for (const auto& [name, bytes] : a) EXPECT_TRUE(b.count(name) && b.at(name) == bytes) << name;
 }
 
-// kill -9 at several points of a run, then --resume: the result equals an uninterrupted run.
+// kill -9 at random points of a run (a fixed seed: the same points on every run of the test),
+// then --resume: the result equals an uninterrupted run, no sample lost or written twice.
 TEST_F(Prep, KilledAndResumedRunsGiveTheSameBytes) {
   const std::string reference = scratch("prep_ref");
+  const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(run_cli(prep_args(kCorpus, reference, "--threads 2")).code, 0);
+  const int run_ms = int(std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count());
   const auto want = folder_contents(reference);
-  for (int delay_ms : {150, 400, 700}) {
+  std::mt19937 rng(20261213);
+  std::vector<int> delays;
+  for (int i = 0; i < 6; ++i) delays.push_back(50 + int(rng() % uint32_t(std::max(100, run_ms))));  // within the run's length
+  for (int delay_ms : delays) {
     const std::string out = scratch("prep_killed");
     const pid_t pid = fork();
     if (pid == 0) {
