@@ -261,6 +261,8 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
     if (!io->refused().empty())
       throw MeshError(path + ": refers to a file outside its folder: " + io->refused().front());
     std::string reason = importer.GetErrorString();
+    // assimp turns an allocation failure into this text: say what it usually means.
+    if (reason == "std::bad_alloc") reason = "the importer ran out of memory (a count in the file larger than its data?)";
     throw MeshError(path + ": cannot read: " + (reason.empty() ? "unknown assimp error" : reason));
   }
   Mesh mesh;
