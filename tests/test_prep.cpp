@@ -270,6 +270,11 @@ TEST(PrepHostile, BadFilesAreLoggedAndTheRunGoesOn) {
     fs::resize_file(in + "/ten_million.ply", 130'000'100);
   }
   std::ofstream(in + "/zero_area.obj") << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
+  std::ofstream(in + "/truncated.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2";  // cut inside the only face
+  {  // a GLB cut after its JSON chunk header: the header promises 1,000 bytes
+    std::string glb("glTF\x02\0\0\0\xe8\x03\0\0\x64\0\0\0JSON{\"asset\":{\"version\":\"2.0\"},\"meshes\":[", 46);
+    std::ofstream(in + "/truncated.glb", std::ios::binary) << glb;
+  }
   std::ofstream(in + "/escape.gltf") << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
       "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"buffers":[{"byteLength":36,"uri":"../../../../etc/passwd"}],
       "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36}],
@@ -282,7 +287,9 @@ TEST(PrepHostile, BadFilesAreLoggedAndTheRunGoesOn) {
   const auto index = nlohmann::json::parse(read_file(out + "/index.json"));
   const std::string failures = read_file(out + "/failures.jsonl");
   EXPECT_EQ(index["samples"], 1) << failures;
-  EXPECT_EQ(index["samples"].get<size_t>() + lines(failures), 10u) << failures;
+  EXPECT_EQ(index["samples"].get<size_t>() + lines(failures), 12u) << failures;
+  EXPECT_NE(failures.find("truncated.obj"), std::string::npos) << failures;
+  EXPECT_NE(failures.find("truncated.glb"), std::string::npos) << failures;
   EXPECT_NE(failures.find("file too large"), std::string::npos) << failures;
   EXPECT_NE(failures.find("outside its folder"), std::string::npos) << failures;
   EXPECT_NE(failures.find("NaN or infinite"), std::string::npos) << failures;
