@@ -271,7 +271,7 @@ TEST(PrepHostile, BadFilesAreLoggedAndTheRunGoesOn) {
   }
   std::ofstream(in + "/zero_area.obj") << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
   std::ofstream(in + "/truncated.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2";  // cut inside the only face
-  {  // a GLB cut after its JSON chunk header: the header promises 1,000 bytes
+  {  // a GLB cut inside its JSON chunk: the header promises 1,000 bytes, 46 are there
     std::string glb("glTF\x02\0\0\0\xe8\x03\0\0\x64\0\0\0JSON{\"asset\":{\"version\":\"2.0\"},\"meshes\":[", 46);
     std::ofstream(in + "/truncated.glb", std::ios::binary) << glb;
   }
