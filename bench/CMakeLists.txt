@@ -6,3 +6,7 @@ target_link_libraries(bench_metrics PRIVATE edgebench_metrics edgebench_testing 
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE edgebench_render edgebench_metrics benchmark::benchmark)
 target_compile_definitions(bench_render PRIVATE EDGEBENCH_CORPUS="${PROJECT_SOURCE_DIR}/.cache/corpus")
+add_executable(bench_loader bench_loader.cpp)
+target_link_libraries(bench_loader PRIVATE edgebench_core benchmark::benchmark)
+target_compile_definitions(bench_loader PRIVATE EDGEBENCH_CORPUS="${PROJECT_SOURCE_DIR}/.cache/corpus")
+add_dependencies(bench_loader edgebench-load-worker)
