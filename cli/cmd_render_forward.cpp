@@ -8,7 +8,7 @@
 
 namespace edgebench::cli {
 
-// `edgebench render ...` runs `edgebench-render ...` (this file's own main below), a binary
+// `edgebench render ...` runs `edgebench-render ...` (cli/render_main.cpp), a binary
 // beside `edgebench`: OpenImageIO pulls in some 200 shared libraries, whose loading would add
 // most of a second to every other subcommand's start.
 void add_render_forwarder(CLI::App& app) {

@@ -18,7 +18,7 @@ void add_report(CLI::App& app);
 void add_render(CLI::App& app);          // edgebench-render only
 void add_render_forwarder(CLI::App& app);  // edgebench: runs edgebench-render
 
-// argv of this binary's loader helper (edgebench::MeshLoader): /proc/self/exe __load-worker.
+// argv of the loader helper of edgebench::MeshLoader: edgebench-load-worker beside this binary.
 std::vector<std::string> load_worker_command();
 
 // Parses and runs; prints errors; returns the exit code.

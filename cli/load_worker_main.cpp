@@ -12,7 +12,7 @@
 
 int main(int argc, char** argv) {
   // Keep freed memory for the next file instead of returning it to the kernel after each one
-  // (which made every load pay page faults again: +30% for a corpus of small meshes).
+  // (assimp's OBJ importer allocates 16 MB per file; returned, it costs page faults every time).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum on 64-bit
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   size_t limit = 0;
