@@ -1,9 +1,10 @@
 // Loading in helper processes: a crash, a hang or a runaway allocation inside an importer
 // (third-party code: assimp) costs one input, not the run.
 //
-// Each helper is a long-lived process running `worker_command` (the CLI's hidden
-// `edgebench __load-worker`), connected by a Unix socket pair; requests are paths, replies are
-// meshes. Cost per load: one round trip plus copying the mesh (~1 GB/s), no process start.
+// Each helper is a long-lived process running `worker_command` (the CLI's
+// `edgebench-load-worker`), connected by a Unix socket pair; requests are paths, replies are
+// meshes. Cost per load: one round trip plus two copies of the mesh, no process start (0.19 ms
+// per file more than in process on the corpus, bench/bench_loader.cpp).
 #pragma once
 #include <memory>
 #include <string>
@@ -29,7 +30,8 @@ class MeshLoader {
   // load_mesh, in a helper when isolation is on. Thread-safe: concurrent calls use separate
   // helpers (started on demand, restarted after a crash or a timeout). Throws MeshError naming
   // the file for what load_mesh throws, and for "the importer crashed (signal N)", "exceeded the
-  // time budget" or "ran out of memory". Throws std::runtime_error when no helper can start.
+  // time budget" or "ran out of memory". Throws std::runtime_error when no helper can start or
+  // a helper exits by itself (a broken installation, never an input's doing).
   Mesh load(const std::string& path, const LoadOptions& options = {}) const;
 
   bool isolated() const;
