@@ -33,7 +33,7 @@ struct ViewImages {
   std::vector<float> normal_depth;  // world normal as (-X, +Z, -Y) of the render frame, planar z-depth; 0 = background
 };
 
-// Seconds spent per phase, summed over threads (so they can exceed wall time).
+// Time spent per phase in nanoseconds, summed over threads (so it can exceed wall time).
 struct RenderTimes {
   std::atomic<int64_t> trace_ns{0}, shade_ns{0}, encode_ns{0};
 };
