@@ -8,6 +8,7 @@ add_library(edgebench_core
   src/list_inputs.cpp
   src/progress.cpp
   src/load_isolated.cpp
+  src/text_file.cpp
 )
 target_include_directories(edgebench_core PUBLIC include)
 target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json)

@@ -2,10 +2,10 @@
 
 #include <bit>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 
 #include "edgebench/core/mesh.h"
+#include "edgebench/core/text_file.h"
 
 namespace edgebench {
 namespace {
@@ -91,11 +91,7 @@ std::vector<int64_t> parse_npy_integers(const std::string& bytes, const std::str
 }
 
 std::vector<int64_t> read_npy_integers(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw MeshError(path + ": cannot open");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_npy_integers(buffer.str(), path);
+  return parse_npy_integers(read_whole_file(path), path);
 }
 
 }  // namespace edgebench

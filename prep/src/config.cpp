@@ -1,10 +1,9 @@
 #include "edgebench/prep/config.h"
 
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "edgebench/core/json_number.h"
+#include "edgebench/core/text_file.h"
 #include "edgebench/tokenizer/tokenizer.h"
 
 namespace edgebench {
@@ -75,12 +74,8 @@ void apply_prep_config_json(PrepConfig& c, const std::string& text, const std::s
 }
 
 PrepConfig load_prep_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw MeshError(path + ": cannot open config");
-  std::stringstream text;
-  text << in.rdbuf();
   PrepConfig c;
-  apply_prep_config_json(c, text.str(), path);
+  apply_prep_config_json(c, read_whole_file(path), path);
   return c;
 }
 

@@ -18,7 +18,7 @@ namespace {
 
 nlohmann::json read_run(const fs::path& part) {
   if (!fs::exists(part / "index.json")) throw MeshError(part.string() + ": not a finished prep run (no index.json)");
-  return nlohmann::json::parse(read_text(part / "run.json"));
+  return nlohmann::json::parse(read_whole_file((part / "run.json").string()));
 }
 
 // Places a part's shard under its merged name: a hard link when possible, else a copy; a
@@ -39,7 +39,7 @@ uint64_t place_shard(const fs::path& from, const fs::path& to, const std::set<st
 
 std::vector<std::pair<size_t, std::string>> read_failures(const fs::path& file) {
   std::vector<std::pair<size_t, std::string>> lines;
-  std::istringstream in(read_text(file));
+  std::istringstream in(read_whole_file(file.string()));
   for (std::string line; std::getline(in, line);)
     lines.emplace_back(nlohmann::json::parse(line).at("input").get<size_t>(), line + "\n");
   return lines;
@@ -100,7 +100,7 @@ PrepSummary merge_prep_outputs(const std::vector<std::string>& parts, const std:
   std::stable_sort(failures.begin(), failures.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::string failure_text;
   for (const auto& f : failures) failure_text += f.second;
-  write_atomically(out / "failures.jsonl", failure_text);
+  write_file_atomically((out / "failures.jsonl").string(), failure_text);
 
   const size_t total = description["inputs_total"].get<size_t>();
   description["part"] = {{"index", 0}, {"count", 1}, {"begin", 0}, {"end", total}, {"merged_parts", parts.size()}};
@@ -108,7 +108,7 @@ PrepSummary merge_prep_outputs(const std::vector<std::string>& parts, const std:
   tail.final = true;
   tail.failures = failures.size();
   merged.push_back(tail);
-  write_atomically(out / "run.json", description.dump(2));
+  write_file_atomically((out / "run.json").string(), description.dump(2));
   write_prep_index(out, description.dump(2), merged, total);
   summary.inputs = total;
   summary.failures = failures.size();

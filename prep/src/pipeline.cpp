@@ -10,10 +10,8 @@
 #include <exception>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <unordered_map>
 
 #include "edgebench/prep/shard.h"
@@ -31,24 +29,6 @@ std::string shard_name(size_t n) {
   char b[32];
   std::snprintf(b, sizeof b, "shard-%06zu.tar", n);
   return b;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Written to a temporary name, then renamed: a reader never sees half a file.
-void write_atomically(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out.write(text.data(), std::streamsize(text.size()));
-    if (!out.flush()) throw MeshError(tmp.string() + ": write failed (disk full?)");
-  }
-  fs::rename(tmp, p);
 }
 
 }  // namespace prep
@@ -218,8 +198,8 @@ void write_prep_index(const fs::path& out, const std::string& description, const
   }
   index["samples"] = samples;
   index["failures"] = failures;
-  write_atomically(out / "samples.jsonl", sample_lines);
-  write_atomically(out / "index.json", index.dump(2) + "\n");
+  write_file_atomically((out / "samples.jsonl").string(), sample_lines);
+  write_file_atomically((out / "index.json").string(), index.dump(2) + "\n");
 }
 }  // namespace prep
 
@@ -238,10 +218,10 @@ PrepSummary run_prep(const PrepOptions& o) {
   const fs::path config_file = out / "run.json";
   if (fs::exists(config_file) || fs::exists(out / "journal.jsonl")) {
     if (!o.resume) throw MeshError(o.out + ": holds an earlier prep run (use --resume, or another folder)");
-    if (read_text(config_file) != description)
+    if (read_whole_file(config_file.string()) != description)
       throw MeshError(o.out + ": was made from another input, part or config; cannot resume it with these");
   } else {
-    write_atomically(config_file, description);
+    write_file_atomically((config_file).string(), description);
   }
   const ResumeState state = recover(out, begin);
 

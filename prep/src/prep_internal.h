@@ -1,6 +1,7 @@
 // Pieces of the prep pipeline shared by pipeline.cpp and merge.cpp.
 #pragma once
 #include "edgebench/core/load_isolated.h"
+#include "edgebench/core/text_file.h"
 #include <string>
 #include <vector>
 
@@ -41,8 +42,6 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
 std::string failure_json_line(const Failure& f);  // one JSON object and '\n'
 std::string hex64(uint64_t v);
 std::string shard_name(size_t n);  // shard-NNNNNN.tar
-std::string read_text(const std::filesystem::path& p);
-void write_atomically(const std::filesystem::path& p, const std::string& text);
 // index.json and samples.jsonl from the journal entries; `description` is run.json's text.
 void write_prep_index(const std::filesystem::path& out, const std::string& description,
                       const std::vector<JournalEntry>& entries, size_t inputs);

@@ -10,16 +10,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "edgebench/core/inputs.h"
 #include "edgebench/core/load.h"
 #include "edgebench/core/progress.h"
 #include "edgebench/core/random.h"
+#include "edgebench/core/text_file.h"
 #include "edgebench/render/batch.h"
 
 namespace edgebench::render {
@@ -27,14 +26,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open camera file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Cameras given as files: the view index is the file's numeric name (00012.json -> 12),
 // otherwise its position in the list.
@@ -47,7 +38,7 @@ std::vector<std::pair<int, Camera>> cameras_from_files(const std::vector<std::st
     const int index = numeric ? std::stoi(stem) : int(i);
     if (!seen.insert(index).second) throw std::runtime_error(files[i] + ": a second camera for view " + std::to_string(index));
     try {
-      out.emplace_back(index, camera_from_json(read_file(files[i]), resolution));
+      out.emplace_back(index, camera_from_json(read_whole_file(files[i]), resolution));
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(files[i] + ": " + e.what());
     }
@@ -129,16 +120,6 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
   return r;
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  const fs::path partial = path.string() + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(path.string() + ": cannot write");
-  }
-  fs::rename(partial, path);
-}
-
 }  // namespace
 
 std::string object_folder_name(const std::string& uid) {
@@ -201,8 +182,8 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   }
   progress.finish(inputs.size(), summary.failures);
   summary.objects = objects.size();
-  write_text(out / "index.json", json{{"options", options_json(o)}, {"objects", objects}}.dump(2) + "\n");
-  write_text(out / "failures.jsonl", failures);
+  write_file_atomically((out / "index.json").string(), json{{"options", options_json(o)}, {"objects", objects}}.dump(2) + "\n");
+  write_file_atomically((out / "failures.jsonl").string(), failures);
   if (!sheet.empty()) {
     std::vector<const ViewImages*> tiles;
     for (const ViewImages& v : sheet) tiles.push_back(&v);

@@ -2,9 +2,11 @@
 #include "edgebench/reports/compare.h"
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "edgebench/core/mesh.h"
+#include "edgebench/core/text_file.h"
 
 namespace edgebench {
 using nlohmann::json;
@@ -141,12 +143,12 @@ CompareResult compare_json_reports(const std::string& baseline_text, const std::
 
 CompareResult compare_report_files(const std::string& baseline, const std::string& current, const std::string& rules) {
   auto read = [](const std::string& path, std::string& text) {
-    std::ifstream in(path);
-    if (!in) return false;
-    std::stringstream s;
-    s << in.rdbuf();
-    text = s.str();
-    return true;
+    try {
+      text = read_whole_file(path);
+      return true;
+    } catch (const MeshError&) {
+      return false;
+    }
   };
   std::string b, c, r;
   if (!read(baseline, b)) return bad_input(baseline + ": cannot read");
