@@ -188,6 +188,13 @@ void keep_embedded_textures(const aiScene* scene, Mesh& mesh) {
   }
 }
 
+// ".obj" for "a/B.OBJ": assimp matches extensions case-insensitively.
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
 }  // namespace
 
 std::string reason_without_path(const std::string& message, const std::string& path) {
@@ -210,15 +217,11 @@ bool is_supported_mesh_file(const std::string& path) {
     }
     return out;
   }();
-  std::string ext = fs::path(path).extension().string();
-  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return extensions.count(ext) > 0;
+  return extensions.count(lower_extension(path)) > 0;
 }
 
 bool is_mesh_file_for_scan(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext != ".xml" && is_supported_mesh_file(path);
+  return lower_extension(path) != ".xml" && is_supported_mesh_file(path);
 }
 
 std::vector<std::string> list_mesh_files(const std::string& folder) {
@@ -237,9 +240,7 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw MeshError(path + ": no such file");
   if (!is_supported_mesh_file(path)) throw MeshError(path + ": unsupported format");
-  std::string ext = fs::path(path).extension().string();
-  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  check_declared_counts(path, ext);
+  check_declared_counts(path, lower_extension(path));
 
   Assimp::Importer importer;
   auto* io = new ConfinedIOSystem(path);  // owned by the importer
