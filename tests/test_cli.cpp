@@ -1,6 +1,5 @@
 // The edgebench command line, run as a user would.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -24,9 +23,7 @@ const std::vector<int32_t> kCubeMetoRaw = {
     502, 502, 502, 0, 502, 15, 502, 1, 15, 15, 502, 1, 15, 502, 502, 0, 15, 502, 15, 1, 502, 502, 15, 1, 502, 502, 502};
 
 std::string tmp(const std::string& name) {
-  // Per process: ctest runs the tests in parallel processes that would overwrite each other.
-  const std::string dir = std::string(EDGEBENCH_TEST_TMP) + "/cli_" + std::to_string(::getpid());
-  fs::create_directories(dir);
+  static const std::string dir = testing::process_scratch("cli");
   return dir + "/" + name;
 }
 

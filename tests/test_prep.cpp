@@ -34,9 +34,11 @@ size_t lines(const std::string& text) { return size_t(std::count(text.begin(), t
 
 // A prep run of the whole corpus with small shards, so resume has shards to keep.
 std::string prep_args(const std::string& input, const std::string& out, const std::string& extra = "") {
-  // Per process: tests run in parallel processes, and one must not read while another writes.
-  const std::string config = std::string(EDGEBENCH_TEST_TMP) + "/prep_small_shards_" + std::to_string(::getpid()) + ".json";
-  std::ofstream(config) << R"({"shard_max_samples": 60, "points": 1024})";
+  static const std::string config = [] {
+    const std::string path = testing::process_scratch("prep_config") + "/small_shards.json";
+    std::ofstream(path) << R"({"shard_max_samples": 60, "points": 1024})";
+    return path;
+  }();
   return "prep --quiet --input " + input + " --out " + out + " --config " + config + " " + extra;
 }
 
@@ -188,15 +190,9 @@ TEST_F(Prep, FourPartsMergedHoldTheSamplesOfOneFullRun) {
 
 TEST_F(Prep, FullDiskOrUnwritableOutputGivesAClearErrorAndNoHalfShard) {
   const std::string out = scratch("prep_full_disk");
-  // ulimit -f: files may not grow past ~4 MB, as on a full disk.
-  const std::string cmd = "bash -c 'ulimit -f 4096; exec " + std::string(EDGEBENCH_CLI) + " prep --quiet --input " + kCorpus +
-                          " --out " + out + "' 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string output;
-  char buf[4096];
-  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) output.append(buf, n);
-  const int status = pclose(p);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << output;
+  // Files may not grow past 4 MB (sh counts 512-byte blocks), as on a full disk.
+  const auto [code, output] = run_cli("prep --quiet --input " + kCorpus + " --out " + out, "ulimit -f 8192; exec ");
+  EXPECT_EQ(code, 1) << output;
   EXPECT_NE(output.find("cannot write"), std::string::npos) << output;
   EXPECT_NE(output.find("File too large"), std::string::npos) << output;
   for (const auto& e : fs::directory_iterator(out)) {

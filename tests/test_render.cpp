@@ -4,8 +4,6 @@
 
 #include <OpenImageIO/imageio.h>
 
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -26,12 +24,7 @@ using testing::read_file;
 using testing::run_cli;
 constexpr double kPi = 3.14159265358979323846;
 
-fs::path tmp_dir(const std::string& name) {
-  const fs::path d = fs::path(EDGEBENCH_TEST_TMP) / ("render-" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path tmp_dir(const std::string& name) { return testing::scratch("render-" + name); }
 
 // Axis-aligned cube [-h, h]^3 with outward (counter-clockwise) faces, in the render frame.
 Mesh cube(float h = 0.5f) {
@@ -449,15 +442,10 @@ TEST(RenderBatch, ReRendersExactlyTheCamerasOfGivenFiles) {
 TEST(RenderBatch, AWriteErrorStopsTheRunAndLeavesNoHalfObject) {
   const fs::path in = tmp_dir("full-in"), out = tmp_dir("full-out");
   std::ofstream(in / "tetra.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
-  // ulimit -f 1: no file may grow past 1 KB, as on a full disk.
-  const std::string cmd = "bash -c 'ulimit -f 1; exec " + std::string(EDGEBENCH_CLI) + " render --quiet --views 0,1 --res 256 --input " +
-                          in.string() + " --out " + out.string() + "' 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string output;
-  char buf[4096];
-  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) output.append(buf, n);
-  const int status = pclose(p);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << output;
+  // No file may grow past 1 KB (sh counts 512-byte blocks), as on a full disk.
+  const auto [code, output] =
+      run_cli("render --quiet --views 0,1 --res 256 --input " + in.string() + " --out " + out.string(), "ulimit -f 2; exec ");
+  EXPECT_EQ(code, 1) << output;
   EXPECT_NE(output.find("cannot write"), std::string::npos) << output;
   for (const auto& e : fs::directory_iterator(out)) ADD_FAILURE() << "left behind: " << e.path();
 }

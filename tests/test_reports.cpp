@@ -1,6 +1,5 @@
 // Reports: Table 1 on real meshes, baseline comparison exit codes, the HTML in headless Chromium.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,13 +13,13 @@ namespace {
 namespace fs = std::filesystem;
 using testing::read_file;
 using testing::run_cli;
+using testing::process_scratch;
 using testing::scratch;
 
 // A small real corpus: the first 60 mesh files of the development corpus, linked into a folder.
 std::string small_corpus() {
   static const std::string dir = [] {
-    // Per process: ctest runs each test in its own process, in parallel, and they all build this.
-    const std::string d = scratch("reports_corpus_" + std::to_string(::getpid()));
+    const std::string d = process_scratch("reports_corpus");
     std::vector<fs::path> files;
     for (const auto& e : fs::recursive_directory_iterator(EDGEBENCH_CORPUS))
       if (e.is_regular_file() && (e.path().extension() == ".obj" || e.path().extension() == ".ac")) files.push_back(e.path());
@@ -34,7 +33,7 @@ std::string small_corpus() {
 
 std::string table1_dir() {
   static const std::string out = [] {
-    const std::string o = scratch("reports_table1_" + std::to_string(::getpid()));
+    const std::string o = process_scratch("reports_table1");
     const auto r = run_cli("report table1 --input " + small_corpus() + " --out " + o + " --timing-seconds 0.02");
     EXPECT_EQ(r.code, 0) << r.output;
     return o;
