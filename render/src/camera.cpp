@@ -74,17 +74,13 @@ std::vector<Camera> make_view_cameras(const std::vector<int>& views, const std::
     if (view < 0 || view >= kViewCount) throw std::invalid_argument("view index " + std::to_string(view) + " is outside 0..39");
     const double az = view_azimuth(view) * kPi / 180, el = view_elevation(view, uid, o);
     const double e = el * kPi / 180;
-    const double origin[3] = {distance * std::cos(e) * std::cos(az), distance * std::cos(e) * std::sin(az), distance * std::sin(e)};
-    const double target[3] = {0, 0, 0};
-    // Top and bottom views look along Z; their image up is +Y (the object's back).
-    const double up_z[3] = {0, 0, 1}, up_y[3] = {0, 1, 0};
+    const double target[3] = {0, 0, 0}, up_z[3] = {0, 0, 1}, up_y[3] = {0, 1, 0};
+    // Top and bottom views look along Z (exactly: cos(90 degrees) is not 0 in floating point);
+    // their image up is +Y, the object's back.
     const bool vertical = std::abs(el) == 90.0;
-    if (vertical) {
-      const double o2[3] = {0, 0, el > 0 ? distance : -distance};
-      cameras.push_back(look_at(o2, target, up_y, o.resolution));
-    } else {
-      cameras.push_back(look_at(origin, target, up_z, o.resolution));
-    }
+    const double origin[3] = {vertical ? 0 : distance * std::cos(e) * std::cos(az), vertical ? 0 : distance * std::cos(e) * std::sin(az),
+                              vertical ? std::copysign(distance, el) : distance * std::sin(e)};
+    cameras.push_back(look_at(origin, target, vertical ? up_y : up_z, o.resolution));
     Camera& c = cameras.back();
     c.view = view, c.azimuth_deg = view_azimuth(view), c.elevation_deg = el, c.distance = distance;
   }
