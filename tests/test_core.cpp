@@ -91,6 +91,44 @@ TEST(Load, GltfBuffersOutsideTheFolderAreRefused) {
   }
 }
 
+// A triangle whose buffer lives at `uri`, relative to the glTF's folder.
+std::string write_triangle_gltf(const std::string& path, const std::string& uri) {
+  write_text(path, R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+    "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+    "buffers":[{"byteLength":36,"uri":")" + uri + R"("}],
+    "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36}],
+    "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}]})");
+  return path;
+}
+
+std::string triangle_buffer() {
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  return std::string(reinterpret_cast<const char*>(xyz), sizeof xyz);
+}
+
+// The guard checks symlinks below the folder: one that leads out is refused, one that stays
+// inside is followed.
+TEST(Load, SymlinksInsideTheFolderAreResolved) {
+  const std::string outside = tmp("outside-data");
+  const std::string jail = tmp("symlink-jail");
+  fs::remove_all(jail);
+  fs::create_directories(outside);
+  fs::create_directories(jail + "/data");
+  write_text(outside + "/tri.bin", triangle_buffer());
+  write_text(jail + "/data/tri.bin", triangle_buffer());
+  fs::create_directory_symlink(fs::absolute(outside), jail + "/out");
+  fs::create_directory_symlink("data", jail + "/in");
+
+  EXPECT_EQ(load_mesh(write_triangle_gltf(jail + "/inside.gltf", "in/tri.bin")).face_count(), 1u);
+  const std::string escape = write_triangle_gltf(jail + "/escape.gltf", "out/tri.bin");
+  try {
+    load_mesh(escape);
+    ADD_FAILURE() << "a buffer behind a symlink out of the folder was read";
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside its folder: "), std::string::npos) << e.what();
+  }
+}
+
 TEST(Load, GltfNodeTransformsAreApplied) { expect_hierarchy_applied(load_mesh(write_hierarchy_gltf())); }
 
 TEST(Load, GlbFromAssimpExportKeepsTheHierarchy) {

@@ -21,11 +21,14 @@ namespace {
 namespace fs = std::filesystem;
 
 // File access for one import, confined to the input file's folder: a glTF buffer or an OBJ
-// material library that points elsewhere (../, absolute paths) is refused, never read.
+// material library that points elsewhere (../, absolute paths, a symlink leading out) is
+// refused, never read. Cost: a lexical check and one lstat per path component below the
+// folder, cached per path; a full realpath only when a component is a symlink. (A realpath
+// of every requested path cost ~70 system calls per input, 0.3 ms in a VM.)
 class ConfinedIOSystem : public Assimp::DefaultIOSystem {
  public:
   explicit ConfinedIOSystem(const std::string& input)
-      : root_(fs::weakly_canonical(fs::absolute(input)).parent_path()) {}
+      : input_(fs::absolute(input).lexically_normal()), root_(input_.parent_path()) {}
 
   bool Exists(const char* file) const override { return allowed(file) && DefaultIOSystem::Exists(file); }
 
@@ -37,14 +40,35 @@ class ConfinedIOSystem : public Assimp::DefaultIOSystem {
 
  private:
   bool allowed(const char* file) const {
-    std::error_code ec;
-    const fs::path p = fs::weakly_canonical(fs::absolute(file), ec);
-    auto [r, q] = std::mismatch(root_.begin(), root_.end(), p.begin(), p.end());
-    if (!ec && r == root_.end()) return true;
-    refused_.push_back(file);
-    return false;
+    auto [it, inserted] = verdicts_.try_emplace(file, false);
+    if (inserted) it->second = inside_root(fs::absolute(file).lexically_normal());
+    if (!it->second) refused_.push_back(file);
+    return it->second;
   }
-  fs::path root_;
+
+  bool inside_root(const fs::path& p) const {
+    if (p == input_) return true;  // the input itself, even when it is a symlink
+    auto [r, q] = std::mismatch(root_.begin(), root_.end(), p.begin(), p.end());
+    if (r != root_.end() || q == p.end()) return false;
+    std::error_code ec;
+    fs::path walked = root_;
+    for (; q != p.end(); ++q) {
+      walked /= *q;
+      if (fs::is_symlink(fs::symlink_status(walked, ec))) return resolves_inside_root(p);
+    }
+    return true;
+  }
+
+  bool resolves_inside_root(const fs::path& p) const {
+    std::error_code ec, root_ec;
+    const fs::path real = fs::weakly_canonical(p, ec);
+    const fs::path real_root = fs::weakly_canonical(root_, root_ec);
+    auto [r, q] = std::mismatch(real_root.begin(), real_root.end(), real.begin(), real.end());
+    return !ec && !root_ec && r == real_root.end();
+  }
+
+  fs::path input_, root_;
+  mutable std::map<std::string, bool> verdicts_;
   mutable std::vector<std::string> refused_;
 };
 

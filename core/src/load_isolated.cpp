@@ -127,6 +127,34 @@ struct Helper {
   int fd = -1;
 };
 
+// The helper's environment: ours, with glibc's malloc asked to back its heap by transparent
+// huge pages. assimp's OBJ importer fills a 16 MB buffer per file; each helper's first one
+// costs 4096 page faults in 4 KB pages, ~50 ms in a VM, and later ones miss the TLB 4096
+// times per pass. A GLIBC_TUNABLES the user set is kept (ours is appended).
+std::vector<std::string> helper_environment() {
+  const std::string tunable = "glibc.malloc.hugetlb=1";
+  std::vector<std::string> env;
+  bool have_tunables = false;
+  for (char** e = environ; *e; ++e) {
+    std::string entry = *e;
+    if (entry.rfind("GLIBC_TUNABLES=", 0) == 0) {
+      have_tunables = true;
+      if (entry.find("glibc.malloc.hugetlb") == std::string::npos)
+        entry += (entry.size() > 15 ? ":" : "") + tunable;
+    }
+    env.push_back(std::move(entry));
+  }
+  if (!have_tunables) env.push_back("GLIBC_TUNABLES=" + tunable);
+  return env;
+}
+
+std::vector<char*> c_strings(std::vector<std::string>& strings) {
+  std::vector<char*> out;
+  for (std::string& s : strings) out.push_back(s.data());
+  out.push_back(nullptr);
+  return out;
+}
+
 Helper spawn_helper(const IsolationOptions& o) {
   int sv[2];
   if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0)
@@ -134,15 +162,14 @@ Helper spawn_helper(const IsolationOptions& o) {
   std::vector<std::string> args = o.worker_command;
   args.push_back("--memory-limit-mb");
   args.push_back(std::to_string(o.memory_limit_mb));
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
+  std::vector<std::string> env = helper_environment();
+  std::vector<char*> argv = c_strings(args), envp = c_strings(env);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, sv[1], 0);  // dup2 clears close-on-exec on 0 and 1
   posix_spawn_file_actions_adddup2(&actions, sv[1], 1);
   Helper h;
-  const int error = ::posix_spawn(&h.pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int error = ::posix_spawn(&h.pid, argv[0], &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   ::close(sv[1]);
   if (error != 0) {

@@ -121,9 +121,9 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
       const std::string problem = face_count_problem(prepared.quantized, c);
       if (!problem.empty()) {
         if (variant == 0) {
-      fail("filter", problem);
-      return out;
-    }
+          fail("filter", problem);
+          return out;
+        }
         fail("augment", problem, variant);
         continue;
       }
@@ -132,9 +132,9 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
       out.samples.push_back(make_sample(index, item, c, kind, prepared, mesh, a, hash));
     } catch (const std::exception& e) {
       if (variant == 0) {
-      fail("tokenize", e.what());
-      return out;
-    }
+        fail("tokenize", e.what());
+        return out;
+      }
       fail("augment", e.what(), variant);
     }
   }

@@ -30,6 +30,10 @@ ShardWriter::ShardWriter(std::string final_path)
     : final_path_(std::move(final_path)), tmp_path_(final_path_ + ".tmp"), archive_(std::make_unique<Archive>()) {
   archive_->a = archive_write_new();
   archive_write_set_format_ustar(archive_->a);
+  // 1 MB writes instead of libarchive's 10 KB: a system call costs microseconds in a VM, and
+  // the writer is the pipeline's serial stage. No padding after the last member, so the bytes
+  // do not depend on the block size.
+  archive_write_set_bytes_per_block(archive_->a, 1 << 20);
   archive_write_set_bytes_in_last_block(archive_->a, 1);
   if (archive_write_open_filename(archive_->a, tmp_path_.c_str()) != ARCHIVE_OK)
     throw MeshError(tmp_path_ + ": cannot create shard: " + error_of(archive_->a));
