@@ -13,7 +13,7 @@ target_link_libraries(edgebench PRIVATE edgebench_reports edgebench_eval edgeben
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(edgebench-load-worker load_worker_main.cpp)
-target_link_libraries(edgebench-load-worker PRIVATE edgebench_core)
+target_link_libraries(edgebench-load-worker PRIVATE edgebench_prep edgebench_core)
 add_dependencies(edgebench edgebench-load-worker)
 
 # `edgebench render` runs this binary: OpenImageIO's ~200 shared libraries stay out of the others' start-up.

@@ -43,9 +43,9 @@ void add_prep(CLI::App& app) {
   cmd->add_option("--max-faces", a->max_faces, "skip meshes with more faces after cleaning (default 4000)");
   cmd->add_option("--points", a->points, "surface samples per sample (default 8192)");
   cmd->add_flag("--resume", a->options.resume, "continue a killed run: keep finished shards, redo the rest");
-  cmd->add_option("--load-timeout", a->options.isolation.time_budget_s, "seconds one file may take to load before it is skipped (default 60)");
-  cmd->add_option("--load-memory-mb", a->options.isolation.memory_limit_mb, "address-space limit of each loader helper (default 8192)");
-  cmd->add_flag("--no-isolation", a->in_process, "load in this process (faster to debug; a crashing importer then ends the run)");
+  cmd->add_option("--load-timeout", a->options.isolation.time_budget_s, "seconds one input may take (loading and processing, in its helper process) before it is skipped (default 60)");
+  cmd->add_option("--load-memory-mb", a->options.isolation.memory_limit_mb, "address-space limit of each helper process (default 8192)");
+  cmd->add_flag("--no-isolation", a->in_process, "load and process inputs in this process, not in helpers (for debugging; a crashing importer then ends the run)");
   cmd->add_flag("--quiet", a->options.quiet, "no progress output");
   cmd->callback([a] {
     PrepOptions o = a->options;

@@ -1,6 +1,7 @@
 // edgebench-load-worker --memory-limit-mb N: the loader helper of edgebench::MeshLoader (started
-// by prep and render, not by people). Requests arrive on stdin and replies leave on stdout,
-// which is why stdout is moved out of the way of any library that prints.
+// by prep and render, not by people): loads meshes, and runs prep's per-input processing.
+// Requests arrive on stdin and replies leave on stdout, which is why stdout is moved out of the
+// way of any library that prints.
 #include <fcntl.h>
 #include <malloc.h>
 #include <unistd.h>
@@ -9,6 +10,7 @@
 #include <cstring>
 
 #include "edgebench/core/load_isolated.h"
+#include "edgebench/prep/pipeline.h"
 
 int main(int argc, char** argv) {
   // Keep freed memory for the next file instead of returning it to the kernel after each one
@@ -21,5 +23,5 @@ int main(int argc, char** argv) {
   ::dup2(2, 1);
   const int null = ::open("/dev/null", O_RDONLY);
   if (null >= 0) ::dup2(null, 0);
-  return edgebench::run_load_worker(in, out, limit);
+  return edgebench::run_load_worker(in, out, limit, edgebench::run_prep_input_task);
 }

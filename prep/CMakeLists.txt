@@ -8,6 +8,7 @@ add_library(edgebench_prep
   src/decimate_openmesh.cpp
   src/shard.cpp
   src/process_input.cpp
+  src/input_task.cpp
   src/pipeline.cpp
   src/merge.cpp
   src/journal.cpp

@@ -102,14 +102,19 @@ TEST_F(Prep, EveryTokenSequenceDecodesToTheMeshBesideIt) {
   EXPECT_GT(checked, 500u);
 }
 
-TEST_F(Prep, SameBytesWithOneOrTwoThreads) {
-  const std::string one = scratch("prep_t1"), two = scratch("prep_t2");
+// Also the same bytes whether inputs are processed in helper processes (the default) or in
+// this one: the helper runs the same process_input and sends its result back.
+TEST_F(Prep, SameBytesWithOneOrTwoThreadsInOrOutOfHelpers) {
+  const std::string one = scratch("prep_t1"), two = scratch("prep_t2"), local = scratch("prep_local");
   ASSERT_EQ(run_cli(prep_args(kCorpus, one, "--threads 1 --augment 1")).code, 0);
   ASSERT_EQ(run_cli(prep_args(kCorpus, two, "--threads 2 --augment 1")).code, 0);
-  const auto a = folder_contents(one), b = folder_contents(two);
+  ASSERT_EQ(run_cli(prep_args(kCorpus, local, "--threads 2 --augment 1 --no-isolation")).code, 0);
+  const auto a = folder_contents(one);
   EXPECT_GT(a.size(), 8u);
-  ASSERT_EQ(a.size(), b.size());
-  for (const auto& [name, bytes] : a) EXPECT_TRUE(b.count(name) && b.at(name) == bytes) << name;
+  for (const auto& other : {folder_contents(two), folder_contents(local)}) {
+    ASSERT_EQ(a.size(), other.size());
+    for (const auto& [name, bytes] : a) EXPECT_TRUE(other.count(name) && other.at(name) == bytes) << name;
+  }
 }
 
 // kill -9 at random points of a run (a fixed seed: the same points on every run of the test),
@@ -312,7 +317,7 @@ TEST(PrepIsolation, ImporterCrashOrHangCostsOneInput) {
     ASSERT_EQ(lines(failures), 1u) << failures;
     if (fault[0] == 'c') {
       EXPECT_NE(failures.find("b_crash_me.obj"), std::string::npos) << failures;
-      EXPECT_NE(failures.find("the importer crashed (signal "), std::string::npos) << failures;  // 11, or 6 under ASan
+      EXPECT_NE(failures.find("the loader helper crashed (signal "), std::string::npos) << failures;  // 11, or 6 under ASan
     } else {
       EXPECT_NE(failures.find("c_hang_me.obj"), std::string::npos) << failures;
       EXPECT_NE(failures.find("exceeded the time budget of 2"), std::string::npos) << failures;

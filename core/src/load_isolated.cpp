@@ -1,4 +1,5 @@
 #include "edgebench/core/load_isolated.h"
+#include "edgebench/core/wire.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -12,6 +13,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <functional>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -21,47 +23,11 @@ extern char** environ;
 namespace edgebench {
 namespace {
 
-// --- a tiny binary format for meshes (native endianness: both ends are the same binary) ---
+using wire::Reader;
+using wire::Writer;
 
-struct Writer {
-  std::string bytes;
-  template <class T>
-  void put(const T& v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof v); }
-  void put(const std::string& s) { put(uint64_t(s.size())), bytes.append(s); }
-  template <class T>
-  void put(const std::vector<T>& v) {
-    put(uint64_t(v.size()));
-    if (!v.empty()) bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-  }
-};
-
-struct Reader {
-  const std::string& bytes;
-  size_t at = 0;
-  void take(void* out, size_t n) {
-    if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not see
-    if (n > bytes.size() - at) throw std::runtime_error("truncated reply from the loader helper");
-    std::memcpy(out, bytes.data() + at, n);
-    at += n;
-  }
-  template <class T>
-  void get(T& v) { take(&v, sizeof v); }
-  void get(std::string& s) {
-    uint64_t n = 0;
-    get(n);
-    if (n > bytes.size() - at) throw std::runtime_error("truncated reply from the loader helper");
-    s.assign(bytes.data() + at, n);
-    at += n;
-  }
-  template <class T>
-  void get(std::vector<T>& v) {
-    uint64_t n = 0;
-    get(n);
-    if (n > (bytes.size() - at) / sizeof(T)) throw std::runtime_error("truncated reply from the loader helper");
-    v.resize(n);
-    take(v.data(), n * sizeof(T));
-  }
-};
+// A request is [path][kind] and, for a task, [task bytes]; a reply is [status][size][payload].
+enum RequestKind : uint8_t { load_plain = 0, load_with_attributes = 1, run_task_request = 2 };
 
 std::string encode_mesh(const Mesh& m) {
   Writer w;
@@ -77,14 +43,9 @@ Mesh decode_mesh(const std::string& bytes) {
   Reader r{bytes};
   Mesh m;
   r.get(m.positions), r.get(m.faces), r.get(m.normals), r.get(m.uvs), r.get(m.colors), r.get(m.face_material);
-  uint64_t n = 0;
-  r.get(n);
-  if (n > bytes.size()) throw std::runtime_error("malformed reply from the loader helper");
-  m.materials.resize(n);
+  m.materials.resize(r.count());
   for (Material& x : m.materials) r.get(x.base_color), r.get(x.base_color_texture), r.get(x.texture_file), r.get(x.texture_image);
-  r.get(n);
-  if (n > bytes.size()) throw std::runtime_error("malformed reply from the loader helper");
-  m.images.resize(n);
+  m.images.resize(r.count());
   for (EncodedImage& x : m.images) r.get(x.format), r.get(x.bytes);
   return m;
 }
@@ -188,7 +149,7 @@ std::string reap(Helper& h, bool kill_first, int* exit_code = nullptr) {
   while (::waitpid(h.pid, &status, 0) < 0 && errno == EINTR) {
   }
   h = {};
-  if (WIFSIGNALED(status)) return "the importer crashed (signal " + std::to_string(WTERMSIG(status)) + ", " + strsignal(WTERMSIG(status)) + ")";
+  if (WIFSIGNALED(status)) return "the loader helper crashed (signal " + std::to_string(WTERMSIG(status)) + ", " + strsignal(WTERMSIG(status)) + ")";
   if (exit_code) *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 0;
   if (WIFEXITED(status) && WEXITSTATUS(status) != 0) return "exited with code " + std::to_string(WEXITSTATUS(status));
   return "";
@@ -230,15 +191,18 @@ MeshLoader::MeshLoader(IsolationOptions options) {
 MeshLoader::~MeshLoader() = default;
 bool MeshLoader::isolated() const { return pool_ != nullptr; }
 
-Mesh MeshLoader::load(const std::string& path, const LoadOptions& options) const {
-  if (!pool_) return load_mesh(path, options);
-  Writer request;
-  request.put(path), request.put(uint8_t(options.keep_attributes));
+void MeshLoader::start_helpers(size_t count) const {
+  if (!pool_) return;
+  std::lock_guard<std::mutex> lock(pool_->mutex);
+  while (pool_->idle.size() < count) pool_->idle.push_back(spawn_helper(pool_->options));
+}
+
+std::string MeshLoader::exchange(const std::string& path, const std::string& request, const char* activity) const {
   Helper h = pool_->borrow();
-  if (!send_all(h.fd, request.bytes)) {
+  if (!send_all(h.fd, request)) {
     reap(h, true);  // it died while idle: one fresh helper, once
     h = spawn_helper(pool_->options);
-    if (!send_all(h.fd, request.bytes)) throw std::runtime_error(path + ": cannot talk to the loader helper (it " + reap(h, true) + ")");
+    if (!send_all(h.fd, request)) throw std::runtime_error(path + ": cannot talk to the loader helper (it " + reap(h, true) + ")");
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                                 std::chrono::duration<double>(pool_->options.time_budget_s));
@@ -253,7 +217,7 @@ Mesh MeshLoader::load(const std::string& path, const LoadOptions& options) const
   }
   if (got == Received::timed_out) {
     reap(h, true);
-    throw MeshError(path + ": loading exceeded the time budget of " + std::to_string(pool_->options.time_budget_s) + " s (helper stopped)");
+    throw MeshError(path + ": " + activity + " exceeded the time budget of " + std::to_string(pool_->options.time_budget_s) + " s (helper stopped)");
   }
   if (got == Received::closed) {
     int code = 0;
@@ -261,15 +225,30 @@ Mesh MeshLoader::load(const std::string& path, const LoadOptions& options) const
     // A signal is the input's doing; an exit code is not (no input makes the helper exit): the
     // helper is broken (wrong binary, cannot map memory), and every input would fail alike.
     if (code != 0) throw std::runtime_error("the loader helper " + pool_->options.worker_command[0] + " " + how + " before replying");
-    throw MeshError(path + ": " + (how.empty() ? "the loader helper ended without a reply" : how));
+    throw MeshError(path + ": " + (how.empty() ? "the loader helper ended without a reply" : how + " while " + activity));
   }
   pool_->give_back(h);
   if (header[0] != 0) throw MeshError(payload);
+  return payload;
+}
+
+Mesh MeshLoader::load(const std::string& path, const LoadOptions& options) const {
+  if (!pool_) return load_mesh(path, options);
+  Writer request;
+  request.put(path), request.put(uint8_t(options.keep_attributes ? load_with_attributes : load_plain));
+  const std::string payload = exchange(path, request.bytes, "loading");
   try {
     return decode_mesh(payload);
   } catch (const std::runtime_error& e) {
     throw MeshError(path + ": " + e.what());
   }
+}
+
+std::string MeshLoader::run_task(const std::string& path, const std::string& task) const {
+  if (!pool_) throw std::logic_error("MeshLoader::run_task needs helpers");
+  Writer request;
+  request.put(path), request.put(uint8_t(run_task_request)), request.put(task);
+  return exchange(path, request.bytes, "loading and processing");
 }
 
 namespace {
@@ -287,9 +266,19 @@ void injected_fault(const std::string& path) {
   if (f.compare(0, colon, "hang") == 0) std::this_thread::sleep_for(std::chrono::hours(1));
 }
 
+// One request's reply payload; throws what load_mesh or the task throws.
+std::string serve(const std::string& path, uint8_t kind, const std::string& task, const HelperTask& run) {
+  injected_fault(path);
+  if (kind == run_task_request) {
+    if (!run) throw std::runtime_error("this helper runs no tasks");
+    return run(task);
+  }
+  return encode_mesh(load_mesh(path, {.keep_attributes = kind == load_with_attributes}));
+}
+
 }  // namespace
 
-int run_load_worker(int in_fd, int out_fd, size_t memory_limit_mb) {
+int run_load_worker(int in_fd, int out_fd, size_t memory_limit_mb, const HelperTask& run) {
 #if defined(__SANITIZE_ADDRESS__)
   memory_limit_mb = 0;  // AddressSanitizer reserves terabytes of address space for its shadow
 #endif
@@ -297,19 +286,24 @@ int run_load_worker(int in_fd, int out_fd, size_t memory_limit_mb) {
     const rlimit limit{rlim_t(memory_limit_mb) << 20, rlim_t(memory_limit_mb) << 20};
     ::setrlimit(RLIMIT_AS, &limit);
   }
-  for (;;) {
+  enum Got { end_of_input, got_string, malformed };
+  auto read_string = [&](std::string& s, uint64_t max_size) {
     uint64_t size = 0;
-    if (recv_all(in_fd, reinterpret_cast<char*>(&size), sizeof size, nullptr) != Received::ok) return 0;
-    if (size > (1u << 20)) return 2;  // a path longer than 1 MB is not a request
-    std::string path(size, '\0');
-    uint8_t keep = 0;
-    if (recv_all(in_fd, path.data(), size, nullptr) != Received::ok || recv_all(in_fd, reinterpret_cast<char*>(&keep), 1, nullptr) != Received::ok)
-      return 2;
+    if (recv_all(in_fd, reinterpret_cast<char*>(&size), sizeof size, nullptr) != Received::ok) return end_of_input;
+    if (size > max_size) return malformed;  // not a request
+    s.resize(size);
+    return recv_all(in_fd, s.data(), size, nullptr) == Received::ok ? got_string : malformed;
+  };
+  for (std::string path, task;;) {
+    uint8_t kind = 0;
+    const Got got = read_string(path, 1 << 20);
+    if (got != got_string) return got == end_of_input ? 0 : 2;
+    if (recv_all(in_fd, reinterpret_cast<char*>(&kind), 1, nullptr) != Received::ok) return 2;
+    if (kind == run_task_request && read_string(task, 64 << 20) != got_string) return 2;
     uint8_t status = 0;
     std::string payload;
     try {
-      injected_fault(path);
-      payload = encode_mesh(load_mesh(path, {.keep_attributes = keep != 0}));
+      payload = serve(path, kind, task, run);
     } catch (const MeshError& e) {
       status = 1, payload = e.what();
     } catch (const std::bad_alloc&) {

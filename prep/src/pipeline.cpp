@@ -206,6 +206,9 @@ void write_prep_index(const fs::path& out, const std::string& description, const
 PrepSummary run_prep(const PrepOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   check_prep_config(o.config);
+  const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+  const MeshLoader loader(o.isolation);
+  loader.start_helpers(size_t(threads));  // they start while the inputs are listed
   const std::vector<InputItem> inputs = list_inputs(o.input);
   const auto range = part_range(inputs.size(), o.part);
   const size_t begin = range.first, end = range.second;  // plain names: lambdas below capture them
@@ -231,10 +234,14 @@ PrepSummary run_prep(const PrepOptions& o) {
   OrderedWriter writer(out, o.config, state);
   Progress progress("prep", "meshes", end - begin, state.next_input - begin, o.quiet);
   if (!state.finished) {
-    tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::info::default_concurrency());
+    tbb::task_arena arena(threads);
     size_t next = state.next_input;
     const PrepConfig& config = o.config;
-    const MeshLoader loader(o.isolation);
+    const std::string config_json = prep_config_json(config);
+    auto process = [&](size_t i) {
+      return loader.isolated() ? process_input_in_helper(i, inputs[i], config_json, loader)
+                               : process_input(i, inputs[i], config, loader);
+    };
     // A write error (disk full) stops the reader and lets the items in flight drain, instead of
     // cancelling the pipeline (which would abandon them); it is rethrown after the pipeline.
     std::exception_ptr write_error;
@@ -252,7 +259,7 @@ PrepSummary run_prep(const PrepOptions& o) {
                                            return next++;
                                          }) &
               tbb::make_filter<size_t, Item>(tbb::filter_mode::parallel,
-                                             [&](size_t i) { return std::make_shared<ProcessedInput>(process_input(i, inputs[i], config, loader)); }) &
+                                             [&](size_t i) { return std::make_shared<ProcessedInput>(process(i)); }) &
               tbb::make_filter<Item, void>(tbb::filter_mode::serial_in_order, [&](const Item& p) {
                 if (failed.load(std::memory_order_relaxed)) return;
                 try {

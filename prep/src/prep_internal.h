@@ -39,6 +39,11 @@ struct ProcessedInput {
 // A pure function of its arguments: load, clean, quantize, filter, augment, tokenize, sample.
 ProcessedInput process_input(size_t index, const InputItem& item, const PrepConfig& config, const MeshLoader& loader);
 
+// process_input run in one of `helpers` (isolated), given the config as prep_config_json; the
+// same result, or a "load" failure when the helper crashes or runs over its budgets.
+ProcessedInput process_input_in_helper(size_t index, const InputItem& item, const std::string& config_json,
+                                       const MeshLoader& helpers);
+
 std::string failure_json_line(const Failure& f);  // one JSON object and '\n'
 std::string hex64(uint64_t v);
 std::string shard_name(size_t n);  // shard-NNNNNN.tar

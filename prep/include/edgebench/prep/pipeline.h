@@ -44,4 +44,9 @@ PrepSummary run_prep(const PrepOptions& options);
 // so the merge holds exactly the samples of one full run.
 PrepSummary merge_prep_outputs(const std::vector<std::string>& parts, const std::string& out);
 
+// The loader helper's side of prep with isolation (edgebench-load-worker's HelperTask): one
+// input's whole processing, from a task that run_prep encodes. Throws std::runtime_error for a
+// malformed task.
+std::string run_prep_input_task(const std::string& task);
+
 }  // namespace edgebench
