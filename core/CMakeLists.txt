@@ -6,9 +6,10 @@ add_library(edgebench_core
   src/npy.cpp
   src/sample_surface.cpp
   src/list_inputs.cpp
+  src/list_mesh_files.cpp
   src/progress.cpp
   src/load_isolated.cpp
   src/text_file.cpp
 )
 target_include_directories(edgebench_core PUBLIC include)
-target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
+target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb)

@@ -248,18 +248,6 @@ bool is_mesh_file_for_scan(const std::string& path) {
   return lower_extension(path) != ".xml" && is_supported_mesh_file(path);
 }
 
-std::vector<std::string> list_mesh_files(const std::string& folder) {
-  std::vector<std::string> files;
-  std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(folder, fs::directory_options::skip_permission_denied, ec);
-       it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (ec) break;
-    if (it->is_regular_file(ec) && is_mesh_file_for_scan(it->path().string())) files.push_back(it->path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw MeshError(path + ": no such file");

@@ -209,7 +209,8 @@ PrepSummary run_prep(const PrepOptions& o) {
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
   const MeshLoader loader(o.isolation);
   loader.start_helpers(size_t(threads));  // they start while the inputs are listed
-  const std::vector<InputItem> inputs = list_inputs(o.input);
+  tbb::task_arena arena(threads);
+  const std::vector<InputItem> inputs = arena.execute([&] { return list_inputs(o.input); });
   const auto range = part_range(inputs.size(), o.part);
   const size_t begin = range.first, end = range.second;  // plain names: lambdas below capture them
   const fs::path out(o.out);
@@ -234,7 +235,6 @@ PrepSummary run_prep(const PrepOptions& o) {
   OrderedWriter writer(out, o.config, state);
   Progress progress("prep", "meshes", end - begin, state.next_input - begin, o.quiet);
   if (!state.finished) {
-    tbb::task_arena arena(threads);
     size_t next = state.next_input;
     const PrepConfig& config = o.config;
     const std::string config_json = prep_config_json(config);
