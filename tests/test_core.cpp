@@ -119,13 +119,18 @@ TEST(Load, SymlinksInsideTheFolderAreResolved) {
   fs::create_directory_symlink(fs::absolute(outside), jail + "/out");
   fs::create_directory_symlink("data", jail + "/in");
 
+  // "out/../x" is jail/x lexically, but the kernel resolves ".." after the symlink: the file
+  // next to outside-data.
+  write_text(fs::path(outside).parent_path().string() + "/core_escape_tri.bin", triangle_buffer());
   EXPECT_EQ(load_mesh(write_triangle_gltf(jail + "/inside.gltf", "in/tri.bin")).face_count(), 1u);
-  const std::string escape = write_triangle_gltf(jail + "/escape.gltf", "out/tri.bin");
-  try {
-    load_mesh(escape);
-    ADD_FAILURE() << "a buffer behind a symlink out of the folder was read";
-  } catch (const MeshError& e) {
-    EXPECT_NE(std::string(e.what()).find("outside its folder: "), std::string::npos) << e.what();
+  EXPECT_EQ(load_mesh(write_triangle_gltf(jail + "/dotdot.gltf", "in/../data/tri.bin")).face_count(), 1u);
+  for (const std::string uri : {"out/tri.bin", "out/../core_escape_tri.bin"}) {
+    try {
+      load_mesh(write_triangle_gltf(jail + "/escape.gltf", uri));
+      ADD_FAILURE() << uri << ": a buffer behind a symlink out of the folder was read";
+    } catch (const MeshError& e) {
+      EXPECT_NE(std::string(e.what()).find("outside its folder: "), std::string::npos) << uri << ": " << e.what();
+    }
   }
 }
 

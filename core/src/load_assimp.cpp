@@ -23,12 +23,13 @@ namespace fs = std::filesystem;
 // File access for one import, confined to the input file's folder: a glTF buffer or an OBJ
 // material library that points elsewhere (../, absolute paths, a symlink leading out) is
 // refused, never read. Cost: a lexical check and one lstat per path component below the
-// folder, cached per path; a full realpath only when a component is a symlink. (A realpath
-// of every requested path cost ~70 system calls per input, 0.3 ms in a VM.)
+// folder, cached per path; a full realpath only when a component is a symlink or the path
+// has a ".." (which the kernel resolves after symlinks, not lexically). A realpath of every
+// requested path cost ~70 system calls per input, 0.3 ms in a VM.
 class ConfinedIOSystem : public Assimp::DefaultIOSystem {
  public:
   explicit ConfinedIOSystem(const std::string& input)
-      : input_(fs::absolute(input).lexically_normal()), root_(input_.parent_path()) {}
+      : absolute_input_(fs::absolute(input)), input_(absolute_input_.lexically_normal()), root_(input_.parent_path()) {}
 
   bool Exists(const char* file) const override { return allowed(file) && DefaultIOSystem::Exists(file); }
 
@@ -41,13 +42,15 @@ class ConfinedIOSystem : public Assimp::DefaultIOSystem {
  private:
   bool allowed(const char* file) const {
     auto [it, inserted] = verdicts_.try_emplace(file, false);
-    if (inserted) it->second = inside_root(fs::absolute(file).lexically_normal());
+    if (inserted) it->second = inside_root(fs::absolute(file));
     if (!it->second) refused_.push_back(file);
     return it->second;
   }
 
-  bool inside_root(const fs::path& p) const {
+  bool inside_root(const fs::path& raw) const {
+    const fs::path p = raw.lexically_normal();
     if (p == input_) return true;  // the input itself, even when it is a symlink
+    if (std::find(raw.begin(), raw.end(), fs::path("..")) != raw.end()) return resolves_inside_root(raw);
     auto [r, q] = std::mismatch(root_.begin(), root_.end(), p.begin(), p.end());
     if (r != root_.end() || q == p.end()) return false;
     std::error_code ec;
@@ -59,15 +62,16 @@ class ConfinedIOSystem : public Assimp::DefaultIOSystem {
     return true;
   }
 
+  // The physical check: the real path against the input's real folder.
   bool resolves_inside_root(const fs::path& p) const {
     std::error_code ec, root_ec;
     const fs::path real = fs::weakly_canonical(p, ec);
-    const fs::path real_root = fs::weakly_canonical(root_, root_ec);
+    const fs::path real_root = fs::weakly_canonical(absolute_input_, root_ec).parent_path();
     auto [r, q] = std::mismatch(real_root.begin(), real_root.end(), real.begin(), real.end());
     return !ec && !root_ec && r == real_root.end();
   }
 
-  fs::path input_, root_;
+  fs::path absolute_input_, input_, root_;
   mutable std::map<std::string, bool> verdicts_;
   mutable std::vector<std::string> refused_;
 };

@@ -1,7 +1,7 @@
 // `edgebench prep`: raw meshes in, WebDataset shards out (SPEC 8), as one TBB parallel_pipeline:
 // an ordered reader, parallel processing (load, clean, quantize, filter, augment, tokenize,
-// sample), an ordered writer. At most 32 x threads inputs are in flight, so memory does not grow
-// with the dataset. Outputs are a pure function of (inputs, config, seed, part): byte-identical
+// sample; in a helper process per thread unless `isolation` is off), an ordered writer. At most
+// 32 x threads inputs are in flight, so memory does not grow with the dataset. Outputs are a pure function of (inputs, config, seed, part): byte-identical
 // with any thread count and after a killed run is resumed.
 #pragma once
 #include <string>
@@ -20,7 +20,7 @@ struct PrepOptions {
   Part part;
   bool resume = false;
   bool quiet = false;
-  IsolationOptions isolation;  // loading in helper processes (the CLI turns it on); no effect on outputs
+  IsolationOptions isolation;  // processing in helper processes (the CLI turns it on); no effect on outputs
 };
 
 struct PrepSummary {
