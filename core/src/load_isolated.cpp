@@ -269,10 +269,7 @@ void injected_fault(const std::string& path) {
 // One request's reply payload; throws what load_mesh or the task throws.
 std::string serve(const std::string& path, uint8_t kind, const std::string& task, const HelperTask& run) {
   injected_fault(path);
-  if (kind == run_task_request) {
-    if (!run) throw std::runtime_error("this helper runs no tasks");
-    return run(task);
-  }
+  if (kind == run_task_request) return run(task);
   return encode_mesh(load_mesh(path, {.keep_attributes = kind == load_with_attributes}));
 }
 
@@ -299,7 +296,7 @@ int run_load_worker(int in_fd, int out_fd, size_t memory_limit_mb, const HelperT
     const Got got = read_string(path, 1 << 20);
     if (got != got_string) return got == end_of_input ? 0 : 2;
     if (recv_all(in_fd, reinterpret_cast<char*>(&kind), 1, nullptr) != Received::ok) return 2;
-    if (kind == run_task_request && read_string(task, 64 << 20) != got_string) return 2;
+    if (kind == run_task_request && (!run || read_string(task, 64 << 20) != got_string)) return 2;  // not ours
     uint8_t status = 0;
     std::string payload;
     try {

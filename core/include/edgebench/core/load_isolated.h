@@ -2,9 +2,10 @@
 // (third-party code: assimp) costs one input, not the run.
 //
 // Each helper is a long-lived process running `worker_command` (the CLI's
-// `edgebench-load-worker`), connected by a Unix socket pair; requests are paths, replies are
-// meshes. Cost per load: one round trip plus two copies of the mesh, no process start (0.19 ms
-// per file more than in process on the corpus, bench/bench_loader.cpp).
+// `edgebench-load-worker`), connected by a Unix socket pair; requests are paths (or tasks,
+// run_task), replies are meshes (or the task's reply). Cost per load: one round trip plus two
+// copies of the mesh, no process start (0.19 ms per file more than in process on the corpus,
+// bench/bench_loader.cpp).
 #pragma once
 #include <functional>
 #include <memory>
