@@ -33,7 +33,7 @@ void add_prep(CLI::App& app) {
   auto* cmd = app.add_subcommand("prep", "Prepare training shards (WebDataset tar) from raw meshes");
   cmd->add_option("--input", a->options.input, "folder (searched recursively) or manifest (.txt: PATH[<TAB>UID]; .jsonl)")->required();
   cmd->add_option("--out", a->options.out, "output folder")->required();
-  cmd->add_option("--config", a->config, "JSON config; see docs/PREP.md for every key and its default");
+  cmd->add_option("--config", a->config, "config file, TOML (.toml) or JSON; see docs/PREP.md for every key and its default");
   cmd->add_option("--threads", a->options.threads, "worker threads (0 = all cores); outputs do not depend on it");
   cmd->add_option("--seed", a->seed, "global seed for augmentation and point sampling (default 0)");
   cmd->add_option("--shard-index", a->part_index, "this part of a split run (also SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX)");

@@ -1,5 +1,6 @@
 find_package(OpenMesh REQUIRED)
 find_package(LibArchive REQUIRED)
+find_package(tomlplusplus REQUIRED)
 
 add_library(edgebench_prep
   src/config.cpp
@@ -15,6 +16,6 @@ add_library(edgebench_prep
 )
 target_include_directories(edgebench_prep PUBLIC include PRIVATE src)
 target_link_libraries(edgebench_prep PUBLIC edgebench_tokenizer edgebench_core
-  PRIVATE TBB::tbb nlohmann_json::nlohmann_json LibArchive::LibArchive OpenMeshCore OpenMeshTools)
+  PRIVATE TBB::tbb nlohmann_json::nlohmann_json LibArchive::LibArchive OpenMeshCore OpenMeshTools tomlplusplus::tomlplusplus)
 # OpenMesh's headers warn on GCC 12; the one file that includes them is ours to keep clean.
 set_source_files_properties(src/decimate_openmesh.cpp PROPERTIES COMPILE_OPTIONS "-Wno-deprecated-copy;-Wno-unused-variable")

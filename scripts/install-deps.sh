@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev libtbb-dev           # linear algebra, parallel loops
   libnanoflann-dev                   # KD-tree nearest neighbours (metrics)
   nlohmann-json3-dev libcli11-dev    # JSON I/O, command line
+  libtomlplusplus-dev                # TOML prep configs
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev  # tests, property tests, benchmarks
   libopenmesh-dev libcgal-dev libembree-dev libopenimageio-dev libopenexr-dev libarchive-dev
   pybind11-dev python3-dev python3-numpy python3-pytest

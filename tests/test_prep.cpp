@@ -16,6 +16,7 @@
 #include "edgebench/core/load_isolated.h"
 #include "edgebench/core/npy.h"
 #include "edgebench/core/write.h"
+#include "edgebench/prep/config.h"
 #include "edgebench/prep/inputs.h"
 #include "edgebench/prep/shard.h"
 #include "edgebench/tokenizer/tokenizer.h"
@@ -210,6 +211,47 @@ TEST_F(Prep, FullDiskOrUnwritableOutputGivesAClearErrorAndNoHalfShard) {
   const auto blocked = run_cli("prep --quiet --input " + kCorpus + " --out " + std::string(EDGEBENCH_TEST_TMP) + "/prep_blocked/file/out");
   EXPECT_EQ(blocked.code, 1);
   EXPECT_NE(blocked.output.find("cannot create the output folder"), std::string::npos) << blocked.output;
+}
+
+// A TOML config sets the same keys as a JSON one, and is checked as strictly; a prep run
+// takes it (the effective config in index.json).
+TEST(PrepConfigFile, TomlAndJsonGiveTheSameConfig) {
+  const std::string dir = scratch("prep_config_files");
+  std::ofstream(dir + "/c.toml") << "# knobs\npoints = 256\naugment = 2\nbound = 0.9\ntokenizer = \"amt\"\ndedupe = false\n"
+                                    "shard_max_bytes = 1_000_000\n";
+  std::ofstream(dir + "/c.json") << R"({"points": 256, "augment": 2, "bound": 0.9, "tokenizer": "amt", "dedupe": false,
+                                       "shard_max_bytes": 1000000})";
+  const PrepConfig toml = load_prep_config(dir + "/c.toml"), json = load_prep_config(dir + "/c.json");
+  EXPECT_EQ(prep_config_json(toml), prep_config_json(json));
+  EXPECT_EQ(toml.points, 256u);
+  EXPECT_EQ(toml.tokenizer, "amt");
+  EXPECT_FALSE(toml.dedupe);
+  EXPECT_NE(prep_config_json(toml), prep_config_json(PrepConfig{}));
+
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"points = \n", "c_bad.toml:1:"},                  // syntax: line and column
+      {"[section]\npoints = 3\n", "unknown config key 'section'"},
+      {"colour = 3\n", "unknown config key 'colour'"},
+      {"points = \"many\"\n", "config key 'points'"},
+      {"points = -5\n", "config key 'points'"}};
+  for (const auto& [text, expected] : bad) {
+    std::ofstream(dir + "/c_bad.toml") << text;
+    try {
+      load_prep_config(dir + "/c_bad.toml");
+      ADD_FAILURE() << text << " was accepted";
+    } catch (const MeshError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << text << " -> " << e.what();
+      EXPECT_NE(std::string(e.what()).find("c_bad.toml"), std::string::npos) << e.what();
+    }
+  }
+
+  std::ofstream(dir + "/t.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const auto r = run_cli("prep --quiet --input " + dir + "/t.obj --out " + dir + "/out --config " + dir + "/c.toml");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto index = nlohmann::json::parse(read_file(dir + "/out/index.json"));
+  EXPECT_EQ(index["config"]["points"], 256);
+  EXPECT_EQ(index["config"]["tokenizer"], "amt");
+  EXPECT_EQ(index["samples"], 3);  // the original and augment = 2 variants
 }
 
 TEST(PrepParts, SplitsAreContiguousAndCoverEverything) {

@@ -15,6 +15,7 @@
 
 #include "edgebench/core/clean.h"
 #include "edgebench/core/load.h"
+#include "edgebench/core/text_file.h"
 
 namespace edgebench {
 namespace {
@@ -214,13 +215,6 @@ void keep_embedded_textures(const aiScene* scene, Mesh& mesh) {
     material.texture_image = int(mesh.images.size());
     mesh.images.push_back(std::move(image));
   }
-}
-
-// ".obj" for "a/B.OBJ": assimp matches extensions case-insensitively.
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "edgebench/core/text_file.h"
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -24,6 +25,12 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
     if (!out.flush()) throw MeshError(tmp + ": write failed (disk full?)");
   }
   std::filesystem::rename(tmp, path);
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 }  // namespace edgebench

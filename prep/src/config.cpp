@@ -1,6 +1,8 @@
 #include "edgebench/prep/config.h"
 
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <toml++/toml.h>
 
 #include "edgebench/core/json_number.h"
 #include "edgebench/core/text_file.h"
@@ -73,9 +75,21 @@ void apply_prep_config_json(PrepConfig& c, const std::string& text, const std::s
   }
 }
 
+std::string prep_config_toml_as_json(const std::string& text, const std::string& source) {
+  try {
+    std::ostringstream json;
+    json << toml::json_formatter{toml::parse(text, source)};
+    return json.str();
+  } catch (const toml::parse_error& e) {
+    const auto& at = e.source().begin;
+    throw MeshError(source + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": " + std::string(e.description()));
+  }
+}
+
 PrepConfig load_prep_config(const std::string& path) {
   PrepConfig c;
-  apply_prep_config_json(c, read_whole_file(path), path);
+  const std::string text = read_whole_file(path);
+  apply_prep_config_json(c, lower_extension(path) == ".toml" ? prep_config_toml_as_json(text, path) : text, path);
   return c;
 }
 

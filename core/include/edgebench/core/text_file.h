@@ -1,4 +1,5 @@
-// Whole files in and out: the one reader and the one atomic writer every library uses.
+// Whole files in and out: the one reader and the one atomic writer every library uses, and the
+// one way file types are told apart.
 #pragma once
 #include <string>
 #include <string_view>
@@ -11,5 +12,8 @@ std::string read_whole_file(const std::string& path);
 // Writes `<path>.tmp`, then renames it to `path`: a reader never sees half a file. Throws
 // MeshError naming the file when the write fails (disk full, file-size limit).
 void write_file_atomically(const std::string& path, std::string_view bytes);
+
+// The extension in lower case, with its dot: ".obj" for "a/B.OBJ" ("" for none).
+std::string lower_extension(const std::string& path);
 
 }  // namespace edgebench

@@ -1,5 +1,5 @@
-// Every knob of `edgebench prep`, with its default. A JSON config file may set any subset;
-// the effective config is written into index.json.
+// Every knob of `edgebench prep`, with its default. A config file (TOML or JSON) may set any
+// subset; the effective config is written into index.json.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -32,7 +32,11 @@ struct PrepConfig {
 // Applies the keys of a JSON object (same names as the fields; "bound" and "bins" for prepare).
 // Throws MeshError naming `source` for invalid JSON, an unknown key or a bad value.
 void apply_prep_config_json(PrepConfig& config, const std::string& json_text, const std::string& source);
+// A `.toml` file is TOML (top-level keys, the same names), anything else JSON. Throws MeshError
+// naming the file (and line:column for TOML syntax errors).
 PrepConfig load_prep_config(const std::string& path);
+// The JSON text of a TOML document (what load_prep_config feeds apply_prep_config_json).
+std::string prep_config_toml_as_json(const std::string& toml_text, const std::string& source);
 std::string prep_config_json(const PrepConfig& config);  // every key, pretty-printed
 void check_prep_config(const PrepConfig& config);        // throws MeshError for impossible values
 
