@@ -41,7 +41,8 @@ std::string base64(const std::string& bytes) {
 }
 
 // A glTF with a two-level node hierarchy: parent translates by (10, 0, 0), child scales by 2.
-std::string write_hierarchy_gltf() {
+// One file per test: ctest runs tests as parallel processes.
+std::string write_hierarchy_gltf(const std::string& name) {
   const float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
   const uint16_t idx[4] = {0, 1, 2, 0};
   std::string buffer(reinterpret_cast<const char*>(p), sizeof p);
@@ -53,7 +54,7 @@ std::string write_hierarchy_gltf() {
  "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":6}],
  "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
               {"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}]})";
-  const std::string path = tmp("hierarchy.gltf");
+  const std::string path = tmp(name);
   write_text(path, json);
   return path;
 }
@@ -134,12 +135,12 @@ TEST(Load, SymlinksInsideTheFolderAreResolved) {
   }
 }
 
-TEST(Load, GltfNodeTransformsAreApplied) { expect_hierarchy_applied(load_mesh(write_hierarchy_gltf())); }
+TEST(Load, GltfNodeTransformsAreApplied) { expect_hierarchy_applied(load_mesh(write_hierarchy_gltf("hierarchy.gltf"))); }
 
 TEST(Load, GlbFromAssimpExportKeepsTheHierarchy) {
   const std::string glb = tmp("hierarchy.glb");
   fs::remove(glb);
-  const std::string cmd = "assimp export '" + write_hierarchy_gltf() + "' '" + glb + "' > /dev/null 2>&1";
+  const std::string cmd = "assimp export '" + write_hierarchy_gltf("hierarchy_for_glb.gltf") + "' '" + glb + "' > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << "needs assimp-utils (scripts/install-deps.sh)";
   expect_hierarchy_applied(load_mesh(glb));
 }
