@@ -3,20 +3,17 @@
 // Requests arrive on stdin and replies leave on stdout, which is why stdout is moved out of the
 // way of any library that prints.
 #include <fcntl.h>
-#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <cstring>
 
 #include "edgebench/core/load_isolated.h"
+#include "edgebench/core/malloc_tuning.h"
 #include "edgebench/prep/pipeline.h"
 
 int main(int argc, char** argv) {
-  // Keep freed memory for the next file instead of returning it to the kernel after each one
-  // (assimp's OBJ importer allocates 16 MB per file; returned, it costs page faults every time).
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum on 64-bit
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  edgebench::keep_freed_memory();
   size_t limit = 0;
   if (argc == 3 && std::strcmp(argv[1], "--memory-limit-mb") == 0) limit = std::strtoull(argv[2], nullptr, 10);
   const int in = ::dup(0), out = ::dup(1);

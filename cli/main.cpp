@@ -1,12 +1,8 @@
-#include <malloc.h>
-
 #include "commands.h"
+#include "edgebench/core/malloc_tuning.h"
 
 int main(int argc, char** argv) {
-  // Reuse freed memory instead of returning large blocks to the kernel after every mesh (each
-  // return costs page faults on the next mesh: 5% of prep's time on the corpus).
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum on 64-bit
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  edgebench::keep_freed_memory();
   CLI::App app{"edgebench: tokenize, prepare and evaluate artistic meshes (EdgeRunner family)"};
   app.require_subcommand(1);
   edgebench::cli::add_tokenize(app);

@@ -225,7 +225,7 @@ PrepSummary run_prep(const PrepOptions& o) {
     if (read_whole_file(config_file.string()) != description)
       throw MeshError(o.out + ": was made from another input, part or config; cannot resume it with these");
   } else {
-    write_file_atomically((config_file).string(), description);
+    write_file_atomically(config_file.string(), description);
   }
   const ResumeState state = recover(out, begin);
 
