@@ -24,6 +24,10 @@ class CMakeBuild(build_ext):
         target = Path(self.get_ext_fullpath(ext.name))
         target.parent.mkdir(parents=True, exist_ok=True)
         target.write_bytes(built.read_bytes())
+        # load_mesh runs assimp in this helper, found beside _core*.so
+        worker = target.parent / "edgebench-load-worker"
+        worker.write_bytes((build / "python" / "edgebench" / "edgebench-load-worker").read_bytes())
+        worker.chmod(0o755)
 
 
 setup(packages=["edgebench"], package_dir={"": "python"}, ext_modules=[Extension("edgebench._core", sources=[])],

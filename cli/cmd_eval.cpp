@@ -26,6 +26,7 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--fscore-tau", o->fscore_tau, "custom preset: F-score threshold (L2, normalized units)");
   cmd->add_option("--squared", o->squared, "custom preset: squared L2 in the Chamfer terms (true/false)");
   cmd->callback([o] {
+    o->loader = &isolated_loader();
     const EvalSummary s = run_eval(*o);
     std::printf("%s", s.table.c_str());
     std::printf("wrote %s/summary.json, per_sample.jsonl, per_sample.csv\n", o->out_dir.c_str());
@@ -52,7 +53,8 @@ void add_metrics(CLI::App& app) {
     if (!found) throw CLI::ValidationError("--preset", "unknown preset '" + args->preset + "'");
     ChamferPreset p = *found;
     if (args->points) p.name += "-custom", p.points = args->points;
-    Mesh a = load_mesh(args->a, {.keep_attributes = false}), b = load_mesh(args->b, {.keep_attributes = false});
+    const LoadOptions load{.keep_attributes = false};
+    Mesh a = isolated_loader().load(args->a, load), b = isolated_loader().load(args->b, load);
     clean_mesh(a);
     clean_mesh(b);
     const GeometryScores g = compare_meshes(a, b, p, args->seed);

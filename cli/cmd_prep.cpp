@@ -1,6 +1,7 @@
 // edgebench prep --input DIR|MANIFEST --out OUT [--config FILE] [--threads N] [--seed S]
 //                [--shard-index I --num-shards N] [--augment K] [--tokenizer NAME] [--resume] [--quiet]
 // edgebench merge OUT1 OUT2 ... --out OUT
+// edgebench verify OUT
 #include <cstdio>
 
 #include "commands.h"
@@ -15,6 +16,8 @@ void print_summary(const char* what, const PrepSummary& s, const std::string& ou
   if (s.resumed_inputs) std::printf(", %zu inputs done by the earlier run", s.resumed_inputs);
   if (s.seconds > 0) std::printf(", %.1f s", s.seconds);
   std::printf("\n");
+  print_failure_reasons(s.failure_reasons);
+  std::fflush(stdout);
 }
 
 }  // namespace
@@ -27,7 +30,8 @@ void add_prep(CLI::App& app) {
     std::optional<size_t> part_index, part_count, max_faces, points;
     std::optional<int> augment;
     std::optional<std::string> tokenizer;
-    bool in_process = false;
+    bool in_process = false, follow_symlinks = false;
+    std::optional<double> max_failure_rate;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("prep", "Prepare training shards (WebDataset tar) from raw meshes");
@@ -43,6 +47,9 @@ void add_prep(CLI::App& app) {
   cmd->add_option("--max-faces", a->max_faces, "skip meshes with more faces after cleaning (default 4000)");
   cmd->add_option("--points", a->points, "surface samples per sample (default 8192)");
   cmd->add_flag("--resume", a->options.resume, "continue a killed run: keep finished shards, redo the rest");
+  cmd->add_flag("--follow-symlinks", a->follow_symlinks, "read symlinks in the input folder that lead out of it (refused by default)");
+  cmd->add_flag("--force", a->options.force, "a fresh run into a non-empty folder: remove the prep-named files in it (listed) and keep the rest");
+  add_max_failure_rate_option(cmd, a->max_failure_rate);
   cmd->add_option("--load-timeout", a->options.isolation.time_budget_s, "seconds one input may take (loading and processing, in its helper process) before it is skipped (default 60)");
   cmd->add_option("--load-memory-mb", a->options.isolation.memory_limit_mb, "address-space limit of each helper process (default 8192)");
   cmd->add_flag("--no-isolation", a->in_process, "load and process inputs in this process, not in helpers (for debugging; a crashing importer then ends the run)");
@@ -55,9 +62,12 @@ void add_prep(CLI::App& app) {
     if (a->tokenizer) o.config.tokenizer = *a->tokenizer;
     if (a->max_faces) o.config.max_faces = *a->max_faces;
     if (a->points) o.config.points = *a->points;
+    if (a->follow_symlinks) o.config.follow_symlinks = true;
     o.part = resolve_part(a->part_index, a->part_count);
     if (!a->in_process) o.isolation.worker_command = load_worker_command();
-    print_summary("prep", run_prep(o), o.out);
+    const PrepSummary summary = run_prep(o);
+    print_summary("prep", summary, o.out);
+    exit_on_failure_rate(summary.failed_inputs, summary.inputs, a->max_failure_rate);
   });
 }
 
@@ -71,6 +81,21 @@ void add_merge(CLI::App& app) {
   cmd->add_option("parts", a->parts, "part output folders, in part order")->required();
   cmd->add_option("--out", a->out, "merged output folder")->required();
   cmd->callback([a] { print_summary("merge", merge_prep_outputs(a->parts, a->out), a->out); });
+}
+
+void add_verify(CLI::App& app) {
+  auto out = std::make_shared<std::string>();
+  auto* cmd = app.add_subcommand("verify", "Check a prep or merge output: index vs files vs failure log, every sample, checksums (exit 1 on any problem)");
+  cmd->add_option("out", *out, "prep or merge output folder")->required();
+  cmd->callback([out] {
+    const std::vector<std::string> problems = verify_prep_output(*out);
+    for (const std::string& p : problems) std::printf("%s: %s\n", out->c_str(), p.c_str());
+    if (!problems.empty()) {
+      std::fprintf(stderr, "edgebench verify: %zu problems in %s\n", problems.size(), out->c_str());
+      throw Exit{1};
+    }
+    std::printf("%s: ok\n", out->c_str());
+  });
 }
 
 }  // namespace edgebench::cli

@@ -18,6 +18,7 @@ void add_render(CLI::App& app) {
     std::vector<double> distance_range;
     uint64_t seed = 0;
     bool in_process = false;
+    std::optional<double> max_failure_rate;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = &app;
@@ -39,6 +40,8 @@ void add_render(CLI::App& app) {
   cmd->add_option("--load-timeout", a->options.isolation.time_budget_s, "seconds one file may take to load before it is skipped (default 60)");
   cmd->add_flag("--no-isolation", a->in_process, "load in this process (a crashing importer then ends the run)");
   cmd->add_flag("--quiet", a->options.quiet, "no progress output");
+  cmd->add_flag("--follow-symlinks", a->options.follow_symlinks, "read symlinks in the input folder that lead out of it (refused by default)");
+  add_max_failure_rate_option(cmd, a->max_failure_rate);
   cmd->callback([a] {
     render::RenderBatchOptions o = a->options;
     try {
@@ -54,6 +57,8 @@ void add_render(CLI::App& app) {
     std::printf("render: %zu inputs -> %zu objects (%zu views), %zu kept from an earlier run, %zu failures (%s/failures.jsonl), %.2f s\n",
                 s.inputs, s.objects - s.skipped, s.views, s.skipped, s.failures, o.out.c_str(), s.seconds);
     std::printf("render: time summed over threads: trace %.2f s, shade %.2f s, encode %.2f s\n", s.trace_s, s.shade_s, s.encode_s);
+    print_failure_reasons(s.failure_reasons);
+    exit_on_failure_rate(s.failures, s.inputs, a->max_failure_rate);
   });
 }
 

@@ -36,6 +36,7 @@ void add_report(CLI::App& app) {
       t->options.tokenizers.push_back(*k);
     }
     CorpusOptions corpus_options;
+    corpus_options.loader = &isolated_loader();
     corpus_options.max_faces = t->max_faces;
     corpus_options.threads = t->options.threads;
     const Corpus corpus = load_corpus(collect_mesh_files({t->options.input}), corpus_options);

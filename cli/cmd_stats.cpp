@@ -25,7 +25,7 @@ void add_stats(CLI::App& app) {
   cmd->add_option("--json", args->json, "write the statistics as JSON");
   cmd->add_option("--min-faces", args->min_faces, "skip meshes with fewer faces after cleaning")->capture_default_str();
   cmd->add_option("--max-faces", args->max_faces, "skip meshes with more faces after cleaning")->capture_default_str();
-  cmd->add_option("--bins", args->bins, "quantization bins")->capture_default_str();
+  cmd->add_option("--bins", args->bins, "quantization bins")->capture_default_str()->check(CLI::Range(2, token::kMaxBins));
   cmd->add_option("--bound", args->bound, "normalization bound")->capture_default_str();
   cmd->add_option("--threads", args->threads, "threads for loading (encoding is timed on one thread; 0 = all)");
   cmd->add_option("--timing-seconds", args->timing, "minimum time per tokenizer's timed passes")->capture_default_str();
@@ -38,7 +38,7 @@ void add_stats(CLI::App& app) {
     }
     const auto files = collect_mesh_files(args->inputs);
     std::fprintf(stderr, "edgebench stats: loading %zu files...\n", files.size());
-    CorpusOptions options{{args->bound, args->bins}, args->min_faces, args->max_faces, args->threads};
+    CorpusOptions options{{args->bound, args->bins}, args->min_faces, args->max_faces, args->threads, &isolated_loader()};
     const Corpus corpus = load_corpus(files, options);
 
     std::vector<TokenizerStats> stats;

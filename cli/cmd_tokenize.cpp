@@ -17,7 +17,7 @@ void add_tokenize(CLI::App& app) {
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("tokenize", "Tokenize one mesh file (loaded, cleaned, normalized, quantized as SPEC 1)");
   cmd->add_option("--tokenizer", args->tokenizer, "edgerunner, meto, amt or naive")->capture_default_str();
-  cmd->add_option("--bins", args->bins, "quantization bins (edgerunner, meto, naive)")->capture_default_str();
+  cmd->add_option("--bins", args->bins, "quantization bins (edgerunner, meto, naive)")->capture_default_str()->check(CLI::Range(2, token::kMaxBins));
   cmd->add_option("--bound", args->bound, "normalization bound")->capture_default_str();
   cmd->add_option("mesh", args->mesh, "input mesh (any format assimp reads)")->required();
   cmd->add_option("--out", args->out, "output .json (tokens + statistics) or .npy (int16)")->required();
@@ -26,7 +26,7 @@ void add_tokenize(CLI::App& app) {
   cmd->callback([args] {
     auto kind = parse_tokenizer_name(args->tokenizer);
     if (!kind) throw CLI::ValidationError("--tokenizer", "unknown tokenizer '" + args->tokenizer + "'");
-    PreparedMesh prepared = prepare_mesh(load_mesh(args->mesh, {.keep_attributes = false}), {args->bound, args->bins});
+    PreparedMesh prepared = prepare_mesh(isolated_loader().load(args->mesh, {.keep_attributes = false}), {args->bound, args->bins});
     TokenizedMesh t = tokenize(*kind, prepared);
     TokenFile file{*kind, *kind == TokenizerKind::Amt ? kAmtBins : args->bins, std::move(t.tokens), {}};
     nlohmann::json stats = {

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   edgebench::cli::add_prep(app);
   edgebench::cli::add_render_forwarder(app);
   edgebench::cli::add_merge(app);
+  edgebench::cli::add_verify(app);
   edgebench::cli::add_eval(app);
   edgebench::cli::add_metrics(app);
   edgebench::cli::add_report(app);

@@ -10,6 +10,9 @@ add_library(edgebench_core
   src/progress.cpp
   src/load_isolated.cpp
   src/text_file.cpp
+  src/output_lock.cpp
+  src/failure_reasons.cpp
+  src/check_gltf.cpp
 )
 target_include_directories(edgebench_core PUBLIC include)
 target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb)

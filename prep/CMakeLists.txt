@@ -1,6 +1,7 @@
 find_package(OpenMesh REQUIRED)
 find_package(LibArchive REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_library(XXHASH_LIBRARY xxhash REQUIRED)
 
 add_library(edgebench_prep
   src/config.cpp
@@ -13,9 +14,11 @@ add_library(edgebench_prep
   src/pipeline.cpp
   src/merge.cpp
   src/journal.cpp
+  src/output_folder.cpp
+  src/verify.cpp
 )
 target_include_directories(edgebench_prep PUBLIC include PRIVATE src)
 target_link_libraries(edgebench_prep PUBLIC edgebench_tokenizer edgebench_core
-  PRIVATE TBB::tbb nlohmann_json::nlohmann_json LibArchive::LibArchive OpenMeshCore OpenMeshTools tomlplusplus::tomlplusplus)
+  PRIVATE TBB::tbb nlohmann_json::nlohmann_json LibArchive::LibArchive OpenMeshCore OpenMeshTools tomlplusplus::tomlplusplus ${XXHASH_LIBRARY})
 # OpenMesh's headers warn on GCC 12; the one file that includes them is ours to keep clean.
 set_source_files_properties(src/decimate_openmesh.cpp PROPERTIES COMPILE_OPTIONS "-Wno-deprecated-copy;-Wno-unused-variable")

@@ -5,10 +5,15 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <filesystem>
 #include <optional>
 
 #include "edgebench/core/clean.h"
 #include "edgebench/core/load.h"
+#include "edgebench/core/load_isolated.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/sample.h"
 #include "edgebench/metrics/geometry.h"
@@ -203,11 +208,32 @@ py::array sample_points_py(const py::array& vertices, const py::array& faces, si
   return py::array_t<float>({py::ssize_t(n), py::ssize_t(6)}, pts.data());
 }
 
-py::tuple load_mesh_py(const std::string& path) {
+// The loader helper: $EDGEBENCH_LOAD_WORKER, else edgebench-load-worker beside this module
+// (the build tree and `pip install .` both put it there). Empty when there is none.
+std::string find_load_worker() {
+  if (const char* env = std::getenv("EDGEBENCH_LOAD_WORKER"); env && *env) return env;
+  Dl_info info{};
+  if (!dladdr(reinterpret_cast<void*>(&find_load_worker), &info) || !info.dli_fname) return {};
+  const auto worker = std::filesystem::path(info.dli_fname).parent_path() / "edgebench-load-worker";
+  std::error_code ec;
+  return std::filesystem::exists(worker, ec) ? worker.string() : std::string();
+}
+
+const MeshLoader& python_loader() {
+  static const std::string worker = find_load_worker();
+  if (worker.empty())
+    throw std::runtime_error("edgebench-load-worker is not beside the edgebench module; set EDGEBENCH_LOAD_WORKER "
+                             "to its path, or pass isolated=False to load in this process");
+  static const MeshLoader loader(IsolationOptions{.worker_command = {worker}});
+  return loader;
+}
+
+py::tuple load_mesh_py(const std::string& path, bool isolated) {
   Mesh m;
   try {
+    const MeshLoader* loader = isolated ? &python_loader() : nullptr;
     py::gil_scoped_release release;
-    m = load_mesh(path, {.keep_attributes = false});
+    m = loader ? loader->load(path, {.keep_attributes = false}) : load_mesh(path, {.keep_attributes = false});
   } catch (const MeshError& e) {
     throw py::value_error(e.what());
   }
@@ -310,9 +336,12 @@ PYBIND11_MODULE(_core, m) {
         "Chamfer, Hausdorff, F-score, normal consistency (and ECD/EF1 for ndc100k) under a named preset.\n"
         "a, b: meshes as (vertices, faces), normalized and sampled as the preset says; or (n, 6)\n"
         "point arrays (xyz + normal), compared as given. `points` overrides the preset's count.");
-  m.def("load_mesh", &load_mesh_py, py::arg("path"),
+  m.def("load_mesh", &load_mesh_py, py::arg("path"), py::arg("isolated") = true,
         "Load every triangle of a mesh file through assimp (node transforms applied, not welded):\n"
-        "(vertices float32 (V, 3), faces int32 (F, 3)). ValueError names the file and the reason.");
+        "(vertices float32 (V, 3), faces int32 (F, 3)). ValueError names the file and the reason.\n"
+        "isolated=True (default) loads in a helper process (edgebench-load-worker), so an importer\n"
+        "crash or hang raises ValueError ('the loader helper crashed ...', 60 s budget) instead of\n"
+        "ending the interpreter; isolated=False loads in this process.");
   m.def("sample_points", &sample_points_py, py::arg("vertices"), py::arg("faces"), py::arg("n"), py::arg("seed") = 0,
         "Area-uniform surface samples with face normals: float32 (n, 6).");
 

@@ -10,6 +10,7 @@ PACKAGES=(
   libnanoflann-dev                   # KD-tree nearest neighbours (metrics)
   nlohmann-json3-dev libcli11-dev    # JSON I/O, command line
   libtomlplusplus-dev                # TOML prep configs
+  libxxhash-dev                      # shard checksums (index.json, edgebench verify)
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev  # tests, property tests, benchmarks
   libopenmesh-dev libcgal-dev libembree-dev libopenimageio-dev libopenexr-dev libarchive-dev
   pybind11-dev python3-dev python3-numpy python3-pytest

@@ -262,15 +262,28 @@ TEST(PrepParts, SplitsAreContiguousAndCoverEverything) {
     covered = e;
   }
   EXPECT_EQ(covered, 100u);
-  setenv("SLURM_ARRAY_TASK_ID", "3", 1);
-  setenv("SLURM_ARRAY_TASK_COUNT", "8", 1);
-  Part p = resolve_part(std::nullopt, std::nullopt);
-  EXPECT_EQ(p.index, 3u);
+  // A re-submitted Slurm task (sbatch --array=2) sees TASK_ID 2, TASK_MIN 2, TASK_COUNT 1: the
+  // array size is never taken from the environment, so it stays part 2 of the given count.
+  setenv("SLURM_ARRAY_TASK_ID", "2", 1);
+  setenv("SLURM_ARRAY_TASK_MIN", "2", 1);
+  setenv("SLURM_ARRAY_TASK_COUNT", "1", 1);
+  EXPECT_THROW(resolve_part(std::nullopt, std::nullopt), MeshError) << "no count given: an error, not part 0 of 1";
+  Part p = resolve_part(std::nullopt, 16);
+  EXPECT_EQ(p.index, 2u);
+  EXPECT_EQ(p.count, 16u);
+  setenv("EDGEBENCH_NUM_PARTS", "8", 1);
+  p = resolve_part(std::nullopt, std::nullopt);
+  EXPECT_EQ(p.index, 2u);
   EXPECT_EQ(p.count, 8u);
   p = resolve_part(1, 2);  // flags win
   EXPECT_EQ(p.index, 1u);
+  EXPECT_EQ(p.count, 2u);
   unsetenv("SLURM_ARRAY_TASK_ID");
+  unsetenv("SLURM_ARRAY_TASK_MIN");
   unsetenv("SLURM_ARRAY_TASK_COUNT");
+  unsetenv("EDGEBENCH_NUM_PARTS");
+  EXPECT_THROW(resolve_part(1, std::nullopt), MeshError) << "--shard-index without --num-shards";
+  EXPECT_THROW(resolve_part(std::nullopt, 4), MeshError) << "--num-shards without an index";
   setenv("JOB_COMPLETION_INDEX", "2", 1);
   EXPECT_THROW(resolve_part(std::nullopt, std::nullopt), MeshError) << "a count is needed";
   setenv("EDGEBENCH_NUM_PARTS", "4", 1);

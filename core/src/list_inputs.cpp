@@ -12,6 +12,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// One lstat per file; a resolve only for the (rare) symlinks.
+void refuse_symlinks_leaving(const fs::path& root, std::vector<InputItem>& items) {
+  std::error_code ec;
+  const fs::path inside = fs::weakly_canonical(root, ec);
+  for (InputItem& item : items) {
+    if (!fs::is_symlink(item.path, ec)) continue;
+    const fs::path target = fs::weakly_canonical(item.path, ec);
+    const fs::path rel = target.lexically_relative(inside);
+    if (ec || rel.empty() || *rel.begin() == "..")
+      item.refusal = "a symlink leading out of the input folder (to " + target.string() + "); --follow-symlinks allows it";
+  }
+}
+
 std::vector<InputItem> scan_folder(const fs::path& root) {
   // Lexical: the scan yields root / relative, and fs::relative would resolve both on disk
   // (a dozen system calls per file).
@@ -57,9 +70,13 @@ std::vector<InputItem> read_manifest(const fs::path& manifest) {
 
 }  // namespace
 
-std::vector<InputItem> list_inputs(const std::string& input) {
+std::vector<InputItem> list_inputs(const std::string& input, const ListOptions& options) {
   std::error_code ec;
-  if (fs::is_directory(input, ec)) return scan_folder(input);
+  if (fs::is_directory(input, ec)) {
+    std::vector<InputItem> items = scan_folder(input);
+    if (!options.follow_symlinks) refuse_symlinks_leaving(input, items);
+    return items;
+  }
   if (fs::is_regular_file(input, ec) && is_mesh_file_for_scan(input))
     return {{fs::path(input).filename().string(), input}};
   if (fs::is_regular_file(input, ec)) return read_manifest(input);

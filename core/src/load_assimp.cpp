@@ -15,6 +15,7 @@
 
 #include "edgebench/core/clean.h"
 #include "edgebench/core/load.h"
+#include "load_checks.h"
 #include "edgebench/core/text_file.h"
 
 namespace edgebench {
@@ -251,6 +252,7 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   if (!fs::is_regular_file(path, ec)) throw MeshError(path + ": no such file");
   if (!is_supported_mesh_file(path)) throw MeshError(path + ": unsupported format");
   check_declared_counts(path, lower_extension(path));
+  check_gltf_structure(path, lower_extension(path));
 
   Assimp::Importer importer;
   auto* io = new ConfinedIOSystem(path);  // owned by the importer

@@ -26,8 +26,9 @@ void Progress::print(size_t done, size_t failures, bool final) {
   const double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
   const double rate = seconds > 0 ? double(done - start_done_) / seconds : 0;
   const double eta = rate > 0 ? double(total_ - done) / rate : 0;
-  std::fprintf(stderr, "%s%s: %zu/%zu inputs, %.1f %s/s, ETA %.0f s, %zu failures%s", tty_ ? "\r" : "", label_, done,
-               total_, rate, unit_, eta, failures, tty_ && !final ? "   " : "\n");
+  const double percent = total_ ? 100.0 * double(done) / double(total_) : 100.0;
+  std::fprintf(stderr, "%s%s: %zu/%zu inputs (%.0f%%), %.1f %s/s, ETA %.0f s, %zu failures%s", tty_ ? "\r" : "", label_,
+               done, total_, percent, rate, unit_, eta, failures, tty_ && !final ? "   " : "\n");
   std::fflush(stderr);
 }
 

@@ -50,10 +50,15 @@ struct Prediction {
   std::optional<SequenceQuality> sequence;
 };
 
-Prediction load_prediction(const fs::path& p, const std::string& tokenizer) {
+Mesh load_with(const MeshLoader* loader, const fs::path& p) {
+  const LoadOptions load{.keep_attributes = false};
+  return loader ? loader->load(p.string(), load) : load_mesh(p.string(), load);
+}
+
+Prediction load_prediction(const fs::path& p, const std::string& tokenizer, const MeshLoader* loader) {
   Prediction out;
   if (!is_token_file(p)) {
-    out.mesh = load_mesh(p.string(), {.keep_attributes = false});
+    out.mesh = load_with(loader, p);
     clean_mesh(out.mesh);
     return out;
   }
@@ -78,7 +83,7 @@ json score(const std::string& uid, const fs::path& pred_path, const fs::path& re
   json r = {{"uid", uid}, {"pred", pred_path.string()}, {"ref", ref_path.string()}};
   Mesh ref;
   try {
-    ref = load_mesh(ref_path.string(), {.keep_attributes = false});
+    ref = load_with(o.loader, ref_path);
     clean_mesh(ref);
   } catch (const std::exception& e) {
     r["status"] = "failed", r["reason"] = std::string("reference: ") + e.what();
@@ -86,7 +91,7 @@ json score(const std::string& uid, const fs::path& pred_path, const fs::path& re
   }
   Prediction pred;
   try {
-    pred = load_prediction(pred_path, o.tokenizer);
+    pred = load_prediction(pred_path, o.tokenizer, o.loader);
   } catch (const std::exception& e) {
     r["status"] = "failed", r["reason"] = reason_without_path(e.what(), pred_path.string());
     return r;

@@ -40,7 +40,8 @@ Corpus load_corpus(const std::vector<std::string>& files, const CorpusOptions& o
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, options.threads);
   tbb::parallel_for(size_t(0), files.size(), [&](size_t i) {
     try {
-      PreparedMesh m = prepare_mesh(load_mesh(files[i], {.keep_attributes = false}), options.prepare);
+      const LoadOptions load{.keep_attributes = false};
+      PreparedMesh m = prepare_mesh(options.loader ? options.loader->load(files[i], load) : load_mesh(files[i], load), options.prepare);
       const size_t f = m.quantized.face_count();
       if (f < options.min_faces)
         slots[i].error = "too few faces after cleaning (" + std::to_string(f) + " < " + std::to_string(options.min_faces) + ")";

@@ -30,6 +30,7 @@ nlohmann::json to_json(const PrepConfig& c) {
           {"shard_max_bytes", c.shard_max_bytes},
           {"max_file_bytes", c.max_file_bytes},
           {"max_input_faces", c.max_input_faces},
+          {"follow_symlinks", c.follow_symlinks},
           {"seed", c.seed}};
 }
 
@@ -67,6 +68,7 @@ void apply_prep_config_json(PrepConfig& c, const std::string& text, const std::s
     take(j, "shard_max_bytes", c.shard_max_bytes);
     take(j, "max_file_bytes", c.max_file_bytes);
     take(j, "max_input_faces", c.max_input_faces);
+    take(j, "follow_symlinks", c.follow_symlinks);
     take(j, "seed", c.seed);
   } catch (const nlohmann::json::exception& e) {
     throw MeshError(source + ": " + e.what());
@@ -98,7 +100,8 @@ std::string prep_config_json(const PrepConfig& c) { return to_json(c).dump(2); }
 void check_prep_config(const PrepConfig& c) {
   auto fail = [](const std::string& why) { throw MeshError("invalid config: " + why); };
   if (!parse_tokenizer_name(c.tokenizer)) fail("unknown tokenizer '" + c.tokenizer + "'");
-  if (c.prepare.bins < 2 || c.prepare.bins > 65536) fail("bins must lie in 2..65536");
+  if (c.prepare.bins < 2 || c.prepare.bins > token::kMaxBins)
+    fail("bins must lie in 2.." + std::to_string(token::kMaxBins) + " (token ids are stored as int16)");
   if (!(c.prepare.bound > 0 && c.prepare.bound <= 1)) fail("bound must lie in (0, 1]");
   if (!(c.scale_bound_min > 0 && c.scale_bound_min <= c.scale_bound_max && c.scale_bound_max <= 1))
     fail("need 0 < scale_bound_min <= scale_bound_max <= 1");

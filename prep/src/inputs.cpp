@@ -21,21 +21,23 @@ std::optional<size_t> env_number(const char* name) {
 }  // namespace
 
 Part resolve_part(std::optional<size_t> index, std::optional<size_t> count) {
-  Part p;
-  if (!index && !count) {
-    if (auto slurm = env_number("SLURM_ARRAY_TASK_ID")) {
-      index = *slurm - env_number("SLURM_ARRAY_TASK_MIN").value_or(0);
-      count = env_number("SLURM_ARRAY_TASK_COUNT");
-    } else if (auto k8s = env_number("JOB_COMPLETION_INDEX")) {
-      index = k8s;
-      count = env_number("EDGEBENCH_NUM_PARTS");
-    }
-    if (index && !count) throw MeshError("job array index found but no part count (SLURM_ARRAY_TASK_COUNT or EDGEBENCH_NUM_PARTS)");
+  // The array size is never read from SLURM_ARRAY_TASK_COUNT: re-submitting one task
+  // (sbatch --array=2) makes it 1, and the task would redo the whole input as "part 0 of 1".
+  if (index && !count) throw MeshError("--shard-index needs --num-shards (the number of parts of the whole run)");
+  if (!index) {
+    const char* from = std::getenv("SLURM_ARRAY_TASK_ID") ? "SLURM_ARRAY_TASK_ID" : "JOB_COMPLETION_INDEX";
+    index = env_number(from);
+    if (!count) count = env_number("EDGEBENCH_NUM_PARTS");
+    if (index && !count)
+      throw MeshError(std::string(from) + " is set but the number of parts is not: pass --num-shards N (or set EDGEBENCH_NUM_PARTS)");
+    if (count && !index)
+      throw MeshError("--num-shards (or EDGEBENCH_NUM_PARTS) without a part index: pass --shard-index I");
   }
+  Part p;
   p.index = index.value_or(0);
   p.count = count.value_or(1);
   if (p.count == 0 || p.index >= p.count)
-    throw MeshError("part " + std::to_string(p.index) + " of " + std::to_string(p.count) + " does not exist");
+    throw MeshError("part " + std::to_string(p.index) + " of " + std::to_string(p.count) + " does not exist (parts are numbered from 0)");
   return p;
 }
 

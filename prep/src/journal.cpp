@@ -3,20 +3,25 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "edgebench/core/path_text.h"
+
 namespace edgebench::prep {
 namespace {
 
 nlohmann::json record_json(const SampleRecord& r) {
-  return {{"key", r.key}, {"uid", r.uid}, {"path", r.path}, {"input", r.input}, {"variant", r.variant},
-          {"content_hash", r.content_hash}, {"faces", r.faces}};
+  nlohmann::json j = {{"key", r.key}};
+  put_name_field(j, "uid", r.uid);
+  put_name_field(j, "path", r.path);
+  j.update({{"input", r.input}, {"variant", r.variant}, {"content_hash", r.content_hash}, {"faces", r.faces}});
+  return j;
 }
 
-std::string dump(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+std::string dump(const nlohmann::json& j) { return j.dump(); }  // names are UTF-8 by put_name_field
 
 }  // namespace
 
 std::string journal_line(const JournalEntry& e) {
-  nlohmann::json j = {{"shard", e.shard}, {"samples", e.samples}, {"bytes", e.bytes}, {"next_input", e.next_input},
+  nlohmann::json j = {{"shard", e.shard}, {"samples", e.samples}, {"bytes", e.bytes}, {"xxh3", e.xxh3}, {"next_input", e.next_input},
                       {"failure_bytes", e.failure_bytes}, {"failures", e.failures}, {"final", e.final}};
   j["records"] = nlohmann::json::array();
   for (const auto& r : e.records) j["records"].push_back(record_json(r));
@@ -42,15 +47,16 @@ std::vector<JournalEntry> read_journal(const std::string& path, uint64_t* valid_
       e.shard = j.at("shard").get<std::string>();
       e.samples = j.at("samples").get<size_t>();
       e.bytes = j.at("bytes").get<uint64_t>();
+      e.xxh3 = j.value("xxh3", "");
       e.next_input = j.at("next_input").get<size_t>();
       e.failure_bytes = j.at("failure_bytes").get<uint64_t>();
       e.failures = j.at("failures").get<size_t>();
       e.final = j.at("final").get<bool>();
       for (const auto& r : j.at("records"))
-        e.records.push_back({r.at("key"), r.at("uid"), r.at("path"), r.at("input"), r.at("variant"), r.at("content_hash"),
-                             r.at("faces")});
+        e.records.push_back({r.at("key"), name_field(r, "uid"), name_field(r, "path"), r.at("input"), r.at("variant"),
+                             r.at("content_hash"), r.at("faces")});
       entries.push_back(std::move(e));
-    } catch (const nlohmann::json::exception&) {
+    } catch (const std::exception&) {  // nlohmann's, or MeshError from a malformed name field
       break;
     }
     offset += line.size() + 1;

@@ -19,6 +19,7 @@ struct JournalEntry {
   std::string shard;          // empty for the final entry of a run that ends without a partial shard
   size_t samples = 0;
   uint64_t bytes = 0;         // shard file size
+  std::string xxh3;           // XXH3-64 of the shard file, 16 hex digits (empty in journals before 0.2)
   size_t next_input = 0;      // every input before this one is finished
   uint64_t failure_bytes = 0; // size of failures.jsonl at that point
   size_t failures = 0;        // lines of failures.jsonl at that point

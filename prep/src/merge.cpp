@@ -6,8 +6,13 @@
 #include <sstream>
 #include <unordered_map>
 
+#include <unistd.h>
+
+#include "edgebench/core/output_lock.h"
+#include "edgebench/core/path_text.h"
 #include "edgebench/prep/pipeline.h"
 #include "edgebench/prep/shard.h"
+#include "output_folder.h"
 #include "prep_internal.h"
 
 namespace edgebench {
@@ -16,9 +21,41 @@ using namespace prep;
 
 namespace {
 
-nlohmann::json read_run(const fs::path& part) {
+// A part is merged only when verify_prep_output finds nothing wrong with it.
+nlohmann::json read_verified_run(const fs::path& part) {
   if (!fs::exists(part / "index.json")) throw MeshError(part.string() + ": not a finished prep run (no index.json)");
+  const std::vector<std::string> problems = verify_prep_output(part.string());
+  if (!problems.empty())
+    throw MeshError(part.string() + ": " + problems.front() + " (" +
+                    (problems.size() > 1 ? "and " + std::to_string(problems.size() - 1) + " more problems; " : "") +
+                    "`edgebench verify " + part.string() + "` lists every problem); nothing was written");
   return nlohmann::json::parse(read_whole_file((part / "run.json").string()));
+}
+
+// The merge is built in a hidden folder beside OUT and renamed onto it: ".NAME.merge-PID.tmp".
+// One left by a killed merge (its lock no longer held) is removed by the next merge.
+fs::path staging_folder(const fs::path& out) {
+  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  std::string prefix = ".";  // built in steps: GCC 12 warns (-Wrestrict) on "." + string
+  prefix += out.filename().string();
+  prefix += ".merge-";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0 &&
+        output_lock_holder(e.path().string()).empty())
+      fs::remove_all(e.path(), ec);
+  }
+  return parent / (prefix + std::to_string(::getpid()) + ".tmp");
+}
+
+void check_merge_target(const fs::path& out) {
+  if (const std::string holder = output_lock_holder(out.string()); !holder.empty())
+    throw MeshError(out.string() + ": in use by " + holder + "; wait for that run to end, or use another folder");
+  std::error_code ec;
+  if (fs::exists(out / "index.json")) throw MeshError(out.string() + ": already holds a prep output");
+  if (fs::exists(out, ec) && !(fs::is_directory(out, ec) && fs::is_empty(out, ec)))
+    throw MeshError(out.string() + ": exists and is not an empty folder; merge writes a new folder");
 }
 
 // Places a part's shard under its merged name: a hard link when possible, else a copy; a
@@ -45,30 +82,13 @@ std::vector<std::pair<size_t, std::string>> read_failures(const fs::path& file) 
   return lines;
 }
 
-}  // namespace
-
-PrepSummary merge_prep_outputs(const std::vector<std::string>& parts, const std::string& out_dir) {
-  if (parts.empty()) throw MeshError("merge: no part folders given");
-  const fs::path out(out_dir);
-  if (fs::exists(out / "index.json")) throw MeshError(out_dir + ": already holds a prep output");
-  fs::create_directories(out);
-
-  nlohmann::json description = read_run(parts[0]);
-  auto same_run = [&](nlohmann::json r) {
-    r["part"] = description["part"];
-    return r == description;
-  };
+PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json description, const fs::path& out) {
   std::unordered_map<std::string, std::string> first_uid;  // content hash -> uid that kept it
   std::vector<std::pair<size_t, std::string>> failures;
   std::vector<JournalEntry> merged;
   PrepSummary summary;
   for (size_t i = 0; i < parts.size(); ++i) {
     const fs::path part(parts[i]);
-    const nlohmann::json run = read_run(part);
-    if (!same_run(run)) throw MeshError(parts[i] + ": made from another input or config than " + parts[0]);
-    if (run["part"]["index"] != i || run["part"]["count"] != parts.size())
-      throw MeshError(parts[i] + ": is part " + run["part"]["index"].dump() + " of " + run["part"]["count"].dump() +
-                      "; give all parts, in order");
     const auto entries = read_journal((part / "journal.jsonl").string());
     std::set<size_t> dropped_inputs;
     for (const auto& e : entries)
@@ -77,7 +97,7 @@ PrepSummary merge_prep_outputs(const std::vector<std::string>& parts, const std:
         const auto [it, first] = first_uid.emplace(r.content_hash, r.uid);
         if (first) continue;
         dropped_inputs.insert(r.input);
-        failures.emplace_back(r.input, failure_json_line({r.input, r.uid, r.path, "dedupe", "duplicate of " + it->second}));
+        failures.emplace_back(r.input, failure_json_line({r.input, r.uid, r.path, "dedupe", "duplicate of " + printable_name(it->second)}));
       }
     for (auto& f : read_failures(part / "failures.jsonl"))
       if (!dropped_inputs.count(f.first)) failures.push_back(std::move(f));
@@ -93,6 +113,7 @@ PrepSummary merge_prep_outputs(const std::vector<std::string>& parts, const std:
       m.shard = shard_name(merged.size());
       m.samples = m.records.size();
       m.bytes = place_shard(part / e.shard, out / m.shard, dropped_keys);
+      m.xxh3 = dropped_keys.empty() ? e.xxh3 : file_xxh3((out / m.shard).string());
       summary.samples += m.samples;
       merged.push_back(std::move(m));
     }
@@ -107,13 +128,59 @@ PrepSummary merge_prep_outputs(const std::vector<std::string>& parts, const std:
   JournalEntry tail;
   tail.final = true;
   tail.failures = failures.size();
+  tail.failure_bytes = failure_text.size();
+  tail.next_input = total;
   merged.push_back(tail);
+  std::string journal;
+  for (const JournalEntry& e : merged) journal += journal_line(e);
+  write_file_atomically((out / "journal.jsonl").string(), journal);
   write_file_atomically((out / "run.json").string(), description.dump(2));
   write_prep_index(out, description.dump(2), merged, total);
   summary.inputs = total;
   summary.failures = failures.size();
   summary.shards = merged.size() - 1;
+  const FailureCounts counts = count_failures(out, merged, total);
+  summary.failed_inputs = counts.failed_inputs;
+  summary.failure_reasons = counts.reasons;
   return summary;
+}
+
+}  // namespace
+
+PrepSummary merge_prep_outputs(const std::vector<std::string>& parts, const std::string& out_dir) {
+  if (parts.empty()) throw MeshError("merge: no part folders given");
+  fs::path out = fs::path(out_dir).lexically_normal();
+  if (!out.has_filename()) out = out.parent_path();  // "m/" -> "m"
+  check_merge_target(out);
+  std::vector<nlohmann::json> runs;
+  for (const std::string& part : parts) runs.push_back(read_verified_run(part));
+  nlohmann::json description = runs[0];
+  for (size_t i = 0; i < parts.size(); ++i) {
+    nlohmann::json r = runs[i];
+    r["part"] = description["part"];
+    if (const std::string why = run_difference(description.dump(), r.dump()); !why.empty())
+      throw MeshError(parts[i] + ": made from another input or config than " + parts[0] + " (" + why + ")");
+    if (runs[i]["part"]["index"] != i || runs[i]["part"]["count"] != parts.size())
+      throw MeshError(parts[i] + ": is part " + runs[i]["part"]["index"].dump() + " of " + runs[i]["part"]["count"].dump() +
+                      "; give all parts, in order");
+  }
+  const fs::path staging = staging_folder(out);
+  fs::remove_all(staging);
+  try {
+    OutputLock lock(staging.string(), "merge");
+    PrepSummary summary = merge_into(parts, description, staging);
+    const std::vector<std::string> problems = verify_output_files(staging);
+    if (!problems.empty()) throw MeshError("merge: the merged output fails verification: " + problems.front());
+    std::error_code ec;
+    fs::rename(staging, out, ec);  // onto a missing or empty folder only: a writer that came meanwhile wins
+    if (ec) throw MeshError(out.string() + ": cannot put the merged output in place (" + ec.message() + "); nothing was changed");
+    lock.moved_to(out.string());
+    return summary;
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    throw;
+  }
 }
 
 }  // namespace edgebench

@@ -12,10 +12,14 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <unordered_map>
 
+#include "edgebench/core/output_lock.h"
+#include "edgebench/core/path_text.h"
 #include "edgebench/prep/shard.h"
 #include "journal.h"
+#include "output_folder.h"
 #include "prep_internal.h"
 #include "edgebench/core/progress.h"
 
@@ -70,22 +74,44 @@ ResumeState recover(const fs::path& out, size_t begin) {
   ResumeState s;
   s.next_input = begin;
   uint64_t valid = 0;
-  for (JournalEntry& e : read_journal((out / "journal.jsonl").string(), &valid)) {
+  const std::vector<JournalEntry> journal = read_journal((out / "journal.jsonl").string(), &valid);
+  std::set<std::string> journalled;  // every shard the journal says this run wrote
+  for (const JournalEntry& e : journal) journalled.insert(e.shard);
+  for (const JournalEntry& e : journal) {
     std::error_code ec;
-    if (!e.shard.empty() && fs::file_size(out / e.shard, ec) != e.bytes) break;  // missing or changed
+    if (!e.shard.empty() && fs::file_size(out / e.shard, ec) != e.bytes) break;  // missing or changed: redo from here
     s.next_input = e.next_input;
     s.failure_bytes = e.failure_bytes;
     s.failures = e.failures;
     s.shards += e.shard.empty() ? 0 : 1;
     s.finished = e.final;
     s.journal_bytes += journal_line(e).size();
-    s.entries.push_back(std::move(e));
+    s.entries.push_back(e);
   }
-  // Shards after the last journalled one are redone; temporary files are never complete.
+  // What a killed run may have left: the shard after the last journalled one (renamed, not yet
+  // journalled), temporaries of prep's own files, and journalled shards after a damaged one.
+  // A shard name the journal does not explain is someone else's: refuse, never overwrite it.
+  std::vector<std::string> stray;
   for (const auto& f : fs::directory_iterator(out)) {
     const std::string name = f.path().filename().string();
+    if (!is_prep_file_name(name)) continue;
     const bool tmp = name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
-    if (tmp || (name.rfind("shard-", 0) == 0 && name >= shard_name(s.shards))) fs::remove(f.path());
+    const std::string base = tmp ? name.substr(0, name.size() - 4) : name;
+    if (base.rfind("shard-", 0) != 0) {
+      if (tmp) fs::remove(f.path());
+      continue;
+    }
+    if (base < shard_name(s.shards)) {
+      if (tmp) fs::remove(f.path());
+      continue;
+    }
+    if (tmp || base == shard_name(s.shards) || journalled.count(base)) fs::remove(f.path());
+    else stray.push_back(name);
+  }
+  if (!stray.empty()) {
+    std::sort(stray.begin(), stray.end());
+    throw MeshError(out.string() + ": holds " + stray.front() + (stray.size() > 1 ? " (and " + std::to_string(stray.size() - 1) + " more)" : "") +
+                    ", which this run's journal does not list; move it away to resume");
   }
   return s;
 }
@@ -102,19 +128,23 @@ class OrderedWriter {
   }
 
   void consume(const ProcessedInput& p) {
+    const std::string hash = hex64(p.content_hash);
     if (p.accepted && config_.dedupe) {
-      const auto [it, first] = first_uid_.emplace(hex64(p.content_hash), p.item.uid);
-      if (!first) {
-        log({p.index, p.item.uid, p.item.path, "dedupe", "duplicate of " + it->second});
+      if (const auto it = first_uid_.find(hash); it != first_uid_.end()) {
+        log({p.index, p.item.uid, p.item.path, "dedupe", "duplicate of " + printable_name(it->second)});
         return advance(p.index);
       }
     }
     for (const auto& f : p.failures) log(f);
+    bool original_written = false;
     for (const auto& s : p.samples) {
       if (!shard_) shard_ = std::make_unique<ShardWriter>((out_ / shard_name(shards_)).string());
       for (const auto& [name, bytes] : s.members) shard_->add(name, bytes);
-      records_.push_back({s.key, p.item.uid, p.item.path, p.index, s.variant, hex64(p.content_hash), s.faces});
+      records_.push_back({s.key, p.item.uid, p.item.path, p.index, s.variant, hash, s.faces});
+      original_written |= s.variant == 0;
     }
+    // Only a mesh that is in a shard can be what later copies are duplicates of.
+    if (p.accepted && config_.dedupe && original_written) first_uid_.emplace(hash, p.item.uid);
     advance(p.index);
     if (shard_ && (records_.size() >= config_.shard_max_samples || shard_->bytes() >= config_.shard_max_bytes))
       close_shard(false);
@@ -145,6 +175,7 @@ class OrderedWriter {
       shard_.reset();
       e.shard = shard_name(shards_++);
       e.bytes = fs::file_size(out_ / e.shard);
+      e.xxh3 = file_xxh3((out_ / e.shard).string());
     }
     if (e.shard.empty() && !final) return;
     e.samples = records_.size();
@@ -183,7 +214,7 @@ namespace prep {
 void write_prep_index(const fs::path& out, const std::string& description, const std::vector<JournalEntry>& entries,
                       size_t inputs) {
   nlohmann::json index = nlohmann::json::parse(description);
-  index["version"] = "edgebench 0.1.0";
+  index["version"] = "edgebench 0.2.0";
   index["format"] = "webdataset: KEY.tokens.npy (int16 model ids, no BOS/EOS), KEY.points.npy (float32 N x 6), "
                     "KEY.json, KEY.mesh.ply (quantized mesh, uint16 bins)";
   index["inputs"] = inputs;
@@ -191,7 +222,8 @@ void write_prep_index(const fs::path& out, const std::string& description, const
   size_t samples = 0, failures = 0;
   std::string sample_lines;
   for (const auto& e : entries) {
-    if (!e.shard.empty()) index["shards"].push_back({{"name", e.shard}, {"samples", e.samples}, {"bytes", e.bytes}});
+    if (!e.shard.empty())
+      index["shards"].push_back({{"name", e.shard}, {"samples", e.samples}, {"bytes", e.bytes}, {"xxh3", e.xxh3}});
     samples += e.samples;
     failures = e.failures;
     for (const auto& r : e.records) sample_lines += sample_record_line(r, e.shard);
@@ -210,21 +242,21 @@ PrepSummary run_prep(const PrepOptions& o) {
   const MeshLoader loader(o.isolation);
   loader.start_helpers(size_t(threads));  // they start while the inputs are listed
   tbb::task_arena arena(threads);
-  const std::vector<InputItem> inputs = arena.execute([&] { return list_inputs(o.input); });
+  const std::vector<InputItem> inputs = arena.execute([&] { return list_inputs(o.input, {o.config.follow_symlinks}); });
   const auto range = part_range(inputs.size(), o.part);
   const size_t begin = range.first, end = range.second;  // plain names: lambdas below capture them
   const fs::path out(o.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw MeshError(o.out + ": cannot create the output folder: " + ec.message());
-
-  const std::string description = run_description(o, begin, end, inputs.size());
+  const OutputLock lock(o.out, o.resume ? "prep --resume" : "prep");
+  std::string description = run_description(o, begin, end, inputs.size());
   const fs::path config_file = out / "run.json";
   if (fs::exists(config_file) || fs::exists(out / "journal.jsonl")) {
     if (!o.resume) throw MeshError(o.out + ": holds an earlier prep run (use --resume, or another folder)");
-    if (read_whole_file(config_file.string()) != description)
-      throw MeshError(o.out + ": was made from another input, part or config; cannot resume it with these");
+    const std::string before = read_whole_file(config_file.string());
+    if (const std::string why = run_difference(before, description); !why.empty())
+      throw MeshError(o.out + ": was made from another input, part or config; cannot resume it with these (" + why + ")");
+    description = before;  // "in" and "in/" are one input: keep the folder's own words
   } else {
+    claim_fresh_folder(out, o.force);
     write_file_atomically(config_file.string(), description);
   }
   const ResumeState state = recover(out, begin);
@@ -239,6 +271,11 @@ PrepSummary run_prep(const PrepOptions& o) {
     const PrepConfig& config = o.config;
     const std::string config_json = prep_config_json(config);
     auto process = [&](size_t i) {
+      if (!inputs[i].refusal.empty()) {
+        ProcessedInput p{.index = i, .item = inputs[i]};
+        p.failures.push_back({i, inputs[i].uid, inputs[i].path, "load", inputs[i].refusal});
+        return p;
+      }
       return loader.isolated() ? process_input_in_helper(i, inputs[i], config_json, loader)
                                : process_input(i, inputs[i], config, loader);
     };
@@ -280,6 +317,9 @@ PrepSummary run_prep(const PrepOptions& o) {
   summary.samples = writer.samples();
   summary.failures = writer.failures();
   summary.shards = writer.shards();
+  const FailureCounts counts = count_failures(out, writer.entries(), end - begin);
+  summary.failed_inputs = counts.failed_inputs;
+  summary.failure_reasons = counts.reasons;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

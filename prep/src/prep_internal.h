@@ -51,4 +51,7 @@ std::string shard_name(size_t n);  // shard-NNNNNN.tar
 void write_prep_index(const std::filesystem::path& out, const std::string& description,
                       const std::vector<JournalEntry>& entries, size_t inputs);
 
+// verify_prep_output without the lock check (merge verifies its own output while holding it).
+std::vector<std::string> verify_output_files(const std::filesystem::path& out);
+
 }  // namespace edgebench::prep

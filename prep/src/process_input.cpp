@@ -5,6 +5,7 @@
 
 #include "edgebench/core/load.h"
 #include "edgebench/core/npy.h"
+#include "edgebench/core/path_text.h"
 #include "edgebench/core/random.h"
 #include "edgebench/core/sample.h"
 #include "edgebench/core/write.h"
@@ -37,8 +38,6 @@ Sample make_sample(size_t index, const InputItem& item, const PrepConfig& c, Tok
   const auto& n = prepared.normalization;
   nlohmann::json j = {
       {"key", s.key},
-      {"uid", item.uid},
-      {"source", item.path},
       {"input_index", index},
       {"variant", a.variant},
       {"tokenizer", std::string(tokenizer_name(kind))},
@@ -57,6 +56,8 @@ Sample make_sample(size_t index, const InputItem& item, const PrepConfig& c, Tok
       {"content_hash", hex64(hash)},
       {"collapsed_by_quantization", prepared.requantize.degenerate_faces + prepared.requantize.duplicate_faces},
   };
+  put_name_field(j, "uid", item.uid);
+  put_name_field(j, "source", item.path);
   s.members.emplace_back(s.key + ".tokens.npy", npy_bytes_int16(tokens));
   s.members.emplace_back(s.key + ".points.npy", npy_bytes_float32(points, c.points, 6));
   s.members.emplace_back(s.key + ".json", j.dump() + "\n");
@@ -73,9 +74,11 @@ std::string hex64(uint64_t v) {
 }
 
 std::string failure_json_line(const Failure& f) {
-  nlohmann::json j = {{"input", f.input}, {"uid", f.uid}, {"path", f.path}, {"stage", f.stage}, {"reason", f.reason}};
+  nlohmann::json j = {{"input", f.input}, {"stage", f.stage}, {"reason", printable_name(f.reason)}};
+  put_name_field(j, "uid", f.uid);
+  put_name_field(j, "path", f.path);
   if (f.variant >= 0) j["variant"] = f.variant;
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  return j.dump() + "\n";
 }
 
 ProcessedInput process_input(size_t index, const InputItem& item, const PrepConfig& c, const MeshLoader& loader) {

@@ -2,8 +2,12 @@
 
 #include <archive.h>
 #include <archive_entry.h>
+#include <xxhash.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <memory>
+#include <vector>
 #include <cstring>
 #include <filesystem>
 
@@ -73,6 +77,19 @@ void ShardWriter::finish() {
   std::error_code ec;
   std::filesystem::rename(tmp_path_, final_path_, ec);
   if (ec) throw MeshError(final_path_ + ": cannot rename the finished shard: " + ec.message());
+}
+
+std::string file_xxh3(const std::string& path) {
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) throw MeshError(path + ": cannot open: " + std::strerror(errno));
+  std::unique_ptr<XXH3_state_t, XXH_errorcode (*)(XXH3_state_t*)> state(XXH3_createState(), &XXH3_freeState);
+  XXH3_64bits_reset(state.get());
+  std::vector<char> block(1 << 20);
+  for (size_t n; (n = std::fread(block.data(), 1, block.size(), f.get())) > 0;) XXH3_64bits_update(state.get(), block.data(), n);
+  if (std::ferror(f.get())) throw MeshError(path + ": read error");
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(XXH3_64bits_digest(state.get())));
+  return hex;
 }
 
 std::vector<ShardMember> read_shard(const std::string& path, uint64_t max_member_bytes) {

@@ -5,7 +5,7 @@
     vertices, faces = edgebench.detokenize(tokens)         # ValueError names the first bad token
     g = edgebench.Grammar(); g.step(edgebench.BOS); g.allowed()   # (518,) bool
     processor = edgebench.EdgeRunnerLogitsProcessor()      # masks logits while sampling
-    for sample in edgebench.read_shards("out/shard-*.tar"): ...
+    for sample in edgebench.read_shards("out"): ...        # a prep or merge output folder
     edgebench.chamfer((v1, f1), (v2, f2), preset="ndc100k")   # named metric presets (docs/METRICS.md)
 
 The C++ core releases the GIL in every long call.
@@ -13,6 +13,7 @@ The C++ core releases the GIL in every long call.
 import glob
 import io
 import json
+import os
 import tarfile
 
 import numpy as np
@@ -57,13 +58,47 @@ class EdgeRunnerLogitsProcessor:
         return out
 
 
-def read_shards(pattern):
+def _shard_paths(source):
+    """The shard files of `source`: a folder's index.json list, or the given paths/glob, checked
+    against the index.json beside them (a stray shard-*.tar must not join a training set)."""
+    if isinstance(source, (str, os.PathLike)) and os.path.isdir(source):
+        index_path = os.path.join(source, "index.json")
+        if not os.path.exists(index_path):
+            raise ValueError(f"{source}: no index.json (not a finished prep or merge output; resume the run)")
+        with open(index_path) as f:
+            return [os.path.join(source, s["name"]) for s in json.load(f)["shards"]]
+    if isinstance(source, (str, os.PathLike)):
+        paths = sorted(glob.glob(os.fspath(source)))
+        if not paths:
+            raise ValueError(f"{source}: matches no shard file")
+    else:
+        paths = [os.fspath(p) for p in source]
+    listed = {}
+    for path in paths:
+        folder = os.path.dirname(os.path.abspath(path))
+        if folder not in listed:
+            index_path = os.path.join(folder, "index.json")
+            listed[folder] = None
+            if os.path.exists(index_path):
+                with open(index_path) as f:
+                    listed[folder] = {s["name"] for s in json.load(f)["shards"]}
+    strays = [p for p in paths if listed[os.path.dirname(os.path.abspath(p))] is not None
+              and os.path.basename(p) not in listed[os.path.dirname(os.path.abspath(p))]]
+    if strays:
+        raise ValueError(f"{strays[0]} (and {len(strays) - 1} more) not listed in the index.json beside it: "
+                         "not part of that output; read the folder instead (read_shards(FOLDER))")
+    return paths
+
+
+def read_shards(source):
     """Yields one dict per sample of `edgebench prep` shards (plain tarfile + numpy).
 
     Keys: "key", "tokens" (int16), "points" (float32 N x 6), "meta" (the sample's JSON) and,
-    when present, "mesh_ply" (bytes). `pattern` is a path, a glob, or a list of paths.
+    when present, "mesh_ply" (bytes). `source` is a prep or merge output folder (the shards its
+    index.json lists: the documented way), or a path, a glob, or a list of paths of shard files;
+    a file that the index.json beside it does not list raises ValueError.
     """
-    paths = sorted(glob.glob(pattern)) if isinstance(pattern, str) else list(pattern)
+    paths = _shard_paths(source)
     for path in paths:
         with tarfile.open(path) as tar:
             sample, current = {}, None

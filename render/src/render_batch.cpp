@@ -14,7 +14,10 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "edgebench/core/failure_reasons.h"
 #include "edgebench/core/inputs.h"
+#include "edgebench/core/output_lock.h"
+#include "edgebench/core/path_text.h"
 #include "edgebench/core/load.h"
 #include "edgebench/core/progress.h"
 #include "edgebench/core/random.h"
@@ -59,6 +62,12 @@ json options_json(const RenderBatchOptions& o) {
   return j;
 }
 
+// uid and path by the file-name rule of core/path_text.h (exact bytes, also when not UTF-8).
+void put_input_names(json& j, const InputItem& item) {
+  put_name_field(j, "uid", item.uid);
+  put_name_field(j, "path", item.path);
+}
+
 struct ObjectResult {
   json entry;                      // index.json record
   std::string failure_stage, failure_reason;
@@ -96,8 +105,13 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
     fs::rename(partial, folder);
     json views = json::array();
     for (const auto& [index, camera] : cameras) views.push_back(index);
-    r.entry = {{"uid", item.uid}, {"path", item.path}, {"folder", folder.filename().string()}, {"views", views}, {"warnings", warnings}};
-    for (const std::string& w : warnings) std::fprintf(stderr, "render: warning: %s: %s\n", item.path.c_str(), w.c_str());
+    r.entry = {{"folder", folder.filename().string()}, {"views", views}};
+    put_input_names(r.entry, item);
+    for (std::string& w : warnings) {
+      w = printable_name(w);
+      std::fprintf(stderr, "render: warning: %s: %s\n", printable_name(item.path).c_str(), w.c_str());
+    }
+    r.entry["warnings"] = warnings;
     if (!o.contact_sheet.empty()) {
       Camera c = cameras.front().second;
       const double s = double(o.sheet_resolution) / c.width;
@@ -138,13 +152,11 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   if (o.render.spp < 1 || o.render.spp > 1024) throw std::runtime_error("--spp must be 1..1024");
   if (o.sheet_resolution < 8 || o.sheet_resolution > 4096) throw std::runtime_error("--sheet-res must be 8..4096");
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<InputItem> inputs = list_inputs(o.input);
+  const std::vector<InputItem> inputs = list_inputs(o.input, {o.follow_symlinks});
   const auto fixed = cameras_from_files(o.camera_files, o.layout.resolution);
   make_view_cameras(o.views, "", o.layout);  // checks the layout options before any work
   const fs::path out(o.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec || !fs::is_directory(out)) throw std::runtime_error(o.out + ": cannot create the output folder" + (ec ? ": " + ec.message() : ""));
+  const OutputLock lock(o.out, "render");  // creates the folder; a second render into it is refused
 
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
@@ -161,17 +173,22 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
     const InputItem& item = inputs[i];
     const std::string name = object_folder_name(item.uid);
     ObjectResult r;
-    if (!folders.insert(name).second) {
-      r.failure_stage = "input", r.failure_reason = "duplicate uid '" + item.uid + "' (its folder is taken)";
+    if (!item.refusal.empty()) {
+      r.failure_stage = "load", r.failure_reason = item.refusal;
+    } else if (!folders.insert(name).second) {
+      r.failure_stage = "input", r.failure_reason = "duplicate uid '" + printable_name(item.uid) + "' (its folder is taken)";
     } else if (o.resume && fs::is_directory(out / name) && o.contact_sheet.empty()) {
       ++summary.skipped;
-      r.entry = {{"uid", item.uid}, {"path", item.path}, {"folder", name}, {"resumed", true}};
+      r.entry = {{"folder", name}, {"resumed", true}};
+      put_input_names(r.entry, item);
     } else {
       r = render_object(item, out / name, fixed, o, loader, times);
     }
     if (!r.failure_stage.empty()) {
-      failures += json{{"uid", item.uid}, {"path", item.path}, {"stage", r.failure_stage}, {"reason", r.failure_reason}}.dump() + "\n";
-      std::fprintf(stderr, "render: skipped %s: %s\n", item.path.c_str(), r.failure_reason.c_str());
+      json line = {{"stage", r.failure_stage}, {"reason", printable_name(r.failure_reason)}};
+      put_input_names(line, item);
+      failures += line.dump() + "\n";
+      std::fprintf(stderr, "render: skipped %s: %s\n", printable_name(item.path).c_str(), printable_name(r.failure_reason).c_str());
       ++summary.failures;
     } else {
       summary.views += r.entry.contains("views") ? r.entry["views"].size() : 0;
@@ -184,6 +201,7 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   summary.objects = objects.size();
   write_file_atomically((out / "index.json").string(), json{{"options", options_json(o)}, {"objects", objects}}.dump(2) + "\n");
   write_file_atomically((out / "failures.jsonl").string(), failures);
+  summary.failure_reasons = count_failure_reasons(failures);
   if (!sheet.empty()) {
     std::vector<const ViewImages*> tiles;
     for (const ViewImages& v : sheet) tiles.push_back(&v);

@@ -165,7 +165,7 @@ def test_same_tokens_as_the_cli_on_the_development_corpus():
     TMP.mkdir(parents=True, exist_ok=True)
     subprocess.run([CLI, "prep", "--quiet", "--input", str(CORPUS), "--out", str(out), "--points", "16"], check=True)
     checked = 0
-    for sample in eb.read_shards(str(out / "shard-*.tar")):
+    for sample in eb.read_shards(str(out)):
         data = sample["mesh_ply"]
         end = data.index(b"end_header\n") + 11
         header = data[:end].decode()

@@ -31,6 +31,9 @@ QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh) {
 }
 
 TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh) {
+  if (mesh.quantized.bins > token::kMaxBins)
+    throw MeshError("bins must be at most " + std::to_string(token::kMaxBins) + " (token ids are stored as int16), got " +
+                    std::to_string(mesh.quantized.bins));
   TokenizedMesh out;
   switch (kind) {
     case TokenizerKind::EdgeRunner:

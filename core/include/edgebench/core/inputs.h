@@ -9,6 +9,14 @@ namespace edgebench {
 struct InputItem {
   std::string uid;   // stable name of the input (folder: path below the folder; manifest: given or the path)
   std::string path;
+  std::string refusal;  // non-empty: why the input is not read (it still goes to the failure log)
+};
+
+struct ListOptions {
+  // A file in a scanned folder that is a symlink to something outside the folder is refused
+  // ("a symlink leading out of the input folder") unless this is set. Manifests name their
+  // files explicitly and are not checked.
+  bool follow_symlinks = false;
 };
 
 // A folder: every mesh file below it, sorted by path. A mesh file: that file alone (uid = its
@@ -16,6 +24,6 @@ struct InputItem {
 // comments; or JSON Lines `{"uid": ..., "path": ...}` (.jsonl). Relative manifest paths are
 // relative to the manifest's folder.
 // Throws MeshError for a missing input or a malformed manifest line (naming the line).
-std::vector<InputItem> list_inputs(const std::string& folder_manifest_or_mesh);
+std::vector<InputItem> list_inputs(const std::string& folder_manifest_or_mesh, const ListOptions& options = {});
 
 }  // namespace edgebench

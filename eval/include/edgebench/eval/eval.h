@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include "edgebench/core/load_isolated.h"
 
 namespace edgebench {
 
@@ -17,6 +18,7 @@ struct EvalOptions {
   std::optional<size_t> points;
   std::optional<double> fscore_tau;
   std::optional<bool> squared;
+  const MeshLoader* loader = nullptr;  // null: load in this process; the CLI passes helper processes
 };
 
 struct EvalSummary {

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "edgebench/core/load_isolated.h"
 #include "edgebench/core/quantize.h"
 
 namespace edgebench {
@@ -16,6 +17,7 @@ struct CorpusOptions {
   size_t min_faces = 1;     // after cleaning and quantization
   size_t max_faces = 4000;
   int threads = 0;          // 0 = all cores
+  const MeshLoader* loader = nullptr;  // null: load in this process; the CLI passes helper processes
 };
 
 struct CorpusMesh {

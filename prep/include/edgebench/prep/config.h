@@ -26,6 +26,7 @@ struct PrepConfig {
   uint64_t shard_max_bytes = 512ull << 20;
   uint64_t max_file_bytes = 512ull << 20;  // inputs above this are refused before loading
   size_t max_input_faces = 5'000'000;      // triangles in the file, before cleaning
+  bool follow_symlinks = false;            // read symlinks in the input folder that lead out of it
   uint64_t seed = 0;
 };
 

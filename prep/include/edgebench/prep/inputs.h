@@ -13,8 +13,10 @@ struct Part {
   size_t count = 1;
 };
 
-// Flags win; otherwise SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT, or Kubernetes'
-// JOB_COMPLETION_INDEX with EDGEBENCH_NUM_PARTS; otherwise the whole input.
+// The part index from --shard-index, else SLURM_ARRAY_TASK_ID, else Kubernetes'
+// JOB_COMPLETION_INDEX; the count from --num-shards, else EDGEBENCH_NUM_PARTS; neither: the
+// whole input. An index without a count (or a count without an index) is an error, so a
+// re-submitted task never silently becomes "part 0 of 1". Arrays are numbered from 0.
 Part resolve_part(std::optional<size_t> index, std::optional<size_t> count);
 
 // Contiguous block [begin, end) of `n` inputs for `part`: concatenating the parts in order

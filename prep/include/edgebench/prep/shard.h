@@ -35,4 +35,9 @@ struct ShardMember {
 // Members larger than `max_member_bytes` are refused.
 std::vector<ShardMember> read_shard(const std::string& path, uint64_t max_member_bytes = 1ull << 32);
 
+// XXH3-64 of a whole file as 16 hex digits: the checksum index.json records per shard (it
+// detects accidental damage, not tampering). Reads the file once in 1 MB blocks. Throws
+// MeshError naming the file when it cannot be read.
+std::string file_xxh3(const std::string& path);
+
 }  // namespace edgebench

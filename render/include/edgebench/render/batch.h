@@ -19,6 +19,7 @@ struct RenderBatchOptions {
   RenderOptions render;
   int threads = 0;                        // 0: all cores
   bool resume = false;                    // keep objects whose folder is complete
+  bool follow_symlinks = false;           // read symlinks in the input folder that lead out of it
   bool quiet = false;
   std::string contact_sheet;              // PNG path: one preview tile per object
   int sheet_resolution = 256;
@@ -26,7 +27,8 @@ struct RenderBatchOptions {
 };
 
 struct RenderBatchSummary {
-  size_t inputs = 0, objects = 0, skipped = 0, views = 0, failures = 0;
+  size_t inputs = 0, objects = 0, skipped = 0, views = 0, failures = 0;  // failures: failed inputs
+  std::vector<std::pair<std::string, size_t>> failure_reasons;  // "stage: reason" (numbers as N), most first
   double seconds = 0;
   double trace_s = 0, shade_s = 0, encode_s = 0;  // summed over threads
 };

@@ -14,6 +14,9 @@ constexpr int32_t kB = 5;      // meto BOM: begin a sub-sequence
 constexpr int32_t kCoord0 = 6; // coordinate q has id kCoord0 + q
 constexpr int kDefaultBins = 512;
 constexpr int kVocabularySize = kCoord0 + kDefaultBins;  // 518
+// Token files and shards store ids as int16 (SPEC 8): the largest id, kCoord0 + bins - 1, must
+// be at most 32767. Every entry point (prep config, CLI, Python) refuses larger bins.
+constexpr int kMaxBins = 32767 - kCoord0 + 1;  // 32762
 
 // meto's raw ids: L = 0, R = 1, BOM = 2, coordinate q -> q + 3. Model id = raw id + 3.
 constexpr int32_t kMetoRawOffset = 3;
