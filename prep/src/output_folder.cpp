@@ -26,9 +26,18 @@ bool is_prep_file_name(const std::string& name) {
 
 void claim_fresh_folder(const fs::path& out, bool force) {
   std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(out))
-    if (e.path().filename() != OutputLock::kFileName) names.push_back(e.path().filename().string());
+  bool only_temporaries = true;  // what a prep run killed before its run.json leaves
+  for (const auto& e : fs::directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    if (name == OutputLock::kFileName) continue;
+    names.push_back(name);
+    only_temporaries &= is_prep_file_name(name) && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
+  }
   if (names.empty()) return;
+  if (only_temporaries) {
+    for (const std::string& name : names) fs::remove(out / name);
+    return;
+  }
   std::sort(names.begin(), names.end());
   if (!force) {
     std::string listed;

@@ -199,3 +199,43 @@ def test_chamfer_presets_from_python():
         eb.chamfer(a, (v, f))
     with pytest.raises(TypeError):
         eb.chamfer(np.zeros((3, 3), np.float32), b)
+
+
+def test_bins_above_the_int16_range_raise():
+    v, f = grid(3)
+    assert eb.tokenize(v, f, bins=32762).min() >= 0
+    with pytest.raises(ValueError, match="bins must be at most 32762"):
+        eb.tokenize(v, f, bins=32763)
+
+
+def test_read_shards_takes_the_index_and_refuses_stray_shards():
+    out = TMP / "stray"
+    subprocess.run(["rm", "-rf", str(out)], check=True)
+    TMP.mkdir(parents=True, exist_ok=True)
+    inputs = TMP / "stray_in"
+    inputs.mkdir(exist_ok=True)
+    for i in range(3):
+        (inputs / f"m{i}.obj").write_text(f"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 {i + 1}\nf 1 2 3\nf 1 3 4\nf 1 4 2\n")
+    subprocess.run([CLI, "prep", "--quiet", "--input", str(inputs), "--out", str(out), "--points", "16"], check=True)
+    keys = [s["key"] for s in eb.read_shards(str(out))]
+    assert len(keys) == 3
+    (out / "shard-000042.tar").write_bytes((out / "shard-000000.tar").read_bytes())  # copied in by hand
+    assert [s["key"] for s in eb.read_shards(str(out))] == keys, "the folder reads what index.json lists"
+    with pytest.raises(ValueError, match="shard-000042.tar"):
+        list(eb.read_shards(str(out / "shard-*.tar")))
+    with pytest.raises(ValueError, match="matches no shard"):
+        list(eb.read_shards(str(out / "nothing-*.tar")))
+
+
+def test_load_mesh_survives_an_importer_crash():
+    path = TMP / "crash_me.obj"
+    TMP.mkdir(parents=True, exist_ok=True)
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    v, f = eb.load_mesh(str(path))
+    assert v.shape == (3, 3) and f.shape == (1, 3)
+    env = dict(os.environ, EDGEBENCH_LOAD_WORKER_FAULT="crash:crash_me")
+    code = ("import edgebench as eb, sys\n"
+            "try:\n    eb.load_mesh(sys.argv[1])\nexcept ValueError as e:\n    print('ValueError:', e)\n")
+    r = subprocess.run(["/usr/bin/python3", "-c", code, str(path)], env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "the loader helper crashed" in r.stdout, r.stdout + r.stderr
