@@ -2,11 +2,22 @@
 # Fetches the development corpus (../shared/CORPUS.md): twelve Debian data packages of
 # artist-made game and simulator meshes, unpacked (not installed) into DIR
 # (default .cache/corpus). Reused when already complete. Prints the corpus folder.
+# `--second [DIR]`: the second corpus instead (default .cache/corpus2), six other packages that
+# no code or threshold was tuned on: assimp's test models (~20 formats, many deliberately odd),
+# Cube 2's IQM/MD5 characters, OpenSCAD's STL/AMF test data, two Minetest mods by other
+# authors, and a pool game's models (docs/CORPUS2.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-DIR="${1:-.cache/corpus}"
-PACKAGES=(opencity-data minetest-mod-homedecor minetest-mod-pipeworks minetest-data gl-117-data
-          s3d-data stormbaancoureur-data crrcsim-data neverball-common bouncy brutalchess scorched3d-data)
+if [ "${1:-}" = "--second" ]; then
+  shift
+  DIR="${1:-.cache/corpus2}"
+  PACKAGES=(assimp-testmodels cube2-data openscad-testing-data minetest-mod-3d-armor minetest-mod-mesecons
+            foobillardplus-data)
+else
+  DIR="${1:-.cache/corpus}"
+  PACKAGES=(opencity-data minetest-mod-homedecor minetest-mod-pipeworks minetest-data gl-117-data
+            s3d-data stormbaancoureur-data crrcsim-data neverball-common bouncy brutalchess scorched3d-data)
+fi
 
 mkdir -p "$DIR/debs"
 DIR="$(cd "$DIR" && pwd)"

@@ -29,7 +29,8 @@ using testing::read_file;
 using testing::run_cli;
 using testing::scratch;
 
-const std::string kCorpus = EDGEBENCH_CORPUS;
+// EDGEBENCH_SAFETY_CORPUS runs every test on another corpus (docs/CORPUS2.md: the second one).
+const std::string kCorpus = std::getenv("EDGEBENCH_SAFETY_CORPUS") ? std::getenv("EDGEBENCH_SAFETY_CORPUS") : EDGEBENCH_CORPUS;
 const std::string kTmp = EDGEBENCH_TEST_TMP;
 
 size_t lines(const std::string& text) { return size_t(std::count(text.begin(), text.end(), '\n')); }

@@ -74,11 +74,23 @@ uint64_t place_shard(const fs::path& from, const fs::path& to, const std::set<st
   return fs::file_size(to);
 }
 
-std::vector<std::pair<size_t, std::string>> read_failures(const fs::path& file) {
+// A part's failure lines by input index. A dedupe line names the sample that kept its mesh in
+// that part, which may itself be a duplicate of an earlier part's: it is written anew with the
+// first uid of the whole run (`first_uid`, filled in input order), as one full run writes it.
+std::vector<std::pair<size_t, std::string>> read_failures(const fs::path& file,
+                                                          const std::unordered_map<std::string, std::string>& first_uid) {
   std::vector<std::pair<size_t, std::string>> lines;
   std::istringstream in(read_whole_file(file.string()));
-  for (std::string line; std::getline(in, line);)
-    lines.emplace_back(nlohmann::json::parse(line).at("input").get<size_t>(), line + "\n");
+  for (std::string line; std::getline(in, line);) {
+    const auto j = nlohmann::json::parse(line);
+    const size_t input = j.at("input").get<size_t>();
+    const auto kept = j.contains("content_hash") ? first_uid.find(j["content_hash"].get<std::string>()) : first_uid.end();
+    if (j.value("stage", "") == "dedupe" && kept != first_uid.end())
+      lines.emplace_back(input, failure_json_line({input, name_field(j, "uid"), name_field(j, "path"), "dedupe",
+                                                   "duplicate of " + printable_name(kept->second), -1, kept->first}));
+    else
+      lines.emplace_back(input, line + "\n");
+  }
   return lines;
 }
 
@@ -97,9 +109,9 @@ PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json des
         const auto [it, first] = first_uid.emplace(r.content_hash, r.uid);
         if (first) continue;
         dropped_inputs.insert(r.input);
-        failures.emplace_back(r.input, failure_json_line({r.input, r.uid, r.path, "dedupe", "duplicate of " + printable_name(it->second)}));
+        failures.emplace_back(r.input, failure_json_line({r.input, r.uid, r.path, "dedupe", "duplicate of " + printable_name(it->second), -1, r.content_hash}));
       }
-    for (auto& f : read_failures(part / "failures.jsonl"))
+    for (auto& f : read_failures(part / "failures.jsonl", first_uid))
       if (!dropped_inputs.count(f.first)) failures.push_back(std::move(f));
     for (const auto& e : entries) {
       if (e.shard.empty()) continue;

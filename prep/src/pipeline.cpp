@@ -131,7 +131,7 @@ class OrderedWriter {
     const std::string hash = hex64(p.content_hash);
     if (p.accepted && config_.dedupe) {
       if (const auto it = first_uid_.find(hash); it != first_uid_.end()) {
-        log({p.index, p.item.uid, p.item.path, "dedupe", "duplicate of " + printable_name(it->second)});
+        log({p.index, p.item.uid, p.item.path, "dedupe", "duplicate of " + printable_name(it->second), -1, hash});
         return advance(p.index);
       }
     }

@@ -17,6 +17,7 @@ struct Failure {
   size_t input = 0;  // global input index: failure logs are in input order
   std::string uid, path, stage, reason;
   int variant = -1;  // -1: the whole input
+  std::string content_hash;  // dedupe lines: the mesh's hash, so a merge can name the sample that kept it
 };
 
 struct Sample {

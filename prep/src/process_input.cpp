@@ -78,6 +78,7 @@ std::string failure_json_line(const Failure& f) {
   put_name_field(j, "uid", f.uid);
   put_name_field(j, "path", f.path);
   if (f.variant >= 0) j["variant"] = f.variant;
+  if (!f.content_hash.empty()) j["content_hash"] = f.content_hash;
   return j.dump() + "\n";
 }
 
