@@ -37,6 +37,13 @@ size_t lines(const std::string& text) { return size_t(std::count(text.begin(), t
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
+// The CLI run with `args` ends with `code` and says `text`.
+void expect_refusal(const std::string& args, int code, const std::string& text) {
+  const auto r = run_cli(args);
+  EXPECT_EQ(r.code, code) << args << ": " << r.output;
+  EXPECT_TRUE(has(r.output, text)) << args << ": " << r.output;
+}
+
 // A manifest of `n` corpus meshes (the same ones on every run), small shards, few points.
 struct Input {
   std::string manifest, config;
@@ -250,12 +257,9 @@ TEST(PrepSafety, ResumeAcceptsTheSameInputSpelledDifferentlyAndNamesADifferentFi
     const auto r = run_cli("prep --quiet --input " + spelling + " --out " + out + " --resume");
     EXPECT_EQ(r.code, 0) << spelling << ": " << r.output;
   }
-  auto r = run_cli("prep --quiet --input " + in + " --out " + out + " --resume --points 100");
-  EXPECT_EQ(r.code, 1);
-  EXPECT_TRUE(has(r.output, "config.points: 8192 in the folder, 100 now")) << r.output;
-  r = run_cli("prep --quiet --input " + kCorpus + " --out " + out + " --resume");
-  EXPECT_EQ(r.code, 1);
-  EXPECT_TRUE(has(r.output, "input: ")) << r.output;
+  expect_refusal("prep --quiet --input " + in + " --out " + out + " --resume --points 100", 1,
+                 "config.points: 8192 in the folder, 100 now");
+  expect_refusal("prep --quiet --input " + kCorpus + " --out " + out + " --resume", 1, "input: ");
 }
 
 // A file name that is not UTF-8 is kept byte for byte, the duplicate of it names it, and every
@@ -303,12 +307,11 @@ TEST(PrepSafety, NonUtf8FileNamesAreKeptExactly) {
 TEST(PrepSafety, BinsAboveTheInt16RangeAreRefusedEverywhere) {
   const std::string cfg = kTmp + "/safety_bins.json";
   std::ofstream(cfg) << R"({"bins": 32763})";
-  auto r = run_cli("prep --quiet --input " + small_input().manifest + " --out " + scratch("safety_bins") + " --config " + cfg);
-  EXPECT_EQ(r.code, 1);
-  EXPECT_TRUE(has(r.output, "bins must lie in 2..32762")) << r.output;
+  expect_refusal("prep --quiet --input " + small_input().manifest + " --out " + scratch("safety_bins") + " --config " + cfg, 1,
+                 "bins must lie in 2..32762");
   std::ofstream(cfg, std::ios::trunc) << R"({"bins": 32762, "points": 16})";
   const std::string out = scratch("safety_bins");
-  r = run_cli("prep --quiet --input " + small_input().manifest + " --out " + out + " --config " + cfg);
+  const auto r = run_cli("prep --quiet --input " + small_input().manifest + " --out " + out + " --config " + cfg);
   EXPECT_EQ(r.code, 0) << "the largest bins whose ids fit int16: " << r.output;
   int64_t largest = 0;
   for (const auto& m : read_shard(out + "/shard-000000.tar"))
@@ -320,9 +323,7 @@ TEST(PrepSafety, BinsAboveTheInt16RangeAreRefusedEverywhere) {
   EXPECT_GT(largest, 20000) << "fine bins do reach high ids";
   const std::string obj = kTmp + "/safety_bins.obj";
   std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
-  r = run_cli("tokenize --bins 40000 " + obj + " --out " + kTmp + "/safety_bins_tokens.npy");
-  EXPECT_EQ(r.code, 2) << "a usage error: " << r.output;
-  EXPECT_TRUE(has(r.output, "32762")) << r.output;
+  expect_refusal("tokenize --bins 40000 " + obj + " --out " + kTmp + "/safety_bins_tokens.npy", 2, "32762");
 }
 
 TEST(PrepSafety, EveryInputFailingExitsThree) {
@@ -384,13 +385,10 @@ TEST(PrepSafety, HostileGltfIsRefusedQuicklyByEveryCommand) {
   }
   std::ofstream(dir + "/good.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   const auto start = std::chrono::steady_clock::now();
-  auto r = run_cli("tokenize " + dir + "/deep.gltf --out " + kTmp + "/safety_deep.json");
-  EXPECT_EQ(r.code, 1);
-  EXPECT_TRUE(has(r.output, "node hierarchy deeper than 1000 levels")) << r.output;
-  r = run_cli("tokenize " + dir + "/huge.glb --out " + kTmp + "/safety_huge.json");
-  EXPECT_EQ(r.code, 1);
-  EXPECT_TRUE(has(r.output, "JSON chunk declares 4294967280 bytes but the file has 190")) << r.output;
-  r = run_cli("stats --tokenizer edgerunner --timing-seconds 0.01 --input " + dir, "EDGEBENCH_LOAD_WORKER_FAULT=crash:good.obj ");
+  expect_refusal("tokenize " + dir + "/deep.gltf --out " + kTmp + "/safety_deep.json", 1, "node hierarchy deeper than 1000 levels");
+  expect_refusal("tokenize " + dir + "/huge.glb --out " + kTmp + "/safety_huge.json", 1,
+                 "JSON chunk declares 4294967280 bytes but the file has 190");
+  const auto r = run_cli("stats --tokenizer edgerunner --timing-seconds 0.01 --input " + dir, "EDGEBENCH_LOAD_WORKER_FAULT=crash:good.obj ");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(has(r.output, "3 files, 0 meshes tokenized, 3 skipped")) << r.output;
   EXPECT_TRUE(has(r.output, "the loader helper crashed")) << "a crash costs one input in stats too: " << r.output;
