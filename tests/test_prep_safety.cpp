@@ -421,6 +421,33 @@ TEST(PrepSafety, VerifyFindsStrayDamagedAndMissingPieces) {
   expect_problem("a lost failure line", "inputs are neither a sample nor a failure-log line");
 }
 
+// A run started by edgebench 0.1 (no shard checksums in its journal, no follow_symlinks in
+// run.json) and killed after two shards resumes, verifies and equals one run of this version.
+TEST(PrepSafety, ARunOfTheEarlierVersionResumesAndVerifies) {
+  const std::string out = scratch("safety_old");
+  ASSERT_EQ(run_cli(prep(out)).code, 0);
+  std::string run = read_file(out + "/run.json");
+  const size_t key = run.find("\"follow_symlinks\": false,");
+  ASSERT_NE(key, std::string::npos) << run;
+  run.erase(key, run.find('\n', key) + 1 - key);
+  std::ofstream(out + "/run.json", std::ios::trunc) << run;
+  std::istringstream journal(read_file(out + "/journal.jsonl"));
+  std::string kept, line;
+  for (int n = 0; n < 2 && std::getline(journal, line); ++n) {  // the first two shards, as 0.1 wrote them
+    auto j = nlohmann::json::parse(line);
+    j.erase("xxh3");
+    kept += j.dump() + "\n";
+  }
+  std::ofstream(out + "/journal.jsonl", std::ios::trunc) << kept;
+  fs::remove(out + "/index.json");
+  for (int n = 3; fs::exists(out + "/" + "shard-00000" + std::to_string(n) + ".tar"); ++n)  // a kill leaves at most
+    fs::remove(out + "/" + "shard-00000" + std::to_string(n) + ".tar");                     // shard 2 unjournalled
+  const auto r = run_cli(prep(out, "--resume"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(verify(out).empty()) << joined(verify(out));
+  EXPECT_TRUE(training_set(out) == reference_set());
+}
+
 // Random sequences of what happens on a cluster: fresh runs into old folders, kill -9, two
 // resumes at once, merges of random splits, merges that fail. After each step either the
 // command failed and the folder is as before, or `verify` passes and the training set equals

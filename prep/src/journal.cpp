@@ -28,6 +28,12 @@ std::string journal_line(const JournalEntry& e) {
   return dump(j) + "\n";
 }
 
+nlohmann::json shard_listing(const JournalEntry& e) {
+  nlohmann::json j = {{"name", e.shard}, {"samples", e.samples}, {"bytes", e.bytes}};
+  if (!e.xxh3.empty()) j["xxh3"] = e.xxh3;
+  return j;
+}
+
 std::string sample_record_line(const SampleRecord& r, const std::string& shard) {
   nlohmann::json j = record_json(r);
   j["shard"] = shard;
@@ -55,6 +61,7 @@ std::vector<JournalEntry> read_journal(const std::string& path, uint64_t* valid_
       for (const auto& r : j.at("records"))
         e.records.push_back({r.at("key"), name_field(r, "uid"), name_field(r, "path"), r.at("input"), r.at("variant"),
                              r.at("content_hash"), r.at("faces")});
+      e.line_bytes = line.size() + 1;
       entries.push_back(std::move(e));
     } catch (const std::exception&) {  // nlohmann's, or MeshError from a malformed name field
       break;

@@ -2,6 +2,7 @@
 // rename. It is what --resume trusts, and where index.json and samples.jsonl come from.
 #pragma once
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -25,9 +26,13 @@ struct JournalEntry {
   size_t failures = 0;        // lines of failures.jsonl at that point
   bool final = false;         // the run ended here
   std::vector<SampleRecord> records;
+  uint64_t line_bytes = 0;    // read_journal: the length of its line in the file (not written)
 };
 
 std::string journal_line(const JournalEntry& e);
+// A shard's entry in index.json: name, samples, bytes, and xxh3 (absent in outputs of
+// edgebench 0.1, whose journals have none: those still verify and merge, unchecksummed).
+nlohmann::json shard_listing(const JournalEntry& e);
 // Entries of a journal file, stopping at the first line that does not parse (a torn write).
 std::vector<JournalEntry> read_journal(const std::string& path, uint64_t* valid_bytes = nullptr);
 std::string sample_record_line(const SampleRecord& r, const std::string& shard);

@@ -85,7 +85,7 @@ ResumeState recover(const fs::path& out, size_t begin) {
     s.failures = e.failures;
     s.shards += e.shard.empty() ? 0 : 1;
     s.finished = e.final;
-    s.journal_bytes += journal_line(e).size();
+    s.journal_bytes += e.line_bytes;  // as written, maybe by an older version: not re-serialized
     s.entries.push_back(e);
   }
   // What a killed run may have left: the shard after the last journalled one (renamed, not yet
@@ -208,6 +208,17 @@ std::string run_description(const PrepOptions& o, size_t begin, size_t end, size
              .dump(2);
 }
 
+// run.json of an earlier version lacks config keys added since; their defaults keep the old
+// behaviour, so such a run resumes as if it had them.
+std::string with_new_config_keys(const std::string& run_json) {
+  nlohmann::json run = nlohmann::json::parse(run_json, nullptr, false);
+  if (!run.is_object() || !run.contains("config") || !run["config"].is_object()) return run_json;
+  const nlohmann::json defaults = nlohmann::json::parse(prep_config_json(PrepConfig{}));  // a named object: items() refers to it
+  for (const auto& [key, value] : defaults.items())
+    if (!run["config"].contains(key)) run["config"][key] = value;
+  return run.dump(2);
+}
+
 }  // namespace
 
 namespace prep {
@@ -223,7 +234,7 @@ void write_prep_index(const fs::path& out, const std::string& description, const
   std::string sample_lines;
   for (const auto& e : entries) {
     if (!e.shard.empty())
-      index["shards"].push_back({{"name", e.shard}, {"samples", e.samples}, {"bytes", e.bytes}, {"xxh3", e.xxh3}});
+      index["shards"].push_back(shard_listing(e));
     samples += e.samples;
     failures = e.failures;
     for (const auto& r : e.records) sample_lines += sample_record_line(r, e.shard);
@@ -252,7 +263,7 @@ PrepSummary run_prep(const PrepOptions& o) {
   if (fs::exists(config_file) || fs::exists(out / "journal.jsonl")) {
     if (!o.resume) throw MeshError(o.out + ": holds an earlier prep run (use --resume, or another folder)");
     const std::string before = read_whole_file(config_file.string());
-    if (const std::string why = run_difference(before, description); !why.empty())
+    if (const std::string why = run_difference(with_new_config_keys(before), description); !why.empty())
       throw MeshError(o.out + ": was made from another input, part or config; cannot resume it with these (" + why + ")");
     description = before;  // "in" and "in/" are one input: keep the folder's own words
   } else {

@@ -123,7 +123,7 @@ void check_listing(const fs::path& out, const nlohmann::json& index, const std::
     for (const auto& r : e.records) sample_lines += sample_record_line(r, e.shard);
     if (e.shard.empty()) continue;
     shards.insert(e.shard);
-    want.push_back({{"name", e.shard}, {"samples", e.samples}, {"bytes", e.bytes}, {"xxh3", e.xxh3}});
+    want.push_back(shard_listing(e));
   }
   if (!index.is_null() && (index.value("shards", nlohmann::json()) != want || index.value("samples", -1) != long(samples)))
     problems.push_back("index.json: its shard list or sample count differs from journal.jsonl");
