@@ -42,7 +42,7 @@ fs::path staging_folder(const fs::path& out) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind(prefix, 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0 &&
+    if (name.rfind(prefix, 0) == 0 && is_temporary_name(name) &&
         output_lock_holder(e.path().string()).empty())
       fs::remove_all(e.path(), ec);
   }

@@ -15,9 +15,11 @@
 namespace edgebench::prep {
 namespace fs = std::filesystem;
 
+bool is_temporary_name(const std::string& name) { return name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0; }
+
 bool is_prep_file_name(const std::string& name) {
   std::string base = name;
-  if (base.size() > 4 && base.compare(base.size() - 4, 4, ".tmp") == 0) base.resize(base.size() - 4);
+  if (is_temporary_name(base)) base.resize(base.size() - 4);
   static const std::set<std::string> fixed = {"run.json", "index.json", "samples.jsonl", "failures.jsonl", "journal.jsonl"};
   if (fixed.count(base)) return true;
   if (base.size() != 16 || base.rfind("shard-", 0) != 0 || base.compare(12, 4, ".tar") != 0) return false;
@@ -31,7 +33,7 @@ void claim_fresh_folder(const fs::path& out, bool force) {
     const std::string name = e.path().filename().string();
     if (name == OutputLock::kFileName) continue;
     names.push_back(name);
-    only_temporaries &= is_prep_file_name(name) && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
+    only_temporaries &= is_prep_file_name(name) && is_temporary_name(name);
   }
   if (names.empty()) return;
   if (only_temporaries) {

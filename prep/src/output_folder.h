@@ -13,6 +13,7 @@ namespace edgebench::prep {
 // shard-NNNNNN.tar, run.json, index.json, samples.jsonl, failures.jsonl, journal.jsonl, and
 // each of these with ".tmp" (an unfinished write).
 bool is_prep_file_name(const std::string& name);
+bool is_temporary_name(const std::string& name);  // ends in ".tmp"
 
 // A fresh run's folder must be empty but for the lock. Otherwise throws MeshError listing what
 // is there; with `force`, removes the prep-named files (printing each on stderr) and leaves

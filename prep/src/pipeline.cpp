@@ -70,11 +70,32 @@ struct ResumeState {
   std::vector<JournalEntry> entries;
 };
 
+// What a killed run may have left: prep's own temporaries, the shard after the last kept one
+// (renamed, not yet journalled), and journalled shards after a damaged one. A shard name the
+// journal does not explain is someone else's: refuse, never overwrite it.
+void remove_leftovers(const fs::path& out, size_t kept_shards, const std::set<std::string>& journalled) {
+  std::vector<std::string> stray;
+  for (const auto& f : fs::directory_iterator(out)) {
+    const std::string name = f.path().filename().string();
+    if (!is_prep_file_name(name)) continue;
+    if (is_temporary_name(name)) {
+      fs::remove(f.path());
+    } else if (name.rfind("shard-", 0) == 0 && name >= shard_name(kept_shards)) {
+      if (name == shard_name(kept_shards) || journalled.count(name)) fs::remove(f.path());
+      else stray.push_back(name);
+    }
+  }
+  if (stray.empty()) return;
+  std::sort(stray.begin(), stray.end());
+  throw MeshError(out.string() + ": holds " + stray.front() +
+                  (stray.size() > 1 ? " (and " + std::to_string(stray.size() - 1) + " more)" : "") +
+                  ", which this run's journal does not list; move it away to resume");
+}
+
 ResumeState recover(const fs::path& out, size_t begin) {
   ResumeState s;
   s.next_input = begin;
-  uint64_t valid = 0;
-  const std::vector<JournalEntry> journal = read_journal((out / "journal.jsonl").string(), &valid);
+  const std::vector<JournalEntry> journal = read_journal((out / "journal.jsonl").string());
   std::set<std::string> journalled;  // every shard the journal says this run wrote
   for (const JournalEntry& e : journal) journalled.insert(e.shard);
   for (const JournalEntry& e : journal) {
@@ -88,31 +109,7 @@ ResumeState recover(const fs::path& out, size_t begin) {
     s.journal_bytes += e.line_bytes;  // as written, maybe by an older version: not re-serialized
     s.entries.push_back(e);
   }
-  // What a killed run may have left: the shard after the last journalled one (renamed, not yet
-  // journalled), temporaries of prep's own files, and journalled shards after a damaged one.
-  // A shard name the journal does not explain is someone else's: refuse, never overwrite it.
-  std::vector<std::string> stray;
-  for (const auto& f : fs::directory_iterator(out)) {
-    const std::string name = f.path().filename().string();
-    if (!is_prep_file_name(name)) continue;
-    const bool tmp = name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
-    const std::string base = tmp ? name.substr(0, name.size() - 4) : name;
-    if (base.rfind("shard-", 0) != 0) {
-      if (tmp) fs::remove(f.path());
-      continue;
-    }
-    if (base < shard_name(s.shards)) {
-      if (tmp) fs::remove(f.path());
-      continue;
-    }
-    if (tmp || base == shard_name(s.shards) || journalled.count(base)) fs::remove(f.path());
-    else stray.push_back(name);
-  }
-  if (!stray.empty()) {
-    std::sort(stray.begin(), stray.end());
-    throw MeshError(out.string() + ": holds " + stray.front() + (stray.size() > 1 ? " (and " + std::to_string(stray.size() - 1) + " more)" : "") +
-                    ", which this run's journal does not list; move it away to resume");
-  }
+  remove_leftovers(out, s.shards, journalled);
   return s;
 }
 
@@ -208,6 +205,25 @@ std::string run_description(const PrepOptions& o, size_t begin, size_t end, size
              .dump(2);
 }
 
+std::string with_new_config_keys(const std::string& run_json);
+
+// The run.json text of the run that owns OUT from now on (held under its lock): an earlier
+// run's own, if `--resume` continues one with the same input, part and config; otherwise
+// `description`, written into an empty folder (or one `--force` may clear).
+std::string claim_output(const PrepOptions& o, const std::string& description) {
+  const fs::path out(o.out), config_file = out / "run.json";
+  if (!fs::exists(config_file) && !fs::exists(out / "journal.jsonl")) {
+    claim_fresh_folder(out, o.force);
+    write_file_atomically(config_file.string(), description);
+    return description;
+  }
+  if (!o.resume) throw MeshError(o.out + ": holds an earlier prep run (use --resume, or another folder)");
+  const std::string before = read_whole_file(config_file.string());
+  if (const std::string why = run_difference(with_new_config_keys(before), description); !why.empty())
+    throw MeshError(o.out + ": was made from another input, part or config; cannot resume it with these (" + why + ")");
+  return before;  // "in" and "in/" are one input: keep the folder's own words
+}
+
 // run.json of an earlier version lacks config keys added since; their defaults keep the old
 // behaviour, so such a run resumes as if it had them.
 std::string with_new_config_keys(const std::string& run_json) {
@@ -258,18 +274,7 @@ PrepSummary run_prep(const PrepOptions& o) {
   const size_t begin = range.first, end = range.second;  // plain names: lambdas below capture them
   const fs::path out(o.out);
   const OutputLock lock(o.out, o.resume ? "prep --resume" : "prep");
-  std::string description = run_description(o, begin, end, inputs.size());
-  const fs::path config_file = out / "run.json";
-  if (fs::exists(config_file) || fs::exists(out / "journal.jsonl")) {
-    if (!o.resume) throw MeshError(o.out + ": holds an earlier prep run (use --resume, or another folder)");
-    const std::string before = read_whole_file(config_file.string());
-    if (const std::string why = run_difference(with_new_config_keys(before), description); !why.empty())
-      throw MeshError(o.out + ": was made from another input, part or config; cannot resume it with these (" + why + ")");
-    description = before;  // "in" and "in/" are one input: keep the folder's own words
-  } else {
-    claim_fresh_folder(out, o.force);
-    write_file_atomically(config_file.string(), description);
-  }
+  const std::string description = claim_output(o, run_description(o, begin, end, inputs.size()));
   const ResumeState state = recover(out, begin);
 
   PrepSummary summary;

@@ -131,7 +131,7 @@ void check_listing(const fs::path& out, const nlohmann::json& index, const std::
   for (const auto& f : fs::directory_iterator(out)) {
     const std::string name = f.path().filename().string();
     if (name == OutputLock::kFileName) continue;
-    if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0 && is_prep_file_name(name))
+    if (is_temporary_name(name) && is_prep_file_name(name))
       problems.push_back(name + ": an unfinished write (a run was killed here; --resume finishes it)");
     else if (name.rfind("shard-", 0) == 0 && !shards.count(name))
       problems.push_back(name + ": not listed in index.json (a stray file: readers that glob shard-*.tar would take it)");
