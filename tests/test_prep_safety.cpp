@@ -15,6 +15,7 @@
 
 #include "cli_runner.h"
 #include "edgebench/core/inputs.h"
+#include "edgebench/core/load.h"
 #include "edgebench/core/npy.h"
 #include "edgebench/core/output_lock.h"
 #include "edgebench/core/path_text.h"
@@ -393,6 +394,22 @@ TEST(PrepSafety, HostileGltfIsRefusedQuicklyByEveryCommand) {
   EXPECT_TRUE(has(r.output, "3 files, 0 meshes tokenized, 3 skipped")) << r.output;
   EXPECT_TRUE(has(r.output, "the loader helper crashed")) << "a crash costs one input in stats too: " << r.output;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 60.0);
+}
+
+// glTF 1.0 keys nodes by name and may give its version as a number: the structure checks
+// read it (a deep named chain is refused) without refusing a well-formed one.
+TEST(PrepSafety, GltfOneIsCheckedByNameNotRefused) {
+  const std::string dir = scratch("safety_gltf1");
+  std::ofstream(dir + "/flat.gltf") << R"({"asset":{"version":1},"scene":"s","scenes":{"s":{"nodes":["a"]}},)"
+                                    << R"("nodes":{"a":{"children":["b"]},"b":{}},"buffers":{"x":{"byteLength":999999,"uri":"x.bin"}}})";
+  std::string chain;
+  for (int i = 0; i < 1500; ++i) chain += "\"n" + std::to_string(i) + "\":{\"children\":[\"n" + std::to_string(i + 1) + "\"]},";
+  std::ofstream(dir + "/deep.gltf") << R"({"asset":{"version":"1.0"},"nodes":{)" << chain << R"("n1500":{}}})";
+  std::string flat, deep;
+  try { load_mesh(dir + "/flat.gltf"); } catch (const MeshError& e) { flat = e.what(); }
+  try { load_mesh(dir + "/deep.gltf"); } catch (const MeshError& e) { deep = e.what(); }
+  EXPECT_FALSE(has(flat, "node") || has(flat, "malformed glTF") || has(flat, "declares")) << "assimp's to judge: " << flat;
+  EXPECT_TRUE(has(deep, "node hierarchy deeper than 1000 levels")) << deep;
 }
 
 TEST(PrepSafety, VerifyFindsStrayDamagedAndMissingPieces) {

@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <unordered_map>
 #include <vector>
 
+#include "edgebench/core/json_number.h"
 #include "edgebench/core/mesh.h"
 #include "edgebench/core/text_file.h"
 #include "load_checks.h"
@@ -30,8 +32,16 @@ std::string glb_json(const std::string& path, uint64_t size, uint64_t* bin_bytes
   char header[20];
   if (size < 20 || !in.read(header, 20)) throw MeshError("GLB shorter than its 20-byte header");
   if (std::memcmp(header, "glTF", 4) != 0) throw MeshError("GLB without the 'glTF' magic");
-  const uint64_t total = le32(header + 8), json_bytes = le32(header + 12);
+  const uint64_t version = le32(header + 4), total = le32(header + 8), json_bytes = le32(header + 12);
   if (total > size) throw MeshError("GLB header declares " + std::to_string(total) + " bytes but the file has " + std::to_string(size));
+  if (version == 1) {  // glTF 1.0 binary: header, JSON, then the body (the "binary_glTF" buffer)
+    if (20 + json_bytes > total)
+      throw MeshError("GLB JSON part declares " + std::to_string(json_bytes) + " bytes but the file has " + std::to_string(size));
+    *bin_bytes = total - 20 - json_bytes;
+    std::string json(json_bytes, '\0');
+    in.read(json.data(), std::streamsize(json_bytes));
+    return json;
+  }
   if (std::memcmp(header + 16, "JSON", 4) != 0) throw MeshError("GLB whose first chunk is not JSON");
   if (20 + json_bytes > total)
     throw MeshError("GLB JSON chunk declares " + std::to_string(json_bytes) + " bytes but the file has " + std::to_string(size));
@@ -57,11 +67,14 @@ uint64_t available_bytes(const nlohmann::json& buffer, const fs::path& folder, u
   return ec ? UINT64_MAX : size;  // a missing file is assimp's to report (or the confined IO's)
 }
 
+// glTF 2.0 only: 1.0 files (buffers keyed by name, KHR_binary_glTF's "binary_glTF" buffer)
+// are left to assimp's own buffer checks.
 void check_buffers(const nlohmann::json& gltf, const fs::path& folder, uint64_t bin_bytes) {
   if (!gltf.contains("buffers")) return;
   size_t i = 0;
   for (const auto& b : gltf.at("buffers")) {
-    const uint64_t declared = b.value("byteLength", uint64_t(0)), has = available_bytes(b, folder, bin_bytes);
+    const uint64_t declared = b.contains("byteLength") ? json_number<uint64_t>(b["byteLength"], "buffer byteLength") : 0;
+    const uint64_t has = available_bytes(b, folder, bin_bytes);
     if (declared > has)
       throw MeshError("buffer " + std::to_string(i) + " declares " + std::to_string(declared) + " bytes but its data has " +
                       std::to_string(has));
@@ -70,18 +83,32 @@ void check_buffers(const nlohmann::json& gltf, const fs::path& folder, uint64_t 
 }
 
 // Depth of the node forest, without recursion; a node reached twice is a cycle or a shared
-// child, which glTF forbids.
+// child, which glTF forbids. Nodes are an array with index children (2.0) or an object with
+// name children (1.0).
 void check_nodes(const nlohmann::json& gltf) {
   if (!gltf.contains("nodes")) return;
-  const auto& nodes = gltf.at("nodes");
+  std::vector<const nlohmann::json*> nodes;
+  std::unordered_map<std::string, size_t> by_name;
+  for (const auto& [name, node] : gltf.at("nodes").items()) {
+    by_name.emplace(name, nodes.size());
+    nodes.push_back(&node);
+  }
   const size_t n = nodes.size();
-  std::vector<int> parents(n, 0);
-  for (const auto& node : nodes)
-    for (const auto& c : node.value("children", nlohmann::json::array())) {
-      const size_t child = c.get<size_t>();
-      if (child >= n) throw MeshError("a node names child " + std::to_string(child) + " of " + std::to_string(n) + " nodes");
-      if (++parents[child] > 1) throw MeshError("node " + std::to_string(child) + " has two parents (or is in a cycle)");
+  auto children = [&](size_t node) {
+    std::vector<size_t> out;
+    if (!nodes[node]->is_object() || !nodes[node]->contains("children")) return out;
+    for (const auto& c : nodes[node]->at("children")) {
+      const auto named = c.is_string() ? by_name.find(c.get<std::string>()) : by_name.end();
+      if (c.is_string() && named == by_name.end()) throw MeshError("a node names a child " + c.dump() + " that does not exist");
+      out.push_back(c.is_string() ? named->second : json_number<size_t>(c, "a node's child"));
+      if (out.back() >= n) throw MeshError("a node names child " + std::to_string(out.back()) + " of " + std::to_string(n) + " nodes");
     }
+    return out;
+  };
+  std::vector<int> parents(n, 0);
+  for (size_t node = 0; node < n; ++node)
+    for (size_t child : children(node))
+      if (++parents[child] > 1) throw MeshError("node " + std::to_string(child) + " has two parents (or is in a cycle)");
   std::vector<std::pair<size_t, size_t>> stack;  // node, depth
   size_t reached = 0;
   for (size_t root = 0; root < n; ++root)
@@ -92,7 +119,7 @@ void check_nodes(const nlohmann::json& gltf) {
     ++reached;
     if (depth > kMaxNodeDepth)
       throw MeshError("node hierarchy deeper than " + std::to_string(kMaxNodeDepth) + " levels (the importer would overflow its stack)");
-    for (const auto& c : nodes[node].value("children", nlohmann::json::array())) stack.emplace_back(c.get<size_t>(), depth + 1);
+    for (size_t child : children(node)) stack.emplace_back(child, depth + 1);
   }
   if (reached != n) throw MeshError("the node hierarchy has a cycle");
 }
@@ -116,7 +143,9 @@ void check_gltf_structure(const std::string& path, const std::string& ext) {
   nlohmann::json gltf;
   try {
     gltf = nlohmann::json::parse(text);
-    check_buffers(gltf, fs::path(path).parent_path(), bin_bytes);
+    const nlohmann::json version = gltf.contains("asset") && gltf["asset"].is_object() ? gltf["asset"].value("version", nlohmann::json()) : nullptr;
+    const bool version2 = version.is_string() && version.get<std::string>().rfind("2", 0) == 0;  // 1.0 files may give a number
+    if (version2) check_buffers(gltf, fs::path(path).parent_path(), bin_bytes);
     check_nodes(gltf);
   } catch (const nlohmann::json::exception& e) {
     throw MeshError(std::string("malformed glTF JSON: ") + e.what());
