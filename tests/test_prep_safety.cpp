@@ -231,8 +231,11 @@ TEST(PrepSafety, ASecondWriterIsRefusedWithTheHolderNamed) {
   const std::string out = scratch("safety_concurrent");
   // The whole corpus: long enough (~1 s) for the second run to start while the first holds the lock.
   const pid_t first = spawn_cli("prep --quiet --threads 1 --input " + kCorpus + " --out " + out, kTmp + "/safety_first.log");
-  for (int i = 0; i < 500 && output_lock_holder(out).empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  ASSERT_FALSE(output_lock_holder(out).empty()) << "the first run took the lock";
+  // Until it holds the lock (its start and listing come first: seconds under ASan on a busy machine).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (output_lock_holder(out).empty() && std::chrono::steady_clock::now() < deadline && waitpid(first, nullptr, WNOHANG) == 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_FALSE(output_lock_holder(out).empty()) << "the first run took the lock: " << read_file(kTmp + "/safety_first.log");
   const auto second = run_cli("prep --quiet --input " + kCorpus + " --out " + out + " --resume");
   const auto merge = run_cli("merge " + out + " --out " + out);
   EXPECT_EQ(wait_cli(first), 0) << read_file(kTmp + "/safety_first.log");
