@@ -27,7 +27,7 @@ void add_render(CLI::App& app) {
   cmd->add_option("--views", a->views, "all (40), front (12-23, 33-39) or a list such as 0,5,12-23");
   cmd->add_option("--res", a->options.layout.resolution, "image width and height in pixels (default 512)");
   cmd->add_option("--spp", a->options.render.spp, "jittered samples per pixel for colour and alpha (default 4)");
-  auto* d = cmd->add_option("--distance", a->distance, "camera distance from the object's centre (default 2.0; the object is 1 across)");
+  auto* d = cmd->add_option("--distance", a->distance, "camera distance from the object's centre (default 2.6: no view of the normalized object, 1 across, is cropped)");
   cmd->add_option("--distance-range", a->distance_range, "A,B: one distance per object drawn from the seed")->delimiter(',')->expected(2)->excludes(d);
   cmd->add_flag("--random-elevation", a->options.layout.random_elevation, "draw elevations in SPEC 6's ranges (default: ring A 20, ring B 0 degrees)");
   cmd->add_option("--seed", a->seed, "seed of distances, elevations and jitter (default 0)");

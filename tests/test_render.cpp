@@ -464,3 +464,115 @@ TEST(RenderBatch, ObjectFolderNamesStaySafe) {
 
 }  // namespace
 }  // namespace edgebench::render
+
+namespace edgebench::render {
+namespace {
+
+size_t border_pixels(const ViewImages& v) {
+  size_t n = 0;
+  for (int y = 0; y < v.height; ++y)
+    for (int x = 0; x < v.width; ++x)
+      if ((x == 0 || y == 0 || x == v.width - 1 || y == v.height - 1) && v.color[4 * (size_t(y) * v.width + x) + 3] > 0) ++n;
+  return n;
+}
+
+size_t uncovered_depth(const ViewImages& v) {  // covered at all, but no depth
+  size_t n = 0;
+  for (size_t p = 0; p < size_t(v.width) * v.height; ++p) n += v.color[4 * p + 3] > 0 && v.normal_depth[4 * p + 3] == 0;
+  return n;
+}
+
+// The unit cube is the worst normalized object (its corners lie on the bounding sphere).
+TEST(RenderFraming, NoViewOfTheUnitCubeIsCroppedAtTheDefaultDistance) {
+  const ObjectScene scene(cube(), nullptr);
+  ViewLayoutOptions layout;
+  layout.resolution = 128;
+  size_t cropped_default = 0, cropped_at_2 = 0;
+  for (const Camera& c : make_view_cameras(parse_views("all"), "cube", layout)) cropped_default += border_pixels(scene.render(c, {})) > 0;
+  layout.distance_min = layout.distance_max = 2.0;
+  for (const Camera& c : make_view_cameras(parse_views("all"), "cube", layout)) cropped_at_2 += border_pixels(scene.render(c, {})) > 0;
+  EXPECT_EQ(cropped_default, 0u);
+  EXPECT_GT(cropped_at_2, 20u) << "the old default cropped most views of the cube";
+}
+
+// Pixel centres on the image diagonals lie exactly on the edges the cube's front faces share,
+// and silhouette pixels are covered by some samples but not by their centre: every covered
+// pixel still has a depth (the normal + depth EXR agrees with alpha).
+TEST(RenderRobust, EveryCoveredPixelOfTheCubeHasADepth) {
+  const ObjectScene scene(cube(), nullptr);
+  size_t holes = 0, covered = 0;
+  for (double d : {2.0, 2.6, 3.0}) {
+    const ViewImages v = scene.render(camera_at(0, -d, 0), {});
+    holes += uncovered_depth(v);
+    covered += size_t(coverage(v));
+  }
+  ViewLayoutOptions layout;
+  for (const Camera& c : make_view_cameras(parse_views("all"), "cube", layout)) holes += uncovered_depth(scene.render(c, {}));
+  EXPECT_GT(covered, 100000u);
+  EXPECT_EQ(holes, 0u);
+}
+
+// A mesh without a material renders in the documented grey (0.8 linear, 231 in sRGB) whatever
+// its format, not in the colour each importer makes up (OBJ 0.6, STL and PLY 1.0).
+TEST(RenderMaterial, OneGreyForEveryFormatWithoutAMaterial) {
+  const fs::path dir = tmp_dir("no-material");
+  std::ofstream(dir / "m.obj") << "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n";
+  for (const char* ext : {"stl", "ply", "glb"}) {
+    const std::string cmd = "assimp export '" + (dir / "m.obj").string() + "' '" + (dir / "m.").string() + ext + "'" +
+                            (std::string(ext) == "glb" ? " -fglb2" : "") + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  std::map<std::string, int> centre;
+  for (const char* ext : {"obj", "stl", "ply", "glb"}) {
+    const fs::path out = dir / (std::string("out-") + ext);
+    const auto r = run_cli("render --quiet --views 18 --res 32 --input " + (dir / "m.").string() + ext + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    auto in = OIIO::ImageInput::open((out / (std::string("m.") + ext) / "00018_albedo.png").string());
+    ASSERT_TRUE(in) << ext;
+    std::vector<uint8_t> px(32 * 32 * 4);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, px.data()));
+    const size_t mid = 4 * (16 * 32 + 16);
+    ASSERT_GT(px[mid + 3], 0) << ext << ": the quad covers the centre";
+    centre[ext] = px[mid];
+    EXPECT_EQ(px[mid], px[mid + 1]) << ext << ": grey";
+  }
+  for (const auto& [ext, value] : centre) EXPECT_NEAR(value, 231, 1) << ext;
+}
+
+}  // namespace
+}  // namespace edgebench::render
+namespace edgebench::render {
+namespace {
+
+// Every mesh of the development corpus, all 40 views at the defaults (at 128 px): no view
+// cropped, and no covered pixel without a depth.
+TEST(RenderCorpus, NoViewIsCroppedAndEveryCoveredPixelHasADepth) {
+  const auto files = list_mesh_files(EDGEBENCH_CORPUS);
+  ASSERT_GT(files.size(), 500u);
+  size_t objects = 0, cropped = 0, holes = 0, covered = 0;
+  ViewLayoutOptions layout;
+  layout.resolution = 128;
+  for (const std::string& file : files) {
+    Mesh m;
+    try {
+      m = to_render_frame(load_mesh(file));
+    } catch (const MeshError&) {
+      continue;  // the few files assimp cannot read
+    }
+    const ObjectScene scene(std::move(m), nullptr);
+    ++objects;
+    for (const Camera& c : make_view_cameras(parse_views("all"), file, layout)) {
+      const ViewImages v = scene.render(c, {});
+      cropped += border_pixels(v) > 0;
+      holes += uncovered_depth(v);
+      covered += size_t(coverage(v));
+    }
+  }
+  EXPECT_GT(objects, 550u);
+  EXPECT_GT(covered, objects * 40 * 1000) << "the objects fill the views";
+  EXPECT_EQ(cropped, 0u) << "views cropped";
+  EXPECT_EQ(holes, 0u) << "covered pixels without a depth";
+}
+
+}  // namespace
+}  // namespace edgebench::render

@@ -175,8 +175,20 @@ void check_declared_counts(const std::string& path, const std::string& ext) {
 
 // A texture is kept when it is embedded or a file inside the input's folder; otherwise the
 // material keeps only its name and the renderer falls back to the base colour (and says so).
-Material convert_material(const aiScene* scene, const aiMaterial* m, ConfinedIOSystem& io, const fs::path& folder) {
+// The material assimp makes up for a file that has none: "DefaultMaterial" (OBJ without MTL,
+// STL, glTF without materials) or PLY's unnamed one. Its colour differs by importer (0.6 for
+// OBJ, 1.0 for STL and PLY); such a file gets the documented grey of Material instead.
+bool is_stand_in_material(const aiMaterial* m, const std::string& ext) {
+  aiString name;
+  m->Get(AI_MATKEY_NAME, name);
+  const bool textured = m->GetTextureCount(aiTextureType_DIFFUSE) + m->GetTextureCount(aiTextureType_BASE_COLOR) > 0;
+  return !textured && (std::string(name.C_Str()) == AI_DEFAULT_MATERIAL_NAME || (ext == ".ply" && name.length == 0));
+}
+
+Material convert_material(const aiScene* scene, const aiMaterial* m, ConfinedIOSystem& io, const fs::path& folder,
+                          const std::string& ext) {
   Material out;
+  if (is_stand_in_material(m, ext)) return out;  // no texture either: the grey alone
   aiColor4D c;
   const bool pbr = m->Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS;
   if (pbr || m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) {
@@ -285,7 +297,7 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   if (options.keep_attributes) {
     const fs::path folder = fs::absolute(path).parent_path();
     for (unsigned i = 0; i < scene->mNumMaterials; ++i)
-      mesh.materials.push_back(convert_material(scene, scene->mMaterials[i], *io, folder));
+      mesh.materials.push_back(convert_material(scene, scene->mMaterials[i], *io, folder, lower_extension(path)));
     keep_embedded_textures(scene, mesh);
   }
   return mesh;

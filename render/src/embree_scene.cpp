@@ -22,6 +22,9 @@ EmbreeScene::EmbreeScene(const Mesh& mesh) {
   RTCDevice device = shared_device();
   scene_ = rtcNewScene(device);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  // Watertight hits: a pixel-centre ray exactly on an edge two triangles share hits one of
+  // them (without the flag it could miss both: covered pixels with depth 0 on image diagonals).
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                                3 * sizeof(float), mesh.vertex_count()));
@@ -61,7 +64,11 @@ bool EmbreeScene::intersect(const float org[3], const float dir[3], unsigned& fa
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene_, &context, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  // Embree 3 reports some rays through an edge or vertex exactly (pixel centres on the image
+  // diagonals of the top and bottom views) as hits at t = 0, also in robust mode, single or
+  // packet: no surface in front of the camera lies there, so it is a miss (the pixel then takes
+  // its depth from a covered sample, render_view.cpp).
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || !(rh.ray.tfar > 0)) return false;
   face = rh.hit.primID, u = rh.hit.u, v = rh.hit.v, t = rh.ray.tfar;
   return true;
 }
@@ -91,6 +98,7 @@ void EmbreeScene::intersect8(const float org[3], const float (*dir)[3], int coun
   for (int i = 0; i < count; ++i) {
     const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
     face[i] = rh.hit.primID[i], u[i] = rh.hit.u[i], v[i] = rh.hit.v[i], t[i] = hit ? rh.ray.tfar[i] : -1.0f;
+    if (!(t[i] > 0)) t[i] = -1.0f;  // see intersect()
   }
 }
 

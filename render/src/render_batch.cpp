@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -78,6 +79,16 @@ int64_t elapsed_ns(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - since).count();
 }
 
+// A view is cropped when the object covers a pixel of the image's border.
+bool touches_border(const ViewImages& v) {
+  auto covered = [&](int x, int y) { return v.color[4 * (size_t(y) * size_t(v.width) + size_t(x)) + 3] > 0; };
+  for (int x = 0; x < v.width; ++x)
+    if (covered(x, 0) || covered(x, v.height - 1)) return true;
+  for (int y = 0; y < v.height; ++y)
+    if (covered(0, y) || covered(v.width - 1, y)) return true;
+  return false;
+}
+
 // Renders one object into `folder`.partial and renames it into place.
 ObjectResult render_object(const InputItem& item, const fs::path& folder, const std::vector<std::pair<int, Camera>>& fixed,
                            const RenderBatchOptions& o, const MeshLoader& loader, RenderTimes& times) {
@@ -95,8 +106,10 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
     const fs::path partial = folder.string() + ".partial";
     fs::remove_all(partial);
     fs::create_directories(partial);
+    std::atomic<int> cropped{0};
     tbb::parallel_for(size_t(0), cameras.size(), [&](size_t i) {
       const ViewImages images = scene.render(cameras[i].second, o.render, &times);
+      cropped += touches_border(images) ? 1 : 0;
       const auto t0 = std::chrono::steady_clock::now();
       write_view(partial.string(), cameras[i].first, cameras[i].second, images, scene, o.render.preview);
       times.encode_ns += elapsed_ns(t0);
@@ -105,8 +118,12 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
     fs::rename(partial, folder);
     json views = json::array();
     for (const auto& [index, camera] : cameras) views.push_back(index);
-    r.entry = {{"folder", folder.filename().string()}, {"views", views}};
+    r.entry = {{"folder", folder.filename().string()}, {"views", views}, {"cropped_views", cropped.load()}};
     put_input_names(r.entry, item);
+    if (cropped > 0)
+      warnings.push_back(std::to_string(cropped.load()) + " of " + std::to_string(cameras.size()) +
+                         " views cropped (the object touches the image border; the default distance " +
+                         std::to_string(kDefaultDistance).substr(0, 3) + " never crops)");
     for (std::string& w : warnings) {
       w = printable_name(w);
       std::fprintf(stderr, "render: warning: %s: %s\n", printable_name(item.path).c_str(), w.c_str());

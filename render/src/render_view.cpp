@@ -240,7 +240,24 @@ void ObjectScene::Impl::trace(const ViewSetup& v, Tile& t) const {
 }
 
 // Colour and albedo: the mean of the covered samples (straight alpha); normal and depth: the
-// centre ray.
+// centre ray, or, when it misses a pixel some samples cover (a silhouette edge, a crack
+// between triangles that do not share vertices), the covered sample nearest the centre, so
+// alpha > 0 always comes with a depth and a normal.
+// Which ray of a pixel gives its normal and depth: the centre one (index base + spp) if it hits,
+// else the covered sample whose direction is closest to the centre's.
+size_t geometry_sample(const Tile& t, size_t base, int spp) {
+  const size_t centre = base + size_t(spp);
+  if (t.hits[centre].t >= 0) return centre;
+  size_t best = centre;
+  float best_cos = -2;
+  for (size_t s = base; s < centre; ++s) {
+    if (t.hits[s].t < 0) continue;
+    const float c = dot(t.dirs[s], t.dirs[centre]) / std::sqrt(dot(t.dirs[s], t.dirs[s]) * dot(t.dirs[centre], t.dirs[centre]));
+    if (c > best_cos) best_cos = c, best = s;
+  }
+  return best;
+}
+
 void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& img) const {
   const int spp = v.options.spp;
   for (int y = t.y0; y < t.y1; ++y)
@@ -260,12 +277,12 @@ void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& i
         for (int k = 0; k < 3; ++k) img.color[4 * p + k] = to_srgb8(color[k] / covered), img.albedo[4 * p + k] = to_srgb8(albedo[k] / covered);
         img.color[4 * p + 3] = img.albedo[4 * p + 3] = uint8_t(std::lround(255.0 * covered / spp));
       }
-      const Hit& centre = t.hits[base + spp];
-      if (centre.t >= 0) {
-        Vec n = face_normals[centre.face];
-        if (dot(n, t.dirs[base + spp]) > 0) n = {-n.x, -n.y, -n.z};
+      const size_t g = geometry_sample(t, base, spp);
+      if (t.hits[g].t >= 0) {
+        Vec n = face_normals[t.hits[g].face];
+        if (dot(n, t.dirs[g]) > 0) n = {-n.x, -n.y, -n.z};
         float* nd = &img.normal_depth[4 * p];
-        nd[0] = -n.x, nd[1] = n.z, nd[2] = -n.y, nd[3] = centre.t;  // SPEC 6 axis order; t is planar depth
+        nd[0] = -n.x, nd[1] = n.z, nd[2] = -n.y, nd[3] = t.hits[g].t;  // SPEC 6 axis order; t is planar depth
       }
     }
 }

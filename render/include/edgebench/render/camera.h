@@ -28,9 +28,15 @@ constexpr int kViewCount = 40;
 inline double focal_pixels(int resolution) { return resolution * 50.0 / 36.0; }
 
 // SPEC 6 ranges: ring A (views 0-23) elevation 5..30 degrees, ring B (27-38) -5..5.
+// The default camera distance: the normalized object (longest side 1, centred) lies inside
+// the sphere of radius sqrt(3)/2 about the origin, whose silhouette fits the 39.6-degree
+// field of view from r / sin(FOV / 2) = 2.557 on. 2.6 leaves a margin of ~4 px at 512, so
+// no view of any normalized object is cropped (2.0 cropped 15% of the corpus's views).
+constexpr double kDefaultDistance = 2.6;
+
 struct ViewLayoutOptions {
   int resolution = 512;
-  double distance_min = 2.0, distance_max = 2.0;  // equal: a fixed distance
+  double distance_min = kDefaultDistance, distance_max = kDefaultDistance;  // equal: a fixed distance
   bool random_elevation = false;  // false: ring A at 20 degrees, ring B at 0
   uint64_t seed = 0;
 };
