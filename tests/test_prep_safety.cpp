@@ -286,14 +286,17 @@ TEST(PrepSafety, NonUtf8FileNamesAreKeptExactly) {
   for (std::string line; std::getline(log, line);) {
     const auto j = nlohmann::json::parse(line);
     EXPECT_TRUE(fs::exists(name_field(j, "path"))) << "the failure log names a file that exists: " << line;
-    if (j["stage"] == "dedupe") EXPECT_EQ(j["reason"], "duplicate of caf\\xe9_first.obj") << line;
+    if (j["stage"] == "dedupe") {
+      EXPECT_EQ(j["reason"], "duplicate of caf\\xe9_first.obj") << line;
+    }
   }
   const auto sample = nlohmann::json::parse(read_file(out + "/samples.jsonl"));
   EXPECT_EQ(name_field(sample, "uid"), latin1);
   EXPECT_EQ(name_field(sample, "path"), in + "/" + latin1);
   for (const auto& m : read_shard(out + "/shard-000000.tar"))
-    if (m.name.size() > 5 && m.name.compare(m.name.size() - 5, 5, ".json") == 0)
+    if (m.name.size() > 5 && m.name.compare(m.name.size() - 5, 5, ".json") == 0) {
       EXPECT_EQ(name_field(nlohmann::json::parse(m.data), "uid"), latin1);
+    }
   EXPECT_TRUE(verify(out).empty()) << joined(verify(out));
 
   const std::string render_out = scratch("safety_latin1_render");
@@ -481,7 +484,9 @@ TEST(PrepSafety, RandomInterleavingsNeverLoseDuplicateOrCorruptSamples) {
   auto good = [&](const std::string& out, const std::string& step) {
     const auto problems = verify(out);
     EXPECT_TRUE(problems.empty()) << step << ":\n" << joined(problems);
-    if (problems.empty()) EXPECT_TRUE(training_set(out) == want) << step;
+    if (problems.empty()) {
+      EXPECT_TRUE(training_set(out) == want) << step;
+    }
   };
   int ran[5] = {};
   for (int step = 0; step < 16; ++step) {
@@ -508,7 +513,9 @@ TEST(PrepSafety, RandomInterleavingsNeverLoseDuplicateOrCorruptSamples) {
       const int code_a = wait_cli(a);
       EXPECT_TRUE(code_a == 0 || code_a == 1) << name;
       EXPECT_TRUE(b.code == 0 || has(b.output, "in use by")) << name << ": " << b.output;
-      if (code_a == 1) EXPECT_TRUE(has(read_file(kTmp + "/safety_a.log"), "in use by")) << name;
+      if (code_a == 1) {
+        EXPECT_TRUE(has(read_file(kTmp + "/safety_a.log"), "in use by")) << name;
+      }
       if (code_a == 0 || b.code == 0) good(out, name);
     } else {  // a merge of a random split; op 4 damages one part first
       const size_t k = 1 + pick(4);
@@ -529,7 +536,9 @@ TEST(PrepSafety, RandomInterleavingsNeverLoseDuplicateOrCorruptSamples) {
       const auto r = run_cli("merge" + parts + " --out " + target);
       if (r.code == 0) good(target, name + " (merge of " + std::to_string(k) + ")");
       else EXPECT_EQ(snapshot(target), before) << name << ": " << r.output;
-      if (op == 4) EXPECT_NE(r.code, 0) << name << ": a damaged part was merged";
+      if (op == 4) {
+        EXPECT_NE(r.code, 0) << name << ": a damaged part was merged";
+      }
     }
   }
   for (int op = 0; op < 5; ++op) EXPECT_GT(ran[op], 0) << "the seed's sequence exercises op " << op;

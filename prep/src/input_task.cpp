@@ -65,10 +65,7 @@ ProcessedInput process_input_in_helper(size_t index, const InputItem& item, cons
   try {
     return decode_processed_input(helpers.run_task(item.path, task.bytes), index, item);
   } catch (const MeshError& e) {  // a crash, a timeout or the memory limit: the input's doing
-    ProcessedInput p;
-    p.index = index, p.item = item;
-    p.failures.push_back({index, item.uid, item.path, "load", reason_without_path(e.what(), item.path), -1});
-    return p;
+    return failed_input(index, item, "load", reason_without_path(e.what(), item.path));
   }  // std::runtime_error (a broken helper, a malformed reply) stops the run
 }
 

@@ -169,10 +169,10 @@ class OrderedWriter {
     JournalEntry e;
     if (shard_) {
       shard_->finish();
+      e.xxh3 = shard_->xxh3();
       shard_.reset();
       e.shard = shard_name(shards_++);
       e.bytes = fs::file_size(out_ / e.shard);
-      e.xxh3 = file_xxh3((out_ / e.shard).string());
     }
     if (e.shard.empty() && !final) return;
     e.samples = records_.size();
@@ -287,11 +287,7 @@ PrepSummary run_prep(const PrepOptions& o) {
     const PrepConfig& config = o.config;
     const std::string config_json = prep_config_json(config);
     auto process = [&](size_t i) {
-      if (!inputs[i].refusal.empty()) {
-        ProcessedInput p{.index = i, .item = inputs[i]};
-        p.failures.push_back({i, inputs[i].uid, inputs[i].path, "load", inputs[i].refusal});
-        return p;
-      }
+      if (!inputs[i].refusal.empty()) return failed_input(i, inputs[i], "load", inputs[i].refusal);
       return loader.isolated() ? process_input_in_helper(i, inputs[i], config_json, loader)
                                : process_input(i, inputs[i], config, loader);
     };

@@ -37,6 +37,9 @@ struct ProcessedInput {
   std::vector<Failure> failures;
 };
 
+// An input that failed as a whole at `stage` (no samples, one failure line).
+ProcessedInput failed_input(size_t index, const InputItem& item, const std::string& stage, const std::string& reason);
+
 // A pure function of its arguments: load, clean, quantize, filter, augment, tokenize, sample.
 ProcessedInput process_input(size_t index, const InputItem& item, const PrepConfig& config, const MeshLoader& loader);
 

@@ -82,12 +82,19 @@ std::string failure_json_line(const Failure& f) {
   return j.dump() + "\n";
 }
 
+ProcessedInput failed_input(size_t index, const InputItem& item, const std::string& stage, const std::string& reason) {
+  ProcessedInput p;
+  p.index = index, p.item = item;
+  p.failures.push_back({index, item.uid, item.path, stage, reason, -1, {}});
+  return p;
+}
+
 ProcessedInput process_input(size_t index, const InputItem& item, const PrepConfig& c, const MeshLoader& loader) {
   ProcessedInput out;
   out.index = index;
   out.item = item;
   auto fail = [&](const std::string& stage, const std::string& reason, int variant = -1) {
-    out.failures.push_back({index, item.uid, item.path, stage, reason, variant});
+    out.failures.push_back({index, item.uid, item.path, stage, reason, variant, {}});
   };
   const TokenizerKind kind = *parse_tokenizer_name(c.tokenizer);
   Mesh welded;

@@ -4,6 +4,9 @@
 #include <archive_entry.h>
 #include <xxhash.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <memory>
@@ -23,10 +26,40 @@ std::string error_of(archive* a) {
 }
 }  // namespace
 
+// The archive writes through our callbacks, so the shard's XXH3 is computed from the blocks as
+// they go out (no second read of a shard that may be hundreds of MB, in the serial stage).
 struct ShardWriter::Archive {
   archive* a = nullptr;
+  int fd = -1;
+  XXH3_state_t* hash = XXH3_createState();
   ~Archive() {
     if (a) archive_write_free(a);
+    if (fd >= 0) ::close(fd);
+    XXH3_freeState(hash);
+  }
+  static la_ssize_t write_block(archive* a, void* self, const void* data, size_t size) {
+    auto* w = static_cast<Archive*>(self);
+    for (size_t done = 0; done < size;) {
+      const ssize_t n = ::write(w->fd, static_cast<const char*>(data) + done, size - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        archive_set_error(a, n < 0 ? errno : EIO, "write failed");
+        return -1;
+      }
+      done += size_t(n);
+    }
+    XXH3_64bits_update(w->hash, data, size);
+    return la_ssize_t(size);
+  }
+  static int close_file(archive* a, void* self) {
+    auto* w = static_cast<Archive*>(self);
+    const int fd = w->fd;
+    w->fd = -1;
+    if (fd >= 0 && ::close(fd) != 0) {
+      archive_set_error(a, errno, "close failed");
+      return ARCHIVE_FATAL;
+    }
+    return ARCHIVE_OK;
   }
 };
 
@@ -39,7 +72,10 @@ ShardWriter::ShardWriter(std::string final_path)
   // do not depend on the block size.
   archive_write_set_bytes_per_block(archive_->a, 1 << 20);
   archive_write_set_bytes_in_last_block(archive_->a, 1);
-  if (archive_write_open_filename(archive_->a, tmp_path_.c_str()) != ARCHIVE_OK)
+  XXH3_64bits_reset(archive_->hash);
+  archive_->fd = ::open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (archive_->fd < 0) throw MeshError(tmp_path_ + ": cannot create shard: " + std::strerror(errno));
+  if (archive_write_open(archive_->a, archive_.get(), nullptr, &Archive::write_block, &Archive::close_file) != ARCHIVE_OK)
     throw MeshError(tmp_path_ + ": cannot create shard: " + error_of(archive_->a));
 }
 
@@ -69,6 +105,9 @@ void ShardWriter::add(const std::string& name, const std::string& bytes) {
 void ShardWriter::finish() {
   const bool ok = archive_write_close(archive_->a) == ARCHIVE_OK;
   const std::string error = ok ? "" : error_of(archive_->a);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(XXH3_64bits_digest(archive_->hash)));
+  xxh3_ = hex;
   archive_.reset();
   if (!ok) {
     std::remove(tmp_path_.c_str());

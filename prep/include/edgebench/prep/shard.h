@@ -18,10 +18,11 @@ class ShardWriter {
   void add(const std::string& name, const std::string& bytes);  // throws MeshError (disk full, ...)
   void finish();                                                // close, then rename to the final name
   uint64_t bytes() const { return bytes_; }                     // payload written so far
+  const std::string& xxh3() const { return xxh3_; }             // after finish(): file_xxh3 of the shard
 
  private:
   struct Archive;
-  std::string final_path_, tmp_path_;
+  std::string final_path_, tmp_path_, xxh3_;
   std::unique_ptr<Archive> archive_;
   uint64_t bytes_ = 0;
 };
