@@ -435,8 +435,19 @@ TEST(RenderBatch, ReRendersExactlyTheCamerasOfGivenFiles) {
   const auto r = run_cli("render --input " + (in / "tetra.obj").string() + " --out " + second.string() + " --res 64 --seed 9 --quiet --cameras " +
                          (a / "00003.json").string() + " " + (a / "00030.json").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"00003.png", "00030.png", "00003_nd.exr"})
-    EXPECT_EQ(read_file(second / "tetra.obj" / f), read_file(a / f)) << f;
+  for (const char* f : {"00003.png", "00030.png", "00003_nd.exr", "00003.json", "00030.json"})
+    EXPECT_EQ(read_file(second / "tetra.obj" / f), read_file(a / f)) << f << ": every field kept";
+  // A G-Objaverse file has only the SPEC fields: the pose comes from its origin, the view from its name.
+  auto spec_only = nlohmann::json::parse(read_file(a / "00030.json"));
+  const auto given = spec_only;
+  for (const char* k : {"view", "azimuth", "elevation", "distance", "fx", "fy", "cx", "cy", "width", "height"}) spec_only.erase(k);
+  const fs::path g = tmp_dir("cams-g"), third = tmp_dir("cams-c");
+  std::ofstream(g / "00030.json") << spec_only.dump();
+  ASSERT_EQ(run_cli("render --input " + (in / "tetra.obj").string() + " --out " + third.string() + " --res 64 --quiet --cameras " +
+                    (g / "00030.json").string()).code, 0);
+  const auto written = nlohmann::json::parse(read_file(third / "tetra.obj" / "00030.json"));
+  EXPECT_EQ(written["view"], 30);
+  for (const char* k : {"azimuth", "elevation", "distance"}) EXPECT_NEAR(written[k].get<double>(), given[k].get<double>(), 1e-9) << k;
 }
 
 TEST(RenderBatch, AWriteErrorStopsTheRunAndLeavesNoHalfObject) {

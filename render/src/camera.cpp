@@ -124,9 +124,8 @@ std::string camera_to_json(const Camera& c, const double bmin[3], const double b
   j["y_fov"] = 2 * std::atan(c.height / (2 * c.fy));
   j["bbox"] = json::array({vec(bmin), vec(bmax)});
   j["fx"] = c.fx, j["fy"] = c.fy, j["cx"] = c.cx, j["cy"] = c.cy, j["width"] = c.width, j["height"] = c.height;
-  if (c.view >= 0) {
-    j["view"] = c.view, j["azimuth"] = c.azimuth_deg, j["elevation"] = c.elevation_deg, j["distance"] = c.distance;
-  }
+  if (c.view >= 0) j["view"] = c.view;
+  j["azimuth"] = c.azimuth_deg, j["elevation"] = c.elevation_deg, j["distance"] = c.distance;
   return j.dump(2) + "\n";
 }
 
@@ -173,6 +172,18 @@ Camera camera_from_json(const std::string& text, int resolution) {
     if (!j.contains(name)) continue;
     *value = number(j[name], name);
     if (!(*value > 0 && *value < 1e6)) throw std::invalid_argument(std::string("camera JSON: ") + name + " must be positive");
+  }
+  // The pose as the file gives it, else as its origin says (a G-Objaverse file has no pose
+  // fields): a re-render keeps every field it was given.
+  const double d = std::sqrt(dot(c.origin, c.origin));
+  c.distance = j.contains("distance") ? number(j["distance"], "distance") : d;
+  c.elevation_deg = j.contains("elevation") ? number(j["elevation"], "elevation") : (d > 0 ? std::asin(c.origin[2] / d) * 180 / kPi : 0);
+  c.azimuth_deg = j.contains("azimuth") ? number(j["azimuth"], "azimuth")
+                                        : std::fmod(std::atan2(c.origin[1], c.origin[0]) * 180 / kPi + 360, 360);
+  if (j.contains("view")) {
+    const double v = number(j["view"], "view");
+    if (!(v >= 0 && v < 1e6) || v != std::floor(v)) throw std::invalid_argument("camera JSON: view must be a whole number >= 0");
+    c.view = int(v);
   }
   return c;
 }

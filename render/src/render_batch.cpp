@@ -42,7 +42,9 @@ std::vector<std::pair<int, Camera>> cameras_from_files(const std::vector<std::st
     const int index = numeric ? std::stoi(stem) : int(i);
     if (!seen.insert(index).second) throw std::runtime_error(files[i] + ": a second camera for view " + std::to_string(index));
     try {
-      out.emplace_back(index, camera_from_json(read_whole_file(files[i]), resolution));
+      Camera c = camera_from_json(read_whole_file(files[i]), resolution);
+      if (c.view < 0 && numeric) c.view = index;  // NNNNN.json names the view
+      out.emplace_back(index, c);
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(files[i] + ": " + e.what());
     }
