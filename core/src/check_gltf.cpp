@@ -1,7 +1,8 @@
-// glTF 2.0 structure checks before assimp parses a .gltf/.glb: sizes the file declares but does
-// not hold (a 190-byte GLB whose JSON chunk claims 4 GB made assimp allocate for minutes) and
-// node hierarchies deep or cyclic enough to exhaust the importer's recursion (a 600 KB glTF
-// with a 20,000-level chain crashed it). Cost: one read of the JSON part, one pass over nodes.
+// glTF structure checks before assimp parses a .gltf/.glb: GLB chunk and (2.0) buffer sizes the
+// file declares but does not hold (a 190-byte GLB whose JSON chunk claims 4 GB made assimp
+// allocate for minutes), and node hierarchies deep or cyclic enough to exhaust the importer's
+// recursion (a 600 KB glTF with a 20,000-level chain crashed it), in 1.0 and 2.0 files.
+// Cost: one read of the JSON part, one pass over the nodes.
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -61,7 +62,10 @@ std::string glb_json(const std::string& path, uint64_t size, uint64_t* bin_bytes
 uint64_t available_bytes(const nlohmann::json& buffer, const fs::path& folder, uint64_t bin_bytes) {
   if (!buffer.contains("uri")) return bin_bytes;
   const std::string uri = buffer["uri"].get<std::string>();
-  if (uri.rfind("data:", 0) == 0) return (uri.size() - std::min(uri.size(), uri.find(',') + 1)) / 4 * 3;
+  if (uri.rfind("data:", 0) == 0) {  // base64 holds 3 bytes per 4 characters; plain data at most its length
+    const size_t comma = uri.find(','), payload = comma == std::string::npos ? 0 : uri.size() - comma - 1;
+    return uri.find(";base64") < comma ? payload / 4 * 3 : payload;
+  }
   std::error_code ec;
   const uint64_t size = fs::file_size(folder / uri, ec);
   return ec ? UINT64_MAX : size;  // a missing file is assimp's to report (or the confined IO's)
