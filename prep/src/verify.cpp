@@ -125,7 +125,8 @@ void check_listing(const fs::path& out, const nlohmann::json& index, const std::
     shards.insert(e.shard);
     want.push_back(shard_listing(e));
   }
-  if (!index.is_null() && (index.value("shards", nlohmann::json()) != want || index.value("samples", -1) != long(samples)))
+  if (!index.is_null() &&
+      (!index.is_object() || index.value("shards", nlohmann::json()) != want || index.value("samples", -1) != long(samples)))
     problems.push_back("index.json: its shard list or sample count differs from journal.jsonl");
   if (read_whole_file_or_empty(out / "samples.jsonl") != sample_lines) problems.push_back("samples.jsonl: differs from journal.jsonl");
   for (const auto& f : fs::directory_iterator(out)) {
