@@ -122,10 +122,12 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
     for (const auto& [index, camera] : cameras) views.push_back(index);
     r.entry = {{"folder", folder.filename().string()}, {"views", views}, {"cropped_views", cropped.load()}};
     put_input_names(r.entry, item);
-    if (cropped > 0)
-      warnings.push_back(std::to_string(cropped.load()) + " of " + std::to_string(cameras.size()) +
-                         " views cropped (the object touches the image border; the default distance " +
-                         std::to_string(kDefaultDistance).substr(0, 3) + " never crops)");
+    if (cropped > 0) {
+      char text[160];
+      std::snprintf(text, sizeof text, "%d of %zu views cropped (the object touches the image border; the default distance %g never crops)",
+                    cropped.load(), cameras.size(), kDefaultDistance);
+      warnings.push_back(text);
+    }
     for (std::string& w : warnings) {
       w = printable_name(w);
       std::fprintf(stderr, "render: warning: %s: %s\n", printable_name(item.path).c_str(), w.c_str());
