@@ -109,9 +109,10 @@ void check_nodes(const nlohmann::json& gltf) {
     }
     return out;
   };
+  std::vector<std::vector<size_t>> kids(n);  // resolved once: the JSON is read a single time
   std::vector<int> parents(n, 0);
   for (size_t node = 0; node < n; ++node)
-    for (size_t child : children(node))
+    for (size_t child : kids[node] = children(node))
       if (++parents[child] > 1) throw MeshError("node " + std::to_string(child) + " has two parents (or is in a cycle)");
   std::vector<std::pair<size_t, size_t>> stack;  // node, depth
   size_t reached = 0;
@@ -123,7 +124,7 @@ void check_nodes(const nlohmann::json& gltf) {
     ++reached;
     if (depth > kMaxNodeDepth)
       throw MeshError("node hierarchy deeper than " + std::to_string(kMaxNodeDepth) + " levels (the importer would overflow its stack)");
-    for (size_t child : children(node)) stack.emplace_back(child, depth + 1);
+    for (size_t child : kids[node]) stack.emplace_back(child, depth + 1);
   }
   if (reached != n) throw MeshError("the node hierarchy has a cycle");
 }

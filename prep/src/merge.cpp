@@ -58,20 +58,24 @@ void check_merge_target(const fs::path& out) {
     throw MeshError(out.string() + ": exists and is not an empty folder; merge writes a new folder");
 }
 
-// Places a part's shard under its merged name: a hard link when possible, else a copy; a
-// rewrite without the members of dropped samples when some were dropped.
-uint64_t place_shard(const fs::path& from, const fs::path& to, const std::set<std::string>& dropped_keys) {
+// Places a part's shard (journal entry `e`) under its merged name `to`: a hard link when
+// possible, else a copy; a rewrite without the members of dropped samples when some were
+// dropped. Sets m's bytes and checksum (the part's, or the rewrite's as it was written).
+void place_shard(const fs::path& part, const JournalEntry& e, const fs::path& to, const std::set<std::string>& dropped_keys,
+                 JournalEntry& m) {
+  m.xxh3 = e.xxh3;
   if (dropped_keys.empty()) {
     std::error_code ec;
-    fs::create_hard_link(from, to, ec);
-    if (ec) fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+    fs::create_hard_link(part / e.shard, to, ec);
+    if (ec) fs::copy_file(part / e.shard, to, fs::copy_options::overwrite_existing);
   } else {
     ShardWriter w(to.string());
-    for (const ShardMember& m : read_shard(from.string()))
-      if (!dropped_keys.count(m.name.substr(0, m.name.find('.')))) w.add(m.name, m.data);
+    for (const ShardMember& mem : read_shard((part / e.shard).string()))
+      if (!dropped_keys.count(mem.name.substr(0, mem.name.find('.')))) w.add(mem.name, mem.data);
     w.finish();
+    m.xxh3 = w.xxh3();
   }
-  return fs::file_size(to);
+  m.bytes = fs::file_size(to);
 }
 
 // A part's failure lines by input index. A dedupe line names the sample that kept its mesh in
@@ -124,8 +128,7 @@ PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json des
       if (m.records.empty()) continue;
       m.shard = shard_name(merged.size());
       m.samples = m.records.size();
-      m.bytes = place_shard(part / e.shard, out / m.shard, dropped_keys);
-      m.xxh3 = dropped_keys.empty() ? e.xxh3 : file_xxh3((out / m.shard).string());
+      place_shard(part, e, out / m.shard, dropped_keys, m);
       summary.samples += m.samples;
       merged.push_back(std::move(m));
     }
