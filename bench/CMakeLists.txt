@@ -10,3 +10,17 @@ add_executable(bench_loader bench_loader.cpp)
 target_link_libraries(bench_loader PRIVATE edgebench_core benchmark::benchmark)
 target_compile_definitions(bench_loader PRIVATE EDGEBENCH_CORPUS="${PROJECT_SOURCE_DIR}/.cache/corpus")
 add_dependencies(bench_loader edgebench-load-worker)
+# Side by side with the public EdgeRunner release's C++ engine, from a checkout the user names
+# (bench/bench_tokenizer_release.sh); never fetched.
+set(EDGEBENCH_METO_RELEASE "" CACHE PATH "checkout of NVlabs/EdgeRunner for bench_tokenizer_release")
+if(EDGEBENCH_METO_RELEASE)
+  if(NOT EXISTS "${EDGEBENCH_METO_RELEASE}/meto/include/meto/engine_lr_absco.h")
+    message(FATAL_ERROR "EDGEBENCH_METO_RELEASE=${EDGEBENCH_METO_RELEASE} holds no meto/include/meto/engine_lr_absco.h")
+  endif()
+  add_executable(bench_tokenizer_release bench_tokenizer_release.cpp)
+  target_include_directories(bench_tokenizer_release SYSTEM PRIVATE "${EDGEBENCH_METO_RELEASE}/meto/include")
+  target_link_libraries(bench_tokenizer_release PRIVATE edgebench_metrics)
+  target_compile_definitions(bench_tokenizer_release PRIVATE EDGEBENCH_CORPUS="${PROJECT_SOURCE_DIR}/.cache/corpus")
+  target_compile_options(bench_tokenizer_release PRIVATE -w)  # the release's header is not ours to warn about
+  add_dependencies(bench_tokenizer_release edgebench-load-worker)
+endif()

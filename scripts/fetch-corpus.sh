@@ -6,6 +6,9 @@
 # no code or threshold was tuned on: assimp's test models (~20 formats, many deliberately odd),
 # Cube 2's IQM/MD5 characters, OpenSCAD's STL/AMF test data, two Minetest mods by other
 # authors, and a pool game's models (docs/CORPUS2.md).
+# `--third [DIR]`: a third one (default .cache/corpus3): TORCS's AC3D cars and tracks,
+# OpenArena's MD3/ASE models and Trigger Rally's OBJ vehicles; the zip archives the last two
+# ship (.pk3, data.zip) are unpacked beside them (docs/CORPUS2.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = "--second" ]; then
@@ -13,6 +16,10 @@ if [ "${1:-}" = "--second" ]; then
   DIR="${1:-.cache/corpus2}"
   PACKAGES=(assimp-testmodels cube2-data openscad-testing-data minetest-mod-3d-armor minetest-mod-mesecons
             foobillardplus-data)
+elif [ "${1:-}" = "--third" ]; then
+  shift
+  DIR="${1:-.cache/corpus3}"
+  PACKAGES=(torcs-data openarena-data trigger-rally-data)
 else
   DIR="${1:-.cache/corpus}"
   PACKAGES=(opencity-data minetest-mod-homedecor minetest-mod-pipeworks minetest-data gl-117-data
@@ -34,6 +41,8 @@ for p in "${PACKAGES[@]}"; do
   deb=$(ls "$DIR/debs/${p}"_*.deb | head -n 1)
   rm -rf "$DIR/$p"
   dpkg-deb -x "$deb" "$DIR/$p"
+  find "$DIR/$p" -type f \( -name '*.pk3' -o -name '*.zip' \) -print0 |
+    while IFS= read -r -d '' z; do unzip -q -o "$z" -d "$z.unpacked" && rm "$z"; done
   touch "$DIR/$p/.complete"
 done
 echo "$DIR"

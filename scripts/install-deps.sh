@@ -17,6 +17,7 @@ PACKAGES=(
   pybind11-dev python3-dev python3-numpy python3-pytest
   chromium                           # the report test opens the HTML in headless Chromium
   clang libclang-rt-14-dev           # libFuzzer targets (scripts/fuzz.sh)
+  unzip                              # scripts/fetch-corpus.sh --third: game archives (.pk3, .zip)
 )
 
 missing=()

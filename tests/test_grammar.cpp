@@ -116,6 +116,40 @@ TEST(Grammar, DecoderAndValidatorAgreeOnRandomSequences) {
   }
 }
 
+// Real sequences with one token changed, dropped or inserted (and sometimes framed by BOS, EOS
+// and PAD): the decoder's fast reader for well-formed input and its grammar-driven reader must
+// give the validator's verdict, error index and face count.
+TEST(Grammar, DecoderAndValidatorAgreeOnMutatedRealSequences) {
+  std::mt19937 rng(19);
+  Tokens clean;
+  HalfEdgeEncoder().encode(testing::lattice_sphere(6, 8), clean);  // B, N and P all occur
+  const int32_t choices[] = {token::kPad, token::kBos, token::kEos, token::kN, token::kP, token::kB,
+                             token::kCoord0, token::kCoord0 + 511, token::kCoord0 + 512, -1};
+  for (int trial = 0; trial < 5000; ++trial) {
+    Tokens t = clean;
+    const size_t at = rng() % (t.size() + 1);
+    const int32_t token = choices[rng() % std::size(choices)];
+    switch (rng() % 3) {
+      case 0: if (at < t.size()) t[at] = token; break;
+      case 1: if (at < t.size()) t.erase(t.begin() + long(at)); break;
+      default: t.insert(t.begin() + long(at), token); break;
+    }
+    if (rng() % 2) {
+      t.insert(t.begin(), token::kBos);
+      t.push_back(token::kEos);
+      t.resize(t.size() + rng() % 3, token::kPad);
+    }
+    const ValidationResult v = validate_sequence(t);
+    const DecodeResult d = decode_edgerunner(t);
+    ASSERT_EQ(v.valid, d.ok()) << trial;
+    if (v.valid) {
+      ASSERT_EQ(v.faces, d.mesh.face_count() + d.dropped_degenerate) << trial;
+    } else {
+      ASSERT_EQ(v.error_index, d.error->index) << trial;
+    }
+  }
+}
+
 // Walking the masks: sampling only allowed tokens always gives a valid, decodable sequence.
 TEST(Grammar, SamplingFromTheMaskAlwaysDecodes) {
   std::mt19937 rng(11);

@@ -16,10 +16,19 @@ QuantizedMesh generated_mesh() {
 }
 
 
+// The paper's twins with any face order and start edge: the walk is free to choose both.
+TraversalPolicy generated_edgerunner_policy() {
+  TraversalPolicy p = TraversalPolicy::edgerunner();
+  p.face_order = *rc::gen::element(FaceOrder::MetoCentroid, FaceOrder::AsGiven);
+  p.start_edge = *rc::gen::element(StartEdge::MetoBorderFirst, StartEdge::FaceFirst);
+  p.shorter_loop_first = *rc::gen::arbitrary<bool>();
+  return p;
+}
+
 TEST(Properties, EdgeRunnerRoundTripKeepsTrianglesAndOrientation) {
-  EXPECT_TRUE(rc::check("edgerunner round trip", [] {
+  EXPECT_TRUE(rc::check("edgerunner round trip (any face order, start edge, S rule)", [] {
     const QuantizedMesh m = generated_mesh();
-    HalfEdgeEncoder enc(TraversalPolicy::edgerunner());
+    HalfEdgeEncoder enc(generated_edgerunner_policy());
     Tokens t;
     const size_t s = enc.encode(m, t);
     RC_ASSERT(t.size() == 4 * m.face_count() + 6 * s);

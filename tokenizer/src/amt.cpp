@@ -167,7 +167,7 @@ DecodeResult amt_decode(std::span<const int32_t> tokens) {
   r.mesh.bins = kAmtBins;
   size_t i, end;
   if ((r.error = detail::sequence_body(tokens, i, end))) return r;
-  detail::VertexMerger merger(tokens.size() / 3 + 8);
+  detail::VertexMerger<uint32_t> merger(tokens.size() / 3 + 8);  // 128 bins
   uint16_t group[3];
   int filled = 0;
   size_t strip_vertices = 0;

@@ -29,21 +29,32 @@ void counting_sort(const std::vector<uint32_t>& in, std::vector<uint32_t>& out, 
 }
 
 // order = the half-edges sorted by (min vertex, max vertex) of their edge, ties in order of first
-// sight (h ascending): each undirected edge's half-edges end up next to each other. O(V + F).
+// sight (h ascending): each undirected edge's half-edges end up next to each other, and
+// keys[i] = min << 32 | max of order[i]'s edge (equal keys: same edge). count is scratch.
+// O(V + F) (plus O(d log d) at a vertex with d > 16 edges to higher vertices).
 void sort_halfedges_by_edge(std::span<const uint32_t> faces, size_t vertex_count, std::vector<uint32_t>& order,
-                            std::vector<uint32_t>& tmp, std::vector<uint32_t>& count);
+                            std::vector<uint64_t>& keys, std::vector<uint32_t>& count);
 
-// Whether half-edges a and b lie on the same undirected edge.
-inline bool same_edge(std::span<const uint32_t> faces, uint32_t a, uint32_t b) {
-  const uint32_t as = faces[next_of(a)], ae = faces[prev_of(a)], bs = faces[next_of(b)], be = faces[prev_of(b)];
-  return (as == bs && ae == be) || (as == be && ae == bs);
-}
-
-// twin[h] = paired half-edge or -1 (border). Linear time: two stable counting sorts of the
-// half-edges by (min vertex, max vertex), then one scan. The buffers are scratch space.
+// twin[h] = paired half-edge or -1 (border). Linear time: sort_halfedges_by_edge, then one
+// scan. The buffers are scratch space.
 void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule rule,
-                 std::vector<int32_t>& twin, std::vector<uint32_t>& order, std::vector<uint32_t>& tmp,
+                 std::vector<int32_t>& twin, std::vector<uint32_t>& order, std::vector<uint64_t>& keys,
                  std::vector<uint32_t>& count);
+
+// HalfEdgeEncoder's buffers, kept between calls.
+struct FaceKey {
+  uint64_t key;
+  uint32_t face;
+};
+struct TraversalScratch {
+  std::vector<int32_t> twin;
+  std::vector<uint32_t> order, count;
+  std::vector<uint64_t> keys, packed;
+  std::vector<FaceKey> keyed;
+  std::vector<int32_t> component;
+  std::vector<uint8_t> face_visited, vertex_visited, flipped;
+  std::vector<int32_t> stack;
+};
 
 // Throws MeshError unless every coordinate is below bins, every index is in range and no
 // face repeats a vertex.

@@ -40,25 +40,26 @@ DecodeResult naive_decode(std::span<const int32_t> tokens, int bins) {
   r.mesh.bins = bins;
   size_t i, end;
   if ((r.error = detail::sequence_body(tokens, i, end))) return r;
-  detail::VertexMerger merger(tokens.size() / 3 + 8);
-  uint16_t group[9];
-  int filled = 0;
-  for (; i < end; ++i) {
-    const int32_t t = tokens[i];
-    if (!token::is_coordinate(t, bins)) {
-      r.error = DecodeError{i, "token " + std::to_string(t) + " is not a coordinate (6.." +
-                                   std::to_string(token::kCoord0 + bins - 1) + ")"};
-      return r;
+  detail::with_vertex_merger(bins, tokens.size() / 6 + 8, [&](auto& merger) {
+    uint16_t group[9];
+    int filled = 0;
+    for (; i < end; ++i) {
+      const int32_t t = tokens[i];
+      if (!token::is_coordinate(t, bins)) {
+        r.error = DecodeError{i, "token " + std::to_string(t) + " is not a coordinate (6.." +
+                                     std::to_string(token::kCoord0 + bins - 1) + ")"};
+        return;
+      }
+      group[filled++] = uint16_t(t - token::kCoord0);
+      if (filled < 9) continue;
+      filled = 0;
+      const uint32_t a = merger.index_of(group, r.mesh.coords), b = merger.index_of(group + 3, r.mesh.coords),
+                     c = merger.index_of(group + 6, r.mesh.coords);
+      r.dropped_degenerate += !detail::add_face(r.mesh.faces, a, b, c);
+      ++r.subsequences;
     }
-    group[filled++] = uint16_t(t - token::kCoord0);
-    if (filled < 9) continue;
-    filled = 0;
-    const uint32_t a = merger.index_of(group, r.mesh.coords), b = merger.index_of(group + 3, r.mesh.coords),
-                   c = merger.index_of(group + 6, r.mesh.coords);
-    r.dropped_degenerate += !detail::add_face(r.mesh.faces, a, b, c);
-    ++r.subsequences;
-  }
-  if (filled != 0) r.error = DecodeError{end, "sequence ends inside a face (truncated)"};
+    if (filled != 0) r.error = DecodeError{end, "sequence ends inside a face (truncated)"};
+  });
   return r;
 }
 

@@ -1,5 +1,6 @@
 // The half-edge traversal behind the edgerunner and meto tokenizers (SPEC 3): one engine, the
-// policy decides twins, flips and the S-case branch order.
+// policy decides twins, flips, the face order, the start edge and the S-case branch order.
+// Phases: build_twins -> order_faces -> Walk::run (sub-sequence by sub-sequence).
 #include <algorithm>
 #include <limits>
 
@@ -9,32 +10,35 @@ namespace edgebench {
 namespace {
 using namespace detail;
 
-// Half-edge view honouring per-face flips (only the meto policy ever flips a face).
+// Half-edge view honouring per-face flips (only the meto policy ever flips a face). A corner
+// table: opposite(h) is the corner of h's face that h does not touch (what meto calls the
+// half-edge's vertex `v`), start and end are h's own endpoints.
 struct HalfEdges {
   const uint32_t* tri;
-  const int32_t* twin;
   const uint8_t* flipped;
 
-  uint32_t tip(uint32_t h) const { return tri[h]; }
+  uint32_t opposite(uint32_t h) const { return tri[h]; }
   uint32_t start(uint32_t h) const { return tri[flipped[face_of(h)] ? prev_of(h) : next_of(h)]; }
   uint32_t end(uint32_t h) const { return tri[flipped[face_of(h)] ? next_of(h) : prev_of(h)]; }
   uint32_t next(uint32_t h) const { return flipped[face_of(h)] ? prev_of(h) : next_of(h); }
   uint32_t prev(uint32_t h) const { return flipped[face_of(h)] ? next_of(h) : prev_of(h); }
 };
 
-// Face centroid key in meto's order (y, then z, then x), on coordinate sums: the sums order
-// exactly as meto's float centroids do, since every sum is an integer below 2^18.
-uint64_t centroid_key(const QuantizedMesh& m, uint32_t f) {
+// Face centroid key in meto's order (y, then z, then x), on coordinate sums of `bits` bits
+// each: the sums order exactly as meto's float centroids do, since every sum is an integer
+// below 2^bits (3 x 32762 < 2^18).
+uint64_t centroid_key(const QuantizedMesh& m, uint32_t f, int bits) {
   uint64_t sum[3] = {0, 0, 0};
   for (int k = 0; k < 3; ++k)
     for (int a = 0; a < 3; ++a) sum[a] += m.coords[3 * size_t(m.faces[3 * f + k]) + a];
-  return sum[1] << 36 | sum[2] << 18 | sum[0];
+  return sum[1] << 2 * bits | sum[2] << bits | sum[0];
 }
 
-// meto's half-edge order inside a face: border first, then by tip-to-twin-tip distance, with
-// the comparator exactly as the release writes it (it says "less" for two borders both ways),
-// run through libstdc++'s insertion sort for three elements. Only the first one is ever used.
-uint32_t first_halfedge(const QuantizedMesh& m, const int32_t* twin, uint32_t f) {
+// meto's half-edge order inside a face: border first, then by opposite-corner-to-twin's-opposite
+// distance, with the comparator exactly as the release writes it (it says "less" for two
+// borders both ways), run through libstdc++'s insertion sort for three elements. Only the
+// first one is ever used.
+uint32_t meto_first_halfedge(const QuantizedMesh& m, const int32_t* twin, uint32_t f) {
   auto dist2 = [&](uint32_t h) {
     const uint16_t* a = &m.coords[3 * size_t(m.faces[h])];
     const uint16_t* b = &m.coords[3 * size_t(m.faces[uint32_t(twin[h])])];
@@ -61,31 +65,20 @@ uint32_t first_halfedge(const QuantizedMesh& m, const int32_t* twin, uint32_t f)
   return h[0];
 }
 
-}  // namespace
+uint32_t start_halfedge(StartEdge rule, const QuantizedMesh& m, const int32_t* twin, uint32_t f) {
+  return rule == StartEdge::MetoBorderFirst ? meto_first_halfedge(m, twin, f) : 3 * f;
+}
 
-size_t HalfEdgeEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
-  detail::check_tokenizer_input(mesh);
-  out.clear();
-  const uint32_t F = uint32_t(mesh.face_count());
-  const size_t V = mesh.vertex_count();
-  if (F == 0) return 0;
-  Scratch& s = s_;
-  build_twins(mesh.faces, V, policy_.twins, s.twin, s.order, s.tmp, s.count);
-  const int32_t* twin = s.twin.data();
-
-  // Face order: by centroid, then components labelled in that order, then by (component, centroid).
-  s.key.resize(F);
-  for (uint32_t f = 0; f < F; ++f) s.key[f] = centroid_key(mesh, f);
-  s.order.resize(F);
-  for (uint32_t f = 0; f < F; ++f) s.order[f] = f;
-  const uint64_t* key = s.key.data();
-  std::sort(s.order.begin(), s.order.end(), [key](uint32_t a, uint32_t b) { return key[a] < key[b]; });
+// s.component[f] = edge-connected component of f (across twins), numbered in the order of
+// s.keyed. Returns the number of components. O(F).
+uint32_t label_components(const int32_t* twin, TraversalScratch& s) {
+  const size_t F = s.keyed.size();
   s.component.assign(F, -1);
   int32_t components = 0;
-  for (uint32_t f : s.order) {
-    if (s.component[f] >= 0) continue;
-    s.stack.assign(1, int32_t(f));
-    s.component[f] = components;
+  for (const FaceKey& fk : s.keyed) {
+    if (s.component[fk.face] >= 0) continue;
+    s.stack.assign(1, int32_t(fk.face));
+    s.component[fk.face] = components;
     while (!s.stack.empty()) {
       const uint32_t g = uint32_t(s.stack.back());
       s.stack.pop_back();
@@ -97,95 +90,227 @@ size_t HalfEdgeEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
     }
     ++components;
   }
+  return uint32_t(components);
+}
+
+// s.order = the faces by (component, centroid), from s.keyed sorted by centroid. Without two
+// equal centroids that order is unique, and a stable counting sort by component finds it in
+// O(F); with ties, std::sort decides, seeing the comparisons meto's std::sort sees.
+void order_by_component(uint32_t components, TraversalScratch& s) {
+  std::vector<FaceKey>& keyed = s.keyed;
+  bool ties = false;
+  for (size_t i = 1; i < keyed.size() && !ties; ++i) ties = keyed[i].key == keyed[i - 1].key;
   const int32_t* comp = s.component.data();
-  std::sort(s.order.begin(), s.order.end(), [key, comp](uint32_t a, uint32_t b) {
-    return comp[a] != comp[b] ? comp[a] < comp[b] : key[a] < key[b];
-  });
+  s.order.resize(keyed.size());
+  if (ties) {
+    std::sort(keyed.begin(), keyed.end(), [comp](const FaceKey& a, const FaceKey& b) {
+      return comp[a.face] != comp[b.face] ? comp[a.face] < comp[b.face] : a.key < b.key;
+    });
+    for (size_t i = 0; i < keyed.size(); ++i) s.order[i] = keyed[i].face;
+    return;
+  }
+  s.count.assign(components + 1, 0);
+  for (const FaceKey& fk : keyed) ++s.count[uint32_t(comp[fk.face]) + 1];
+  for (uint32_t c = 1; c <= components; ++c) s.count[c] += s.count[c - 1];
+  for (const FaceKey& fk : keyed) s.order[s.count[uint32_t(comp[fk.face])]++] = fk.face;
+}
 
-  s.flipped.assign(F, 0);
-  s.face_visited.assign(F, 0);
-  s.vertex_visited.assign(V, 0);
-  uint8_t* face_done = s.face_visited.data();
-  uint8_t* vertex_done = s.vertex_visited.data();
-  const HalfEdges he{mesh.faces.data(), twin, s.flipped.data()};
-  for (uint32_t h = 0; h < 3 * F; ++h)
-    if (twin[h] < 0) vertex_done[he.start(h)] = vertex_done[he.end(h)] = 1;
-
-  const uint16_t* coords = mesh.coords.data();
-  out.reserve(size_t(F) * 5 + 16);
-  auto emit_vertex = [&](uint32_t v) {
-    const uint16_t* c = coords + 3 * size_t(v);
-    out.insert(out.end(), {token::kCoord0 + c[0], token::kCoord0 + c[1], token::kCoord0 + c[2]});
-  };
-  size_t subsequences = 0;
-  auto begin_subsequence = [&](uint32_t c) {
-    out.push_back(token::kB);
-    emit_vertex(he.tip(c));
-    emit_vertex(he.start(c));
-    emit_vertex(he.end(c));
-    vertex_done[he.start(c)] = vertex_done[he.end(c)] = 1;
-    ++subsequences;
-  };
-  auto done = [&](int32_t h) { return h < 0 || face_done[face_of(uint32_t(h))]; };
-
-  // Border-loop length as meto measures it. meto can loop forever on some inconsistently
-  // oriented regions; past a bound that no terminating walk reaches we call the loop unbounded.
-  const size_t step_limit = 6 * size_t(F) + 16;
-  auto loop_length = [&](uint32_t start, bool forward) -> size_t {
-    auto step = [&](uint32_t h) { return forward ? he.next(h) : he.prev(h); };
-    size_t length = 0, steps = 0;
-    uint32_t cur = start;
-    do {
-      ++length;
-      cur = step(cur);
-      while (!done(twin[cur])) {
-        cur = step(uint32_t(twin[cur]));
-        if (++steps > step_limit) return std::numeric_limits<size_t>::max();
-      }
-      if (++steps > step_limit) return std::numeric_limits<size_t>::max();
-    } while (cur != start);
-    return length;
-  };
-
-  s.stack.clear();
-  for (uint32_t f : s.order) {
-    if (face_done[f]) continue;
-    uint32_t c = first_halfedge(mesh, twin, f);
-    begin_subsequence(c);
-    bool first = true;
-    for (;;) {
-      face_done[face_of(c)] = 1;
-      if (!first) {
-        const uint32_t o = uint32_t(twin[c]);
-        if (he.start(c) != he.end(o) || he.end(c) != he.start(o)) s.flipped[face_of(c)] = 1;
-        emit_vertex(he.tip(c));
-      }
-      first = false;
-      const int32_t right = twin[he.next(c)], left = twin[he.prev(c)];
-      bool go_n;
-      if (!vertex_done[he.tip(c)] && right >= 0) {  // C: the tip is new (its right face always exists)
-        vertex_done[he.tip(c)] = 1;
-        go_n = true;
-      } else if (done(left) && done(right)) {  // E: resume the latest deferred branch, if any
-        while (!s.stack.empty() && face_done[face_of(uint32_t(s.stack.back()))]) s.stack.pop_back();
-        if (s.stack.empty()) break;
-        c = uint32_t(s.stack.back());
-        s.stack.pop_back();
-        begin_subsequence(c);
-        first = true;
-        continue;
-      } else if (done(left) || done(right)) {  // L or R: one way on
-        go_n = done(left);
-      } else {  // S: continue on one side, start the other later as a new sub-sequence
-        go_n = !policy_.shorter_loop_first ||
-               loop_length(uint32_t(right), true) < loop_length(uint32_t(left), false);
-        s.stack.push_back(go_n ? left : right);
-      }
-      out.push_back(go_n ? token::kN : token::kP);
-      c = uint32_t(go_n ? right : left);
+// s.keyed = the faces sorted by centroid key as meto's std::sort of face pointers sorts them.
+// std::sort on (key, face) pairs sees the same comparisons, so equal keys end up where meto puts
+// them. Without equal keys the order is unique: then one sort of packed 64-bit integers (key,
+// face) finds it faster (bins <= 1024: each coordinate sum fits 12 bits).
+void sort_by_centroid(const QuantizedMesh& mesh, TraversalScratch& s) {
+  const uint32_t F = uint32_t(mesh.face_count());
+  s.keyed.resize(F);
+  if (mesh.bins <= 1024 && F < (1u << 28)) {
+    s.packed.resize(F);
+    for (uint32_t f = 0; f < F; ++f) s.packed[f] = centroid_key(mesh, f, 12) << 28 | f;
+    std::sort(s.packed.begin(), s.packed.end());
+    bool ties = false;
+    for (uint32_t i = 1; i < F && !ties; ++i) ties = s.packed[i] >> 28 == s.packed[i - 1] >> 28;
+    if (!ties) {
+      for (uint32_t i = 0; i < F; ++i) s.keyed[i] = {s.packed[i] >> 28, uint32_t(s.packed[i] & ((1u << 28) - 1))};
+      return;
     }
   }
-  return subsequences;
+  for (uint32_t f = 0; f < F; ++f) s.keyed[f] = {centroid_key(mesh, f, 18), f};
+  std::sort(s.keyed.begin(), s.keyed.end(), [](const FaceKey& a, const FaceKey& b) { return a.key < b.key; });
+}
+
+// s.order = the order in which faces are tried as sub-sequence starts.
+void order_faces(FaceOrder rule, const QuantizedMesh& mesh, const int32_t* twin, TraversalScratch& s) {
+  const uint32_t F = uint32_t(mesh.face_count());
+  if (rule == FaceOrder::AsGiven) {
+    s.order.resize(F);
+    for (uint32_t f = 0; f < F; ++f) s.order[f] = f;
+    return;
+  }
+  // meto: by centroid, components labelled in that order, then by (component, centroid).
+  sort_by_centroid(mesh, s);
+  order_by_component(label_components(twin, s), s);
+}
+
+// One traversal over the whole mesh: emits the tokens and records flips, face by face.
+class Walk {
+ public:
+  Walk(const QuantizedMesh& mesh, const TraversalPolicy& policy, TraversalScratch& s, Tokens& out)
+      : mesh_(mesh), policy_(policy), s_(s), out_(out), twin_(s.twin.data()), step_limit_(6 * mesh.face_count() + 16) {
+    s.flipped.assign(mesh.face_count(), 0);
+    s.face_visited.assign(mesh.face_count(), 0);
+    s.vertex_visited.assign(mesh.vertex_count(), 0);
+    he_ = HalfEdges{mesh.faces.data(), s.flipped.data()};
+  }
+
+  // Every face, sub-sequences started in s.order. Returns the number of sub-sequences.
+  size_t run();
+
+  bool done(int32_t h) const { return h < 0 || s_.face_visited[face_of(uint32_t(h))]; }
+  int32_t twin(uint32_t h) const { return twin_[h]; }
+  // Whether h's twin lies in a face not visited yet.
+  bool crossable(uint32_t h) const { return !done(twin_[h]); }
+  size_t step_limit() const { return step_limit_; }
+
+ private:
+  void emit_vertex(uint32_t v) {
+    const uint16_t* c = &mesh_.coords[3 * size_t(v)];
+    out_.insert(out_.end(), {token::kCoord0 + c[0], token::kCoord0 + c[1], token::kCoord0 + c[2]});
+  }
+  void begin_subsequence(uint32_t c) {
+    out_.push_back(token::kB);
+    emit_vertex(he_.opposite(c));
+    emit_vertex(he_.start(c));
+    emit_vertex(he_.end(c));
+    s_.vertex_visited[he_.start(c)] = s_.vertex_visited[he_.end(c)] = 1;
+    ++subsequences_;
+  }
+  void visit_face(uint32_t f) { s_.face_visited[f] = 1; }
+  // Entering c's face across its twin: the face is flipped when it runs the same way as the twin.
+  void enter_face(uint32_t c) {
+    const uint32_t o = uint32_t(twin_[c]);
+    if (he_.start(c) != he_.end(o) || he_.end(c) != he_.start(o)) s_.flipped[face_of(c)] = 1;
+    emit_vertex(he_.opposite(c));
+  }
+  bool right_loop_shorter(uint32_t right, uint32_t left) const;
+  // The sub-sequence from start half-edge c, deferred S branches included.
+  void traverse_from(uint32_t c);
+
+  const QuantizedMesh& mesh_;
+  const TraversalPolicy& policy_;
+  TraversalScratch& s_;
+  Tokens& out_;
+  const int32_t* twin_;
+  size_t step_limit_;
+  HalfEdges he_{};
+  size_t subsequences_ = 0;
+};
+
+// Walks one border loop of the unvisited region, one border edge per advance(), as meto
+// measures loops. Every half-edge it visits lies in an unvisited face, and only visited faces
+// are ever flipped, so it steps with the plain next/previous. meto can loop forever on some
+// inconsistently oriented regions; past a bound that no terminating walk reaches we call the
+// loop unbounded.
+class LoopWalker {
+ public:
+  LoopWalker(const Walk& walk, uint32_t start, bool forward) : w_(walk), start_(start), cur_(start), forward_(forward) {}
+  bool running() const { return state_ == State::Running; }
+  bool closed() const { return state_ == State::Closed; }
+  size_t length() const { return length_; }
+  void advance() {
+    ++length_;
+    cur_ = step(cur_);
+    while (w_.crossable(cur_)) {
+      cur_ = step(uint32_t(w_.twin(cur_)));
+      if (++steps_ > w_.step_limit()) return void(state_ = State::Unbounded);
+    }
+    if (++steps_ > w_.step_limit()) return void(state_ = State::Unbounded);
+    if (cur_ == start_) state_ = State::Closed;
+  }
+
+ private:
+  enum class State { Running, Closed, Unbounded };
+  uint32_t step(uint32_t h) const { return forward_ ? next_of(h) : prev_of(h); }
+  const Walk& w_;
+  uint32_t start_, cur_;
+  bool forward_;
+  size_t length_ = 0, steps_ = 0;
+  State state_ = State::Running;
+};
+
+// meto's S rule: whether the loop ahead on the N side is shorter than the one on the P side
+// (an unbounded loop is longer than any other). Both are walked in step, so the cost is twice
+// the shorter loop, not the sum of both.
+bool Walk::right_loop_shorter(uint32_t right, uint32_t left) const {
+  LoopWalker r(*this, right, true), l(*this, left, false);
+  while (r.running() && l.running()) {
+    r.advance();
+    l.advance();
+  }
+  if (r.closed()) return !l.closed() || r.length() < l.length();
+  if (!r.running() || l.closed()) return false;  // r unbounded, or longer than l
+  while (r.running()) r.advance();  // l is unbounded: r is shorter if it closes at all
+  return r.closed();
+}
+
+void Walk::traverse_from(uint32_t c) {
+  uint8_t* face_done = s_.face_visited.data();
+  uint8_t* vertex_done = s_.vertex_visited.data();
+  begin_subsequence(c);
+  bool first = true;
+  for (;;) {
+    visit_face(face_of(c));
+    if (!first) enter_face(c);
+    first = false;
+    const int32_t right = twin_[he_.next(c)], left = twin_[he_.prev(c)];
+    bool go_n;
+    if (!vertex_done[he_.opposite(c)] && right >= 0) {  // C: the corner is new (its right face always exists)
+      vertex_done[he_.opposite(c)] = 1;
+      go_n = true;
+    } else if (done(left) && done(right)) {  // E: resume the latest deferred branch, if any
+      while (!s_.stack.empty() && face_done[face_of(uint32_t(s_.stack.back()))]) s_.stack.pop_back();
+      if (s_.stack.empty()) return;
+      c = uint32_t(s_.stack.back());
+      s_.stack.pop_back();
+      begin_subsequence(c);
+      first = true;
+      continue;
+    } else if (done(left) || done(right)) {  // L or R: one way on
+      go_n = done(left);
+    } else {  // S: continue on one side, start the other later as a new sub-sequence
+      go_n = !policy_.shorter_loop_first || right_loop_shorter(uint32_t(right), uint32_t(left));
+      s_.stack.push_back(go_n ? left : right);
+    }
+    out_.push_back(go_n ? token::kN : token::kP);
+    c = uint32_t(go_n ? right : left);
+  }
+}
+
+size_t Walk::run() {
+  const uint32_t F = uint32_t(mesh_.face_count());
+  for (uint32_t h = 0; h < 3 * F; ++h)  // border vertices count as visited (SPEC 3)
+    if (twin_[h] < 0) s_.vertex_visited[he_.start(h)] = s_.vertex_visited[he_.end(h)] = 1;
+  out_.reserve(size_t(F) * 5 + 16);
+  s_.stack.clear();
+  for (uint32_t f : s_.order)
+    if (!s_.face_visited[f]) traverse_from(start_halfedge(policy_.start_edge, mesh_, twin_, f));
+  return subsequences_;
+}
+
+}  // namespace
+
+HalfEdgeEncoder::HalfEdgeEncoder(TraversalPolicy policy)
+    : policy_(policy), scratch_(std::make_unique<detail::TraversalScratch>()) {}
+HalfEdgeEncoder::~HalfEdgeEncoder() = default;
+HalfEdgeEncoder::HalfEdgeEncoder(HalfEdgeEncoder&&) noexcept = default;
+HalfEdgeEncoder& HalfEdgeEncoder::operator=(HalfEdgeEncoder&&) noexcept = default;
+
+size_t HalfEdgeEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
+  detail::check_tokenizer_input(mesh);
+  out.clear();
+  if (mesh.face_count() == 0) return 0;
+  TraversalScratch& s = *scratch_;
+  build_twins(mesh.faces, mesh.vertex_count(), policy_.twins, s.twin, s.order, s.keys, s.count);
+  order_faces(policy_.face_order, mesh, s.twin.data(), s);
+  return Walk(mesh, policy_, s, out).run();
 }
 
 }  // namespace edgebench

@@ -19,8 +19,29 @@ constexpr int kBuckets = 4;  // degrees 0, 1, 2, 3 or more
 
 }  // namespace
 
+namespace detail {
+struct StripScratch {
+  std::vector<uint32_t> order, count, group, group_begin, degree;
+  std::vector<uint64_t> keys;
+  std::vector<uint8_t> visited;
+  std::array<std::vector<uint32_t>, kBuckets> buckets;
+};
+}  // namespace detail
+
+OptimizedEncoder::OptimizedEncoder() : scratch_(std::make_unique<detail::StripScratch>()) {}
+OptimizedEncoder::~OptimizedEncoder() = default;
+OptimizedEncoder::OptimizedEncoder(OptimizedEncoder&&) noexcept = default;
+OptimizedEncoder& OptimizedEncoder::operator=(OptimizedEncoder&&) noexcept = default;
+
 size_t OptimizedEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
   check_tokenizer_input(mesh);
+  StripScratch& s = *scratch_;
+  auto& order_ = s.order;
+  auto& group_ = s.group;
+  auto& group_begin_ = s.group_begin;
+  auto& degree_ = s.degree;
+  auto& visited_ = s.visited;
+  auto& buckets_ = s.buckets;
   out.clear();
   const uint32_t F = uint32_t(mesh.face_count());
   if (F == 0) return 0;
@@ -30,12 +51,12 @@ size_t OptimizedEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
 
   // Half-edges grouped by undirected edge; partners of h are the members of its group that
   // run the other way.
-  sort_halfedges_by_edge(mesh.faces, mesh.vertex_count(), order_, tmp_, count_);
+  sort_halfedges_by_edge(mesh.faces, mesh.vertex_count(), order_, s.keys, s.count);
   group_.assign(3 * size_t(F), 0);  // half-edge -> its group
   group_begin_.clear();
   for (uint32_t i = 0; i < order_.size();) {
     uint32_t j = i + 1;
-    while (j < order_.size() && same_edge(mesh.faces, order_[i], order_[j])) ++j;
+    while (j < order_.size() && s.keys[j] == s.keys[i]) ++j;
     for (uint32_t k = i; k < j; ++k) group_[order_[k]] = uint32_t(group_begin_.size());
     group_begin_.push_back(i);
     i = j;

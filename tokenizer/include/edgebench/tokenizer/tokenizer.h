@@ -7,7 +7,7 @@
 //   naive       9 coordinates per face, PolyGen ordering.
 //   edgerunner-opt  EdgeRunner's vocabulary and decoder, a walk that needs fewer sub-sequences.
 #pragma once
-#include <array>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -33,35 +33,49 @@ enum class TwinRule {
   OppositeDirectionOnly,  // edgerunner: pair only half-edges (s, e) and (e, s)
 };
 
+// The order in which faces are tried as the start of a new sub-sequence.
+enum class FaceOrder {
+  MetoCentroid,  // faces by centroid (y, z, x); components numbered in that order; by (component, centroid)
+  AsGiven,       // the mesh's own face order
+};
+
+// Which half-edge of a start face begins its sub-sequence.
+enum class StartEdge {
+  MetoBorderFirst,  // a border half-edge, else the one whose opposite corner is nearest its twin's
+  FaceFirst,        // half-edge 3f: the face's first corner is the opposite corner
+};
+
 struct TraversalPolicy {
   TwinRule twins = TwinRule::OppositeDirectionOnly;
   bool shorter_loop_first = false;  // meto: at S, continue on the side with the shorter border loop
+  FaceOrder face_order = FaceOrder::MetoCentroid;
+  StartEdge start_edge = StartEdge::MetoBorderFirst;
 
   static TraversalPolicy edgerunner() { return {TwinRule::OppositeDirectionOnly, false}; }
   static TraversalPolicy meto() { return {TwinRule::FirstTwoAnyWinding, true}; }
 };
 
+namespace detail {
+struct TraversalScratch;
+struct StripScratch;
+}  // namespace detail
+
 // Reusable encoder: keeps its buffers between calls, so encoding many meshes allocates only
-// when a mesh is larger than every earlier one. Cost: O(V + F log F) (two face sorts).
-// The mesh must be clean (no face with a repeated vertex, no duplicate face); indices must be
-// in range. Throws MeshError otherwise.
+// when a mesh is larger than every earlier one. Cost: O(V + F log F) (one sort of the faces by
+// centroid; MetoCentroid only). The mesh must be clean (no face with a repeated vertex, no
+// duplicate face); indices must be in range. Throws MeshError otherwise.
 class HalfEdgeEncoder {
  public:
-  explicit HalfEdgeEncoder(TraversalPolicy policy = TraversalPolicy::edgerunner()) : policy_(policy) {}
+  explicit HalfEdgeEncoder(TraversalPolicy policy = TraversalPolicy::edgerunner());
+  ~HalfEdgeEncoder();
+  HalfEdgeEncoder(HalfEdgeEncoder&&) noexcept;
+  HalfEdgeEncoder& operator=(HalfEdgeEncoder&&) noexcept;
   // Appends nothing else: `out` is cleared first. Returns the number of sub-sequences.
   size_t encode(const QuantizedMesh& mesh, Tokens& out);
 
  private:
-  struct Scratch {
-    std::vector<int32_t> twin;
-    std::vector<uint32_t> order, tmp, count;
-    std::vector<uint64_t> key;
-    std::vector<int32_t> component;
-    std::vector<uint8_t> face_visited, vertex_visited, flipped;
-    std::vector<int32_t> stack;
-  };
   TraversalPolicy policy_;
-  Scratch s_;
+  std::unique_ptr<detail::TraversalScratch> scratch_;
 };
 
 // edgerunner-opt's encoder (traversal_opt.cpp): greedy generalized strips, lowest unvisited
@@ -69,12 +83,14 @@ class HalfEdgeEncoder {
 // winding. Cost: O(V + F). Returns the number of sub-sequences.
 class OptimizedEncoder {
  public:
+  OptimizedEncoder();
+  ~OptimizedEncoder();
+  OptimizedEncoder(OptimizedEncoder&&) noexcept;
+  OptimizedEncoder& operator=(OptimizedEncoder&&) noexcept;
   size_t encode(const QuantizedMesh& mesh, Tokens& out);
 
  private:
-  std::vector<uint32_t> order_, tmp_, count_, group_, group_begin_, degree_;
-  std::vector<uint8_t> visited_;
-  std::array<std::vector<uint32_t>, 4> buckets_;
+  std::unique_ptr<detail::StripScratch> scratch_;
 };
 
 // --- decoding --------------------------------------------------------------------------------

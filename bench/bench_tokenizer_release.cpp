@@ -1,0 +1,171 @@
+// edgebench's meto-mode encoder and EdgeRunner decoder against the public EdgeRunner release's
+// C++ engine (meto's Engine_LR_ABSCO), side by side in one process, one thread, on the same
+// prepared meshes. Built only when CMake is given a checkout of the release
+// (-DEDGEBENCH_METO_RELEASE=/path/to/EdgeRunner): bench/bench_tokenizer_release.sh does that and
+// skips cleanly without one. Nothing of the release is copied here: its header is included
+// from the user's checkout.
+//
+// Before timing, every mesh is encoded by the release in a child process (the release can loop
+// forever on some inconsistently wound meshes; such meshes, and any whose tokens differ from
+// ours, are reported and left out of the timing).
+//
+// Usage: bench_tokenizer_release [CORPUS_DIR] [PASSES]   (default: the development corpus, 7)
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <meto/engine_lr_absco.h>
+#include <string>
+#include <vector>
+
+#include "edgebench/core/load_isolated.h"
+#include "edgebench/metrics/corpus.h"
+#include "edgebench/tokenizer/token_file.h"
+#include "edgebench/tokenizer/tokenizer.h"
+
+namespace eb = edgebench;
+
+namespace {
+
+struct ReleaseInput {
+  std::vector<std::vector<float>> vertices;
+  std::vector<std::vector<int>> triangles;
+};
+
+// Bin centres in [-1, 1]: the release quantizes them back to the same bins.
+ReleaseInput release_input(const eb::QuantizedMesh& m) {
+  ReleaseInput in;
+  for (size_t v = 0; v < m.vertex_count(); ++v) {
+    std::vector<float> p(3);
+    for (int a = 0; a < 3; ++a) p[a] = float((float(m.coords[3 * v + a]) + 0.5) / m.bins * 2 - 1);
+    in.vertices.push_back(p);
+  }
+  for (size_t f = 0; f < m.face_count(); ++f)
+    in.triangles.push_back({int(m.faces[3 * f]), int(m.faces[3 * f + 1]), int(m.faces[3 * f + 2])});
+  return in;
+}
+
+// 0: the release's tokens equal `expected`; 1: they differ; 2: it did not finish in 5 s.
+int check_in_child(const ReleaseInput& in, const eb::Tokens& expected) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    Engine_LR_ABSCO engine(eb::token::kDefaultBins, false);
+    const auto tokens = std::get<0>(engine.encode(in.vertices, in.triangles));
+    _exit(std::vector<int32_t>(tokens.begin(), tokens.end()) == expected ? 0 : 1);
+  }
+  for (int waited_ms = 0; waited_ms < 5000; waited_ms += 1) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+    usleep(1000);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return 2;
+}
+
+template <typename Fn>
+double seconds(Fn&& fn) {
+  const auto t0 = std::chrono::steady_clock::now();
+  fn();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string dir = argc > 1 ? argv[1] : EDGEBENCH_CORPUS;
+  const int passes = argc > 2 ? std::max(1, std::atoi(argv[2])) : 7;
+  if (!std::filesystem::is_directory(dir)) {
+    std::fprintf(stderr, "corpus %s missing: run scripts/fetch-corpus.sh\n", dir.c_str());
+    return 1;
+  }
+  eb::IsolationOptions isolation;  // other corpora hold files that crash assimp in process
+  isolation.worker_command = {(std::filesystem::path(argv[0]).parent_path() / "edgebench-load-worker").string()};
+  const eb::MeshLoader loader(isolation);
+  eb::CorpusOptions options;
+  options.loader = &loader;
+  const eb::Corpus corpus = eb::load_corpus(eb::collect_mesh_files({dir}), options);
+
+  std::vector<const eb::QuantizedMesh*> meshes;
+  std::vector<std::string> paths;
+  std::vector<ReleaseInput> inputs;
+  std::vector<eb::Tokens> ours, release_tokens;
+  size_t differ = 0, hang = 0, faces = 0;
+  eb::HalfEdgeEncoder meto(eb::TraversalPolicy::meto());
+  for (const auto& cm : corpus.meshes) {
+    eb::Tokens t;
+    meto.encode(cm.mesh.quantized, t);
+    ReleaseInput in = release_input(cm.mesh.quantized);
+    const eb::Tokens raw = eb::to_raw_ids(eb::TokenizerKind::Meto, t);
+    const int verdict = check_in_child(in, raw);
+    if (verdict != 0) {
+      (verdict == 1 ? differ : hang) += 1;
+      std::fprintf(stderr, "left out (%s): %s\n", verdict == 1 ? "tokens differ" : "release does not finish",
+                   cm.path.c_str());
+      continue;
+    }
+    meshes.push_back(&cm.mesh.quantized);
+    paths.push_back(cm.path);
+    faces += cm.mesh.quantized.face_count();
+    inputs.push_back(std::move(in));
+    release_tokens.emplace_back(raw.begin(), raw.end());
+    ours.push_back(std::move(t));
+  }
+  std::printf("corpus %s: %zu meshes, %zu faces timed (%zu left out: %zu differ, %zu do not finish in the release)\n",
+              dir.c_str(), meshes.size(), faces, differ + hang, differ, hang);
+
+  Engine_LR_ABSCO engine(eb::token::kDefaultBins, false);
+  std::vector<double> our_enc, rel_enc, our_dec, rel_dec;
+  eb::Tokens scratch;
+  size_t sink = 0;
+  for (int p = 0; p < passes; ++p) {  // interleaved, so drifts of a shared machine hit both
+    our_enc.push_back(seconds([&] {
+      for (const auto* m : meshes) sink += meto.encode(*m, scratch);
+    }));
+    rel_enc.push_back(seconds([&] {
+      for (const auto& in : inputs) sink += std::get<0>(engine.encode(in.vertices, in.triangles)).size();
+    }));
+    our_dec.push_back(seconds([&] {
+      for (const auto& t : ours) sink += eb::decode_edgerunner(t).mesh.faces.size();
+    }));
+    rel_dec.push_back(seconds([&] {
+      for (const auto& t : release_tokens)
+        sink += std::get<1>(engine.decode(t)).size();  // by value, as the release takes it
+    }));
+  }
+  // Where the ratio is lowest: per-mesh times, best of 3 each.
+  std::vector<std::pair<double, size_t>> per_mesh;
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    double ours_s = 1e9, release_s = 1e9;
+    for (int k = 0; k < 3; ++k) {
+      ours_s = std::min(ours_s, seconds([&] { sink += meto.encode(*meshes[i], scratch); }));
+      release_s = std::min(release_s, seconds([&] {
+        sink += std::get<0>(engine.encode(inputs[i].vertices, inputs[i].triangles)).size();
+      }));
+    }
+    per_mesh.emplace_back(release_s / ours_s, i);
+  }
+  std::sort(per_mesh.begin(), per_mesh.end());
+  std::printf("lowest encode ratios (per mesh, best of 3):\n");
+  for (size_t k = 0; k < std::min<size_t>(3, per_mesh.size()); ++k)
+    std::printf("  %.1fx  %zu faces  %s\n", per_mesh[k].first, meshes[per_mesh[k].second]->face_count(),
+                paths[per_mesh[k].second].c_str());
+  auto row = [&](const char* what, const std::vector<double>& a, const std::vector<double>& b) {
+    std::printf("%-7s edgebench %8.2f ms (%6.2f M faces/s)  release %8.2f ms (%5.2f M faces/s)  ratio %.1fx\n", what,
+                1e3 * median(a), faces / median(a) / 1e6, 1e3 * median(b), faces / median(b) / 1e6,
+                median(b) / median(a));
+  };
+  std::printf("medians of %d interleaved passes, one thread:\n", passes);
+  row("encode", our_enc, rel_enc);
+  row("decode", our_dec, rel_dec);
+  return sink == 0 ? 1 : 0;
+}
