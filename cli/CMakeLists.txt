@@ -8,6 +8,7 @@ add_executable(edgebench
   cmd_report.cpp
   cmd_render_forward.cpp
   run_app.cpp
+  tokenizer_options.cpp
 )
 target_link_libraries(edgebench PRIVATE edgebench_reports edgebench_eval edgebench_prep edgebench_metrics edgebench_tokenizer edgebench_core
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "tokenizer_options.h"
 #include "edgebench/core/write.h"
 #include "edgebench/tokenizer/token_file.h"
 
@@ -16,14 +17,14 @@ void add_detokenize(CLI::App& app) {
   auto* cmd = app.add_subcommand("detokenize", "Decode a token file (.json or .npy) into a mesh");
   cmd->add_option("tokens", args->in, "token file")->required();
   cmd->add_option("--out", args->out, "output mesh (.obj or .ply)")->required();
-  cmd->add_option("--tokenizer", args->tokenizer, "override the file's tokenizer (needed for .npy; default edgerunner)");
+  cmd->add_option("--tokenizer", args->tokenizer, "override the file's tokenizer (needed for .npy): " + tokenizer_option_help("edgerunner"));
   cmd->add_flag("--partial", args->partial, "on an invalid sequence, write what decoded before the error");
   cmd->add_flag("--raw", args->raw, "the file holds the public code's raw ids");
   cmd->callback([args] {
     std::optional<TokenizerKind> kind;
     if (!args->tokenizer.empty()) {
       kind = parse_tokenizer_name(args->tokenizer);
-      if (!kind) throw CLI::ValidationError("--tokenizer", "unknown tokenizer '" + args->tokenizer + "'");
+      if (!kind) throw CLI::ValidationError("--tokenizer", unknown_tokenizer_message(args->tokenizer));
     }
     TokenFile file = read_token_file(args->in, kind, args->raw);
     DecodeResult r = detokenize(file.tokenizer, file.tokens, file.bins);

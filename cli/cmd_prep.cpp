@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "tokenizer_options.h"
 #include "edgebench/prep/pipeline.h"
 
 namespace edgebench::cli {
@@ -43,7 +44,7 @@ void add_prep(CLI::App& app) {
   cmd->add_option("--shard-index", a->part_index, "this part of a split run (also SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX)");
   cmd->add_option("--num-shards", a->part_count, "number of parts (also SLURM_ARRAY_TASK_COUNT, EDGEBENCH_NUM_PARTS)");
   cmd->add_option("--augment", a->augment, "augmented variants per mesh besides the original (default 0)");
-  cmd->add_option("--tokenizer", a->tokenizer, "edgerunner (default), meto, amt or naive");
+  cmd->add_option("--tokenizer", a->tokenizer, tokenizer_option_help("edgerunner; overrides the config's tokenizer"));
   cmd->add_option("--max-faces", a->max_faces, "skip meshes with more faces after cleaning (default 4000)");
   cmd->add_option("--points", a->points, "surface samples per sample (default 8192)");
   cmd->add_flag("--resume", a->options.resume, "continue a killed run: keep finished shards, redo the rest");

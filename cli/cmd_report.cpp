@@ -1,10 +1,11 @@
-// edgebench report table1 --input DIR|MANIFEST --out OUT [--tokenizers amt,edgerunner,meto,naive]
+// edgebench report table1 --input DIR|MANIFEST --out OUT [--tokenizers LIST]
 // edgebench report compare --baseline BASE.json --current CUR.json [--rules RULES.json]
 //                          [--markdown OUT.md] [--json OUT.json]
 #include <cstdio>
 #include <fstream>
 
 #include "commands.h"
+#include "tokenizer_options.h"
 #include "edgebench/reports/compare.h"
 #include "edgebench/reports/eval_report.h"
 #include "edgebench/reports/table1.h"
@@ -17,24 +18,17 @@ void add_report(CLI::App& app) {
 
   struct Table1Args {
     Table1Options options;
-    std::vector<std::string> tokenizers{"amt", "edgerunner", "meto", "naive", "edgerunner-opt"};
     size_t max_faces = 4000;
   };
   auto t = std::make_shared<Table1Args>();
   auto* table1 = report->add_subcommand("table1", "The paper's Table 1 measured on your meshes (table1.md, table1.json, index.html)");
   table1->add_option("--input", t->options.input, "folder of meshes (searched recursively) or mesh files")->required();
   table1->add_option("--out", t->options.out_dir, "output folder")->required();
-  table1->add_option("--tokenizers", t->tokenizers, "comma-separated")->delimiter(',')->capture_default_str();
+  add_tokenizers_option(table1, t->options.tokenizers);
   table1->add_option("--max-faces", t->max_faces, "skip meshes with more faces after cleaning")->capture_default_str();
   table1->add_option("--timing-seconds", t->options.timing_seconds, "minimum timed time per tokenizer")->capture_default_str();
   table1->add_option("--threads", t->options.threads, "loading threads (0 = all)");
   table1->callback([t] {
-    t->options.tokenizers.clear();
-    for (const auto& name : t->tokenizers) {
-      auto k = parse_tokenizer_name(name);
-      if (!k) throw CLI::ValidationError("--tokenizers", "unknown tokenizer '" + name + "'");
-      t->options.tokenizers.push_back(*k);
-    }
     CorpusOptions corpus_options;
     corpus_options.loader = &isolated_loader();
     corpus_options.max_faces = t->max_faces;

@@ -1,17 +1,18 @@
-// edgebench stats --tokenizer LIST --input DIR_OR_FILES... --json OUT.json
+// edgebench stats --tokenizers LIST --input DIR_OR_FILES... --json OUT.json
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "tokenizer_options.h"
 #include "edgebench/metrics/tokenizer_stats.h"
 
 namespace edgebench::cli {
 
 void add_stats(CLI::App& app) {
   struct Args {
-    std::vector<std::string> tokenizers{"amt", "edgerunner", "meto", "naive", "edgerunner-opt"};
+    std::vector<TokenizerKind> kinds;
     std::vector<std::string> inputs;
     std::string json;
     size_t min_faces = 1, max_faces = 4000;
@@ -20,7 +21,7 @@ void add_stats(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("stats", "Tokenizer statistics (paper Table 1) over meshes");
-  cmd->add_option("--tokenizer", args->tokenizers, "comma-separated tokenizers")->delimiter(',')->capture_default_str();
+  add_tokenizers_option(cmd, args->kinds);
   cmd->add_option("--input", args->inputs, "mesh files and folders (searched recursively)")->required();
   cmd->add_option("--json", args->json, "write the statistics as JSON");
   cmd->add_option("--min-faces", args->min_faces, "skip meshes with fewer faces after cleaning")->capture_default_str();
@@ -30,12 +31,7 @@ void add_stats(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "threads for loading (encoding is timed on one thread; 0 = all)");
   cmd->add_option("--timing-seconds", args->timing, "minimum time per tokenizer's timed passes")->capture_default_str();
   cmd->callback([args] {
-    std::vector<TokenizerKind> kinds;
-    for (const auto& name : args->tokenizers) {
-      auto k = parse_tokenizer_name(name);
-      if (!k) throw CLI::ValidationError("--tokenizer", "unknown tokenizer '" + name + "'");
-      kinds.push_back(*k);
-    }
+    const std::vector<TokenizerKind>& kinds = args->kinds;
     const auto files = collect_mesh_files(args->inputs);
     std::fprintf(stderr, "edgebench stats: loading %zu files...\n", files.size());
     CorpusOptions options{{args->bound, args->bins}, args->min_faces, args->max_faces, args->threads, &isolated_loader()};

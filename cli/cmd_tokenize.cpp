@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "tokenizer_options.h"
 #include "edgebench/core/load.h"
 #include "edgebench/tokenizer/token_file.h"
 
@@ -16,8 +17,8 @@ void add_tokenize(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("tokenize", "Tokenize one mesh file (loaded, cleaned, normalized, quantized as SPEC 1)");
-  cmd->add_option("--tokenizer", args->tokenizer, "edgerunner, meto, amt or naive")->capture_default_str();
-  cmd->add_option("--bins", args->bins, "quantization bins (edgerunner, meto, naive)")->capture_default_str()->check(CLI::Range(2, token::kMaxBins));
+  cmd->add_option("--tokenizer", args->tokenizer, tokenizer_option_help("edgerunner"));
+  cmd->add_option("--bins", args->bins, "quantization bins (amt always uses its own 128)")->capture_default_str()->check(CLI::Range(2, token::kMaxBins));
   cmd->add_option("--bound", args->bound, "normalization bound")->capture_default_str();
   cmd->add_option("mesh", args->mesh, "input mesh (any format assimp reads)")->required();
   cmd->add_option("--out", args->out, "output .json (tokens + statistics) or .npy (int16)")->required();
@@ -25,20 +26,24 @@ void add_tokenize(CLI::App& app) {
   cmd->add_flag("--bos-eos", args->bos_eos, "wrap the sequence in BOS ... EOS");
   cmd->callback([args] {
     auto kind = parse_tokenizer_name(args->tokenizer);
-    if (!kind) throw CLI::ValidationError("--tokenizer", "unknown tokenizer '" + args->tokenizer + "'");
+    if (!kind) throw CLI::ValidationError("--tokenizer", unknown_tokenizer_message(args->tokenizer));
     PreparedMesh prepared = prepare_mesh(isolated_loader().load(args->mesh, {.keep_attributes = false}), {args->bound, args->bins});
-    TokenizedMesh t = tokenize(*kind, prepared);
-    TokenFile file{*kind, *kind == TokenizerKind::Amt ? kAmtBins : args->bins, std::move(t.tokens), {}};
+    const QuantizedMesh input = tokenizer_input(*kind, prepared);
+    TokenizedMesh t = encode_mesh(*kind, input);
+    const SequenceStats q = sequence_stats(*kind, t, input);
     nlohmann::json stats = {
         {"source", args->mesh},
         {"faces", t.faces},
-        {"vertices", tokenizer_input(*kind, prepared).vertex_count()},
-        {"tokens", file.tokens.size()},
+        {"vertices", t.vertices},
+        {"tokens", t.tokens.size()},
         {"subsequences", t.subsequences},
-        {"compression_ratio", t.faces ? double(file.tokens.size()) / (9.0 * double(t.faces)) : 0.0},
-        {"tokens_per_face", t.faces ? double(file.tokens.size()) / double(t.faces) : 0.0},
+        {"flipped_faces", t.flipped_faces},
+        {"compression_ratio", q.compression_ratio},
+        {"tokens_per_face", q.tokens_per_face},
+        {"roundtrip_exact", q.roundtrip_exact},
         {"collapsed_by_quantization", prepared.requantize.degenerate_faces + prepared.requantize.duplicate_faces},
     };
+    TokenFile file{*kind, t.bins, std::move(t.tokens), {}};
     file.stats_json = stats.dump();
     if (args->bos_eos) {
       file.tokens.insert(file.tokens.begin(), token::kBos);

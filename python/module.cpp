@@ -27,7 +27,7 @@ namespace {
 
 TokenizerKind tokenizer_kind(const std::string& name) {
   auto k = parse_tokenizer_name(name);
-  if (!k) throw py::value_error("unknown tokenizer '" + name + "' (edgerunner, meto, amt, naive)");
+  if (!k) throw py::value_error(unknown_tokenizer_message(name));
   return *k;
 }
 
@@ -183,18 +183,17 @@ py::dict stats_py(const py::array& vertices, const py::array& faces, const std::
   } catch (const MeshError& e) {
     throw py::value_error(e.what());
   }
-  const DecodeResult d = detokenize(kind, t.tokens, kind == TokenizerKind::Amt ? kAmtBins : bins);
-  const QuantizedMesh input = tokenizer_input(kind, p);
+  const SequenceStats q = sequence_stats(kind, t, tokenizer_input(kind, p));
   py::dict out;
   out["faces"] = t.faces;
-  out["vertices"] = input.vertex_count();
+  out["vertices"] = t.vertices;
   out["tokens"] = t.tokens.size();
   out["subsequences"] = t.subsequences;
-  out["compression_ratio"] = t.faces ? double(t.tokens.size()) / (9.0 * double(t.faces)) : 0.0;
-  out["tokens_per_face"] = t.faces ? double(t.tokens.size()) / double(t.faces) : 0.0;
-  out["roundtrip_exact"] = d.ok() && same_triangles(d.mesh, input, false);
-  out["orientation_preserved"] = kind == TokenizerKind::Amt ? py::object(py::none())
-                                                            : py::object(py::bool_(d.ok() && same_triangles(d.mesh, input, true)));
+  out["flipped_faces"] = t.flipped_faces;
+  out["compression_ratio"] = q.compression_ratio;
+  out["tokens_per_face"] = q.tokens_per_face;
+  out["roundtrip_exact"] = q.roundtrip_exact;
+  out["orientation_preserved"] = q.orientation_preserved ? py::object(py::bool_(*q.orientation_preserved)) : py::object(py::none());
   return out;
 }
 

@@ -1,10 +1,12 @@
 // Round trips on the development corpus: real artist-made meshes (../shared/CORPUS.md).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
 #include "edgebench/core/load.h"
+#include "edgebench/core/load_isolated.h"
 #include "edgebench/metrics/tokenizer_stats.h"
 
 namespace edgebench {
@@ -50,17 +52,68 @@ TEST_F(DevelopmentCorpus, EdgeRunnerPreservesOrientationAndMetoFlipsSome) {
   EXPECT_LT(*meto.orientation_preserved_rate, 1.0) << "the release flips faces on real assets";
 }
 
-TEST_F(DevelopmentCorpus, EdgeRunnerOptNeedsFewerSubsequencesThanMetoAndFewerTokensThanAmt) {
+// edgerunner-opt's claim (issue 19): on the whole corpus at least 25% fewer sub-sequences than
+// meto, on no mesh more than meto or edgerunner, every sequence decoded by the standard
+// detokenizer, the winding kept wherever no face was flipped, fewer tokens than AMT.
+void expect_edgerunner_opt_bound(const Corpus& corpus) {
+  OptimizedEncoder opt;
+  HalfEdgeEncoder meto(TraversalPolicy::meto()), edgerunner(TraversalPolicy::edgerunner());
+  Tokens t, other;
+  size_t opt_total = 0, meto_total = 0, kept_winding = 0;
+  for (const auto& m : corpus.meshes) {
+    const QuantizedMesh& q = m.mesh.quantized;
+    const size_t s = opt.encode(q, t);
+    const size_t s_meto = meto.encode(q, other);
+    ASSERT_LE(s, s_meto) << m.path;
+    ASSERT_LE(s, edgerunner.encode(q, other)) << m.path;
+    const DecodeResult d = decode_edgerunner(t);
+    ASSERT_TRUE(d.ok() && same_triangles(d.mesh, q, false)) << m.path;
+    if (opt.flipped_faces() == 0) {
+      ASSERT_TRUE(same_triangles(d.mesh, q, true)) << m.path;
+      ++kept_winding;
+    }
+    opt_total += s;
+    meto_total += s_meto;
+  }
+  EXPECT_LE(double(opt_total), 0.75 * double(meto_total)) << opt_total << " vs meto " << meto_total;
   const StatsOptions once{.min_timing_seconds = 0};
-  const TokenizerStats opt = measure_tokenizer(TokenizerKind::EdgeRunnerOpt, corpus(), once);
-  const TokenizerStats meto = measure_tokenizer(TokenizerKind::Meto, corpus(), once);
-  const TokenizerStats amt = measure_tokenizer(TokenizerKind::Amt, corpus(), once);
-  EXPECT_EQ(opt.roundtrip_exact_rate, 1.0) << "decoded by the standard EdgeRunner detokenizer";
-  ASSERT_TRUE(opt.orientation_preserved_rate);
-  EXPECT_EQ(*opt.orientation_preserved_rate, 1.0);
-  EXPECT_LE(opt.subsequences_mean, 0.75 * meto.subsequences_mean);
-  EXPECT_LT(opt.compression_ratio_mean, amt.compression_ratio_mean);
-  EXPECT_LT(opt.compression_ratio_total, amt.compression_ratio_total);
+  const TokenizerStats o = measure_tokenizer(TokenizerKind::EdgeRunnerOpt, corpus, once);
+  const TokenizerStats amt = measure_tokenizer(TokenizerKind::Amt, corpus, once);
+  EXPECT_LT(o.compression_ratio_mean, amt.compression_ratio_mean);
+  EXPECT_LT(o.compression_ratio_total, amt.compression_ratio_total);
+  std::printf("%zu meshes: edgerunner-opt %zu sub-sequences, meto %zu (%.1f%% fewer); winding kept on %zu\n",
+              corpus.meshes.size(), opt_total, meto_total, 100.0 * (1.0 - double(opt_total) / double(meto_total)),
+              kept_winding);
+}
+
+TEST_F(DevelopmentCorpus, EdgeRunnerOptNeedsFewerSubsequencesThanMetoAndFewerTokensThanAmt) {
+  expect_edgerunner_opt_bound(corpus());
+}
+
+// The same on the other corpora (docs/CORPUS2.md: scripts/fetch-corpus.sh --second, --third),
+// loaded in helper processes (their files include some that crash assimp). Skipped when absent;
+// EDGEBENCH_OTHER_CORPORA=DIR[:DIR...] names others.
+TEST(OtherCorpora, EdgeRunnerOptNeedsFewerSubsequencesThanMeto) {
+  const char* env = std::getenv("EDGEBENCH_OTHER_CORPORA");
+  std::string list = env ? env : std::string(EDGEBENCH_CORPUS) + "2:" + EDGEBENCH_CORPUS + "3";
+  IsolationOptions isolation;
+  isolation.worker_command = {(fs::path(EDGEBENCH_CLI).parent_path() / "edgebench-load-worker").string()};
+  const MeshLoader loader(isolation);
+  size_t checked = 0;
+  for (size_t begin = 0; begin <= list.size();) {
+    const size_t end = std::min(list.find(':', begin), list.size());
+    const std::string dir = list.substr(begin, end - begin);
+    begin = end + 1;
+    if (dir.empty() || !fs::is_directory(dir)) continue;
+    CorpusOptions options;
+    options.loader = &loader;
+    const Corpus c = load_corpus(collect_mesh_files({dir}), options);
+    ASSERT_GT(c.meshes.size(), 100u) << dir;
+    SCOPED_TRACE(dir);
+    expect_edgerunner_opt_bound(c);
+    ++checked;
+  }
+  if (checked == 0) GTEST_SKIP() << "no other corpus present (scripts/fetch-corpus.sh --second / --third)";
 }
 
 TEST_F(DevelopmentCorpus, EdgeRunnerTokenCountIs4FPlus6S) {

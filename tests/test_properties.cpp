@@ -48,6 +48,28 @@ TEST(Properties, EdgeRunnerOptDecodesWithTheStandardDetokenizer) {
     RC_ASSERT(validate_sequence(t).valid);
     const DecodeResult d = decode_edgerunner(t);
     RC_ASSERT(d.ok());
+    RC_ASSERT(same_triangles(d.mesh, m, false));
+    RC_ASSERT(same_triangles(d.mesh, m, true) == (enc.flipped_faces() == 0));
+  }));
+}
+
+TEST(Properties, EdgeRunnerOptIsNeverWorseThanMetoOrEdgeRunner) {
+  EXPECT_TRUE(rc::check("edgerunner-opt <= meto, edgerunner per mesh", [] {
+    const QuantizedMesh m = generated_mesh();
+    Tokens t;
+    const size_t opt = OptimizedEncoder().encode(m, t);
+    RC_ASSERT(opt <= HalfEdgeEncoder(TraversalPolicy::meto()).encode(m, t));
+    RC_ASSERT(opt <= HalfEdgeEncoder(TraversalPolicy::edgerunner()).encode(m, t));
+  }));
+}
+
+TEST(Properties, StripsKeepEveryFacesWinding) {
+  EXPECT_TRUE(rc::check("strips round trip with winding", [] {
+    const QuantizedMesh m = generated_mesh();
+    Tokens t;
+    StripEncoder().encode(m, t);
+    const DecodeResult d = decode_edgerunner(t);
+    RC_ASSERT(d.ok());
     RC_ASSERT(same_triangles(d.mesh, m, true));
   }));
 }

@@ -94,9 +94,9 @@ TEST(RoundTrip, EveryTokenizerGivesBackTheTriangleSet) {
   }
 }
 
-TEST(EdgeRunnerOpt, RoundTripsEveryShapeWithTheStandardDecoder) {
+TEST(EdgeRunnerOpt, StripsRoundTripEveryShapeWithTheirWinding) {
   for (const auto& c : shapes()) {
-    OptimizedEncoder enc;
+    StripEncoder enc;
     Tokens t;
     const size_t s = enc.encode(c.mesh, t);
     EXPECT_EQ(t.size(), 4 * c.mesh.face_count() + 6 * s) << c.name;
@@ -105,7 +105,25 @@ TEST(EdgeRunnerOpt, RoundTripsEveryShapeWithTheStandardDecoder) {
     EXPECT_TRUE(same_triangles(d.mesh, c.mesh, true)) << c.name;
   }
   Tokens cube;
-  EXPECT_EQ(OptimizedEncoder().encode(cube_quantized(), cube), 1u) << "a cube is one strip";
+  EXPECT_EQ(StripEncoder().encode(cube_quantized(), cube), 1u) << "a cube is one strip";
+}
+
+// The fewest sub-sequences of its three walks; the winding is kept unless meto's walk won by
+// flipping faces, and then the flips are counted.
+TEST(EdgeRunnerOpt, TakesTheWalkWithTheFewestSubsequences) {
+  for (const auto& c : shapes()) {
+    OptimizedEncoder opt;
+    Tokens t, other;
+    const size_t s = opt.encode(c.mesh, t);
+    EXPECT_EQ(t.size(), 4 * c.mesh.face_count() + 6 * s) << c.name;
+    EXPECT_LE(s, StripEncoder().encode(c.mesh, other)) << c.name;
+    EXPECT_LE(s, HalfEdgeEncoder(TraversalPolicy::edgerunner()).encode(c.mesh, other)) << c.name;
+    EXPECT_LE(s, HalfEdgeEncoder(TraversalPolicy::meto()).encode(c.mesh, other)) << c.name;
+    const DecodeResult d = decode_edgerunner(t);
+    ASSERT_TRUE(d.ok()) << c.name;
+    EXPECT_TRUE(same_triangles(d.mesh, c.mesh, false)) << c.name;
+    EXPECT_EQ(same_triangles(d.mesh, c.mesh, true), opt.flipped_faces() == 0) << c.name;
+  }
 }
 
 TEST(EdgeRunner, EveryFaceKeepsItsOrientation) {

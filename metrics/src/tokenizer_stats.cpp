@@ -43,28 +43,23 @@ TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const
   } else {
     for (const auto& m : corpus.meshes) inputs.push_back(&m.mesh.quantized);
   }
-  Encoder encode = make_encoder(kind);
-  Tokens tokens;
   size_t exact = 0, oriented = 0, subsequences_total = 0;
   double ratio_sum = 0, tokens_per_face_sum = 0;
   for (size_t i = 0; i < inputs.size(); ++i) {
-    const QuantizedMesh& m = *inputs[i];
-    const size_t subsequences = encode(m, tokens);
-    const size_t f = m.face_count();
-    if (f == 0) continue;  // AMT's own cleaning can empty a mesh
+    const TokenizedMesh t = encode_mesh(kind, *inputs[i]);
+    if (t.faces == 0) continue;  // AMT's own cleaning can empty a mesh
+    const SequenceStats q = sequence_stats(kind, t, *inputs[i]);
     ++s.meshes;
-    s.faces_total += f;
-    s.tokens_total += tokens.size();
-    subsequences_total += subsequences;
-    ratio_sum += double(tokens.size()) / (9.0 * double(f));
-    tokens_per_face_sum += double(tokens.size()) / double(f);
-    s.per_mesh_tokens_per_face.push_back(double(tokens.size()) / double(f));
-    s.per_mesh_subsequences.push_back(double(subsequences));
-    DecodeResult d = detokenize(kind, tokens, m.bins);
-    const bool same = d.ok() && same_triangles(d.mesh, m, false);
-    exact += same;
-    oriented += same && same_triangles(d.mesh, m, true);
-    if (!same) s.roundtrip_failures.push_back(corpus.meshes[i].path);
+    s.faces_total += t.faces;
+    s.tokens_total += t.tokens.size();
+    subsequences_total += t.subsequences;
+    ratio_sum += q.compression_ratio;
+    tokens_per_face_sum += q.tokens_per_face;
+    s.per_mesh_tokens_per_face.push_back(q.tokens_per_face);
+    s.per_mesh_subsequences.push_back(double(t.subsequences));
+    exact += q.roundtrip_exact;
+    oriented += q.orientation_preserved.value_or(false);
+    if (!q.roundtrip_exact) s.roundtrip_failures.push_back(corpus.meshes[i].path);
   }
   if (s.meshes == 0) return s;
   const double n = double(s.meshes);
@@ -76,6 +71,8 @@ TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const
   if (kind != TokenizerKind::Amt) s.orientation_preserved_rate = double(oriented) / n;
 
   using Clock = std::chrono::steady_clock;
+  Encoder encode = make_encoder(kind);
+  Tokens tokens;
   size_t passes = 0;
   const auto start = Clock::now();
   double elapsed = 0;

@@ -99,7 +99,7 @@ std::string prep_config_json(const PrepConfig& c) { return to_json(c).dump(2); }
 
 void check_prep_config(const PrepConfig& c) {
   auto fail = [](const std::string& why) { throw MeshError("invalid config: " + why); };
-  if (!parse_tokenizer_name(c.tokenizer)) fail("unknown tokenizer '" + c.tokenizer + "'");
+  if (!parse_tokenizer_name(c.tokenizer)) fail(unknown_tokenizer_message(c.tokenizer));
   if (c.prepare.bins < 2 || c.prepare.bins > token::kMaxBins)
     fail("bins must lie in 2.." + std::to_string(token::kMaxBins) + " (token ids are stored as int16)");
   if (!(c.prepare.bound > 0 && c.prepare.bound <= 1)) fail("bound must lie in (0, 1]");

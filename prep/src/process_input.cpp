@@ -30,24 +30,27 @@ Sample make_sample(size_t index, const InputItem& item, const PrepConfig& c, Tok
   Sample s;
   s.variant = a.variant;
   s.key = sample_key(index, item.uid, a.variant);
-  const TokenizedMesh t = tokenize(kind, prepared);
+  const QuantizedMesh stored = tokenizer_input(kind, prepared);
+  const TokenizedMesh t = encode_mesh(kind, stored);
+  const SequenceStats q = sequence_stats(kind, t, stored);
   s.faces = t.faces;
   std::vector<int16_t> tokens(t.tokens.begin(), t.tokens.end());
   const std::vector<float> points = sample_surface(normalized, c.points, derive_seed(c.seed, item.uid, uint64_t(a.variant), "points"));
-  const QuantizedMesh stored = tokenizer_input(kind, prepared);
   const auto& n = prepared.normalization;
   nlohmann::json j = {
       {"key", s.key},
       {"input_index", index},
       {"variant", a.variant},
       {"tokenizer", std::string(tokenizer_name(kind))},
-      {"bins", stored.bins},
-      {"faces", stored.face_count()},
-      {"vertices", stored.vertex_count()},
+      {"bins", t.bins},
+      {"faces", t.faces},
+      {"vertices", t.vertices},
       {"face_count_bucket", face_count_bucket(stored.face_count())},
       {"tokens", tokens.size()},
-      {"compression_ratio", double(tokens.size()) / (9.0 * double(std::max<size_t>(1, t.faces)))},
+      {"compression_ratio", q.compression_ratio},
+      {"roundtrip_exact", q.roundtrip_exact},
       {"subsequences", t.subsequences},
+      {"flipped_faces", t.flipped_faces},
       {"points", c.points},
       {"normalization", {{"center", {n.center[0], n.center[1], n.center[2]}}, {"scale", n.scale}, {"bound", a.bound}}},
       {"augmentation",

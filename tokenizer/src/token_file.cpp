@@ -64,7 +64,7 @@ TokenFile read_token_file(const std::string& path, std::optional<TokenizerKind> 
       file.tokens = narrow(values, path);
       if (j.is_object() && j.contains("tokenizer")) {
         auto k = parse_tokenizer_name(j["tokenizer"].get<std::string>());
-        if (!k) throw MeshError(path + ": unknown tokenizer '" + j["tokenizer"].get<std::string>() + "'");
+        if (!k) throw MeshError(path + ": " + unknown_tokenizer_message(j["tokenizer"].get<std::string>()));
         file.tokenizer = *k;
       }
       if (j.is_object() && j.contains("bins")) file.bins = json_number<int>(j["bins"], path + ": bins");

@@ -1,65 +1,109 @@
-// Names and the one entry point over the four tokenizers.
+// The tokenizer table (what each tokenizer is, said once) and the one entry point over all of them.
 #include "edgebench/tokenizer/tokenizer.h"
 
-namespace edgebench {
+#include <array>
 
-std::string_view tokenizer_name(TokenizerKind kind) {
-  switch (kind) {
-    case TokenizerKind::EdgeRunner: return "edgerunner";
-    case TokenizerKind::Meto: return "meto";
-    case TokenizerKind::Amt: return "amt";
-    case TokenizerKind::Naive: return "naive";
-    case TokenizerKind::EdgeRunnerOpt: return "edgerunner-opt";
-  }
-  return "?";
+namespace edgebench {
+namespace {
+
+constexpr std::array<TokenizerInfo, 5> kTable{{
+    {TokenizerKind::Amt, "amt", kAmtBins, false, "MeshAnythingV2's adjacent mesh tokenization (AMT)",
+     "own preparation (normalize by the longest side, 128 bins, faces sorted), then strips of adjacent faces; O(F log F)",
+     "strips; separator B", "coordinates 0..127, separator 128"},
+    {TokenizerKind::EdgeRunner, "edgerunner", 0, true, "the EdgeRunner paper's half-edge traversal",
+     "EdgeBreaker-style walk; twins only across opposite half-edges, so no face is flipped; O(V + F log F)",
+     "EdgeRunner detokenizer (B, N, P)", "meto numbering: id - 3 (L = 0, R = 1, BOM = 2)"},
+    {TokenizerKind::Meto, "meto", 0, false, "bit-exact with the public EdgeRunner release (meto, Engine_LR_ABSCO)",
+     "the release's walk: first two faces on an edge are twins (flipped if needed), shorter loop first at S; O(V + F log F) plus meto's loop walks",
+     "EdgeRunner detokenizer (B, N, P)", "meto numbering: id - 3 (L = 0, R = 1, BOM = 2)"},
+    {TokenizerKind::Naive, "naive", 0, true, "9 coordinates per face, PolyGen ordering",
+     "vertices sorted by z, y, x; faces rotated to their lowest index and sorted; O(F log F)",
+     "9 coordinates per face", "none"},
+    {TokenizerKind::EdgeRunnerOpt, "edgerunner-opt", 0, false,
+     "EdgeRunner's vocabulary and decoder, the walk with the fewest sub-sequences per mesh",
+     "the fewest of greedy strips, the edgerunner walk and meto's walk (ties to the winding-keeping ones); the three encoders' cost",
+     "EdgeRunner detokenizer (B, N, P)", "meto numbering: id - 3 (L = 0, R = 1, BOM = 2)"},
+}};
+
+}  // namespace
+
+std::span<const TokenizerInfo> tokenizer_table() { return kTable; }
+
+const TokenizerInfo& tokenizer_info(TokenizerKind kind) {
+  for (const TokenizerInfo& t : kTable)
+    if (t.kind == kind) return t;
+  return kTable[0];  // unreachable: every kind has a row (tested)
 }
 
+std::string_view tokenizer_name(TokenizerKind kind) { return tokenizer_info(kind).name; }
+
 const std::vector<TokenizerKind>& all_tokenizers() {
-  static const std::vector<TokenizerKind> kinds{TokenizerKind::Amt, TokenizerKind::EdgeRunner, TokenizerKind::Meto,
-                                                TokenizerKind::Naive, TokenizerKind::EdgeRunnerOpt};
+  static const std::vector<TokenizerKind> kinds = [] {
+    std::vector<TokenizerKind> k;
+    for (const TokenizerInfo& t : kTable) k.push_back(t.kind);
+    return k;
+  }();
   return kinds;
 }
 
 std::optional<TokenizerKind> parse_tokenizer_name(std::string_view name) {
-  for (TokenizerKind k : all_tokenizers())
-    if (tokenizer_name(k) == name) return k;
+  for (const TokenizerInfo& t : kTable)
+    if (t.name == name) return t.kind;
   return std::nullopt;
+}
+
+std::string tokenizer_names(std::string_view separator) {
+  std::string out;
+  for (const TokenizerInfo& t : kTable) out += (out.empty() ? "" : std::string(separator)) + std::string(t.name);
+  return out;
+}
+
+std::string unknown_tokenizer_message(std::string_view name) {
+  return "unknown tokenizer '" + std::string(name) + "' (" + tokenizer_names() + ")";
+}
+
+int tokenizer_bins(TokenizerKind kind, int bins) {
+  const int fixed = tokenizer_info(kind).fixed_bins;
+  return fixed ? fixed : bins;
 }
 
 QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh) {
   return kind == TokenizerKind::Amt ? amt_prepare(mesh.welded) : mesh.quantized;
 }
 
-TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh) {
-  if (mesh.quantized.bins > token::kMaxBins)
+TokenizedMesh encode_mesh(TokenizerKind kind, const QuantizedMesh& input) {
+  if (input.bins > token::kMaxBins)
     throw MeshError("bins must be at most " + std::to_string(token::kMaxBins) + " (token ids are stored as int16), got " +
-                    std::to_string(mesh.quantized.bins));
+                    std::to_string(input.bins));
   TokenizedMesh out;
+  out.bins = input.bins;
+  out.vertices = input.vertex_count();
+  out.faces = input.face_count();
   switch (kind) {
     case TokenizerKind::EdgeRunner:
     case TokenizerKind::Meto: {
       HalfEdgeEncoder encoder(kind == TokenizerKind::Meto ? TraversalPolicy::meto() : TraversalPolicy::edgerunner());
-      out.subsequences = encoder.encode(mesh.quantized, out.tokens);
-      out.faces = mesh.quantized.face_count();
+      out.subsequences = encoder.encode(input, out.tokens);
+      out.flipped_faces = encoder.flipped_faces();
       break;
     }
-    case TokenizerKind::Amt: {
-      const QuantizedMesh amt = amt_prepare(mesh.welded);
-      out.subsequences = amt_encode(amt, out.tokens);
-      out.faces = amt.face_count();
+    case TokenizerKind::Amt: out.subsequences = amt_encode(input, out.tokens); break;
+    case TokenizerKind::EdgeRunnerOpt: {
+      OptimizedEncoder encoder;
+      out.subsequences = encoder.encode(input, out.tokens);
+      out.flipped_faces = encoder.flipped_faces();
       break;
     }
-    case TokenizerKind::EdgeRunnerOpt:
-      out.subsequences = OptimizedEncoder().encode(mesh.quantized, out.tokens);
-      out.faces = mesh.quantized.face_count();
-      break;
     case TokenizerKind::Naive:
-      naive_encode(mesh.quantized, out.tokens);
-      out.faces = mesh.quantized.face_count();
+      naive_encode(input, out.tokens);
       out.subsequences = out.faces;
       break;
   }
   return out;
+}
+
+TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh) {
+  return kind == TokenizerKind::Amt ? encode_mesh(kind, amt_prepare(mesh.welded)) : encode_mesh(kind, mesh.quantized);
 }
 
 DecodeResult detokenize(TokenizerKind kind, std::span<const int32_t> tokens, int bins) {
@@ -68,6 +112,18 @@ DecodeResult detokenize(TokenizerKind kind, std::span<const int32_t> tokens, int
     case TokenizerKind::Naive: return naive_decode(tokens, bins);
     default: return decode_edgerunner(tokens, bins);
   }
+}
+
+SequenceStats sequence_stats(TokenizerKind kind, const TokenizedMesh& t, const QuantizedMesh& input) {
+  SequenceStats s;
+  if (t.faces > 0) {
+    s.compression_ratio = double(t.tokens.size()) / (9.0 * double(t.faces));
+    s.tokens_per_face = double(t.tokens.size()) / double(t.faces);
+  }
+  const DecodeResult d = detokenize(kind, t.tokens, t.bins);
+  s.roundtrip_exact = d.ok() && same_triangles(d.mesh, input, false);
+  if (kind != TokenizerKind::Amt) s.orientation_preserved = s.roundtrip_exact && same_triangles(d.mesh, input, true);
+  return s;
 }
 
 }  // namespace edgebench

@@ -303,11 +303,16 @@ HalfEdgeEncoder::~HalfEdgeEncoder() = default;
 HalfEdgeEncoder::HalfEdgeEncoder(HalfEdgeEncoder&&) noexcept = default;
 HalfEdgeEncoder& HalfEdgeEncoder::operator=(HalfEdgeEncoder&&) noexcept = default;
 
+size_t HalfEdgeEncoder::flipped_faces() const {
+  return size_t(std::count(scratch_->flipped.begin(), scratch_->flipped.end(), uint8_t(1)));
+}
+
 size_t HalfEdgeEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
   detail::check_tokenizer_input(mesh);
   out.clear();
-  if (mesh.face_count() == 0) return 0;
   TraversalScratch& s = *scratch_;
+  s.flipped.clear();
+  if (mesh.face_count() == 0) return 0;
   build_twins(mesh.faces, mesh.vertex_count(), policy_.twins, s.twin, s.order, s.keys, s.count);
   order_faces(policy_.face_order, mesh, s.twin.data(), s);
   return Walk(mesh, policy_, s, out).run();

@@ -1,4 +1,4 @@
-// edgerunner-opt: a different walk for the same decoder. Any walk that moves from a face to an
+// Strips for edgerunner-opt: a different walk for the same decoder. Any walk that moves from a face to an
 // unvisited neighbour across its next (N) or previous (P) edge decodes with the standard
 // detokenizer, so the encoder is free to choose where sub-sequences start and which way they
 // turn. We build long generalized triangle strips greedily (in the spirit of SGI's tomesh and
@@ -28,20 +28,29 @@ struct StripScratch {
 };
 }  // namespace detail
 
-OptimizedEncoder::OptimizedEncoder() : scratch_(std::make_unique<detail::StripScratch>()) {}
-OptimizedEncoder::~OptimizedEncoder() = default;
-OptimizedEncoder::OptimizedEncoder(OptimizedEncoder&&) noexcept = default;
-OptimizedEncoder& OptimizedEncoder::operator=(OptimizedEncoder&&) noexcept = default;
+StripEncoder::StripEncoder() : scratch_(std::make_unique<detail::StripScratch>()) {}
+StripEncoder::~StripEncoder() = default;
+StripEncoder::StripEncoder(StripEncoder&&) noexcept = default;
+StripEncoder& StripEncoder::operator=(StripEncoder&&) noexcept = default;
 
 size_t OptimizedEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
+  size_t best = strips_.encode(mesh, out);
+  flipped_ = 0;
+  auto consider = [&](HalfEdgeEncoder& encoder) {
+    const size_t n = encoder.encode(mesh, candidate_);
+    if (n >= best) return;
+    best = n;
+    out.swap(candidate_);
+    flipped_ = encoder.flipped_faces();
+  };
+  consider(edgerunner_);
+  consider(meto_);
+  return best;
+}
+
+size_t StripEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
   check_tokenizer_input(mesh);
   StripScratch& s = *scratch_;
-  auto& order_ = s.order;
-  auto& group_ = s.group;
-  auto& group_begin_ = s.group_begin;
-  auto& degree_ = s.degree;
-  auto& visited_ = s.visited;
-  auto& buckets_ = s.buckets;
   out.clear();
   const uint32_t F = uint32_t(mesh.face_count());
   if (F == 0) return 0;
@@ -51,47 +60,47 @@ size_t OptimizedEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
 
   // Half-edges grouped by undirected edge; partners of h are the members of its group that
   // run the other way.
-  sort_halfedges_by_edge(mesh.faces, mesh.vertex_count(), order_, s.keys, s.count);
-  group_.assign(3 * size_t(F), 0);  // half-edge -> its group
-  group_begin_.clear();
-  for (uint32_t i = 0; i < order_.size();) {
+  sort_halfedges_by_edge(mesh.faces, mesh.vertex_count(), s.order, s.keys, s.count);
+  s.group.assign(3 * size_t(F), 0);  // half-edge -> its group
+  s.group_begin.clear();
+  for (uint32_t i = 0; i < s.order.size();) {
     uint32_t j = i + 1;
-    while (j < order_.size() && s.keys[j] == s.keys[i]) ++j;
-    for (uint32_t k = i; k < j; ++k) group_[order_[k]] = uint32_t(group_begin_.size());
-    group_begin_.push_back(i);
+    while (j < s.order.size() && s.keys[j] == s.keys[i]) ++j;
+    for (uint32_t k = i; k < j; ++k) s.group[s.order[k]] = uint32_t(s.group_begin.size());
+    s.group_begin.push_back(i);
     i = j;
   }
-  group_begin_.push_back(uint32_t(order_.size()));
+  s.group_begin.push_back(uint32_t(s.order.size()));
   auto for_each_partner = [&](uint32_t h, auto&& fn) {
-    const uint32_t g = group_[h];
-    for (uint32_t k = group_begin_[g]; k < group_begin_[g + 1]; ++k) {
-      const uint32_t p = order_[k];
+    const uint32_t g = s.group[h];
+    for (uint32_t k = s.group_begin[g]; k < s.group_begin[g + 1]; ++k) {
+      const uint32_t p = s.order[k];
       if (face_of(p) != face_of(h) && start(p) == end(h) && end(p) == start(h)) fn(p);
     }
   };
 
-  visited_.assign(F, 0);
-  degree_.assign(F, 0);
-  for (uint32_t h = 0; h < 3 * F; ++h) for_each_partner(h, [&](uint32_t) { ++degree_[face_of(h)]; });
-  for (auto& b : buckets_) b.clear();
-  auto bucket_of = [&](uint32_t f) { return std::min<uint32_t>(degree_[f], kBuckets - 1); };
-  for (uint32_t f = F; f-- > 0;) buckets_[bucket_of(f)].push_back(f);  // face 0 on top among equals
+  s.visited.assign(F, 0);
+  s.degree.assign(F, 0);
+  for (uint32_t h = 0; h < 3 * F; ++h) for_each_partner(h, [&](uint32_t) { ++s.degree[face_of(h)]; });
+  for (auto& b : s.buckets) b.clear();
+  auto bucket_of = [&](uint32_t f) { return std::min<uint32_t>(s.degree[f], kBuckets - 1); };
+  for (uint32_t f = F; f-- > 0;) s.buckets[bucket_of(f)].push_back(f);  // face 0 on top among equals
 
   auto visit = [&](uint32_t f) {
-    visited_[f] = 1;
+    s.visited[f] = 1;
     for (uint32_t h = 3 * f; h < 3 * f + 3; ++h)
       for_each_partner(h, [&](uint32_t p) {
         const uint32_t g = face_of(p);
-        if (visited_[g]) return;
-        --degree_[g];
-        buckets_[bucket_of(g)].push_back(g);  // lazy: stale entries are skipped when popped
+        if (s.visited[g]) return;
+        --s.degree[g];
+        s.buckets[bucket_of(g)].push_back(g);  // lazy: stale entries are skipped when popped
       });
   };
   // The unvisited partner across h's edge with the fewest unvisited neighbours, or -1.
   auto best_partner = [&](uint32_t h) {
     int64_t best = -1;
     for_each_partner(h, [&](uint32_t p) {
-      if (!visited_[face_of(p)] && (best < 0 || degree_[face_of(p)] < degree_[face_of(uint32_t(best))])) best = p;
+      if (!s.visited[face_of(p)] && (best < 0 || s.degree[face_of(p)] < s.degree[face_of(uint32_t(best))])) best = p;
     });
     return best;
   };
@@ -99,16 +108,16 @@ size_t OptimizedEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
   auto pick_start = [&]() -> uint32_t {
     for (;;) {
       int b = 0;
-      while (b < kBuckets && buckets_[b].empty()) ++b;
+      while (b < kBuckets && s.buckets[b].empty()) ++b;
       if (b == kBuckets) {  // unreachable: every unvisited face has an entry in its bucket
         for (uint32_t f = 0; f < F; ++f)
-          if (!visited_[f]) return f;
+          if (!s.visited[f]) return f;
       }
-      const uint32_t f = buckets_[b].back();
-      buckets_[b].pop_back();
-      if (visited_[f]) continue;
+      const uint32_t f = s.buckets[b].back();
+      s.buckets[b].pop_back();
+      if (s.visited[f]) continue;
       if (int(bucket_of(f)) == b) return f;
-      buckets_[bucket_of(f)].push_back(f);
+      s.buckets[bucket_of(f)].push_back(f);
     }
   };
   auto emit_vertex = [&](uint32_t v) {
@@ -126,7 +135,7 @@ size_t OptimizedEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
     int64_t worst = -1;
     for (uint32_t h = 3 * f; h < 3 * f + 3; ++h) {
       const int64_t p = best_partner(h);
-      const int64_t score = p < 0 ? 1 << 30 : int64_t(degree_[face_of(uint32_t(p))]);
+      const int64_t score = p < 0 ? 1 << 30 : int64_t(s.degree[face_of(uint32_t(p))]);
       if (score > worst) worst = score, c = h;
     }
     out.push_back(token::kB);
@@ -139,7 +148,7 @@ size_t OptimizedEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
     for (;;) {
       const int64_t right = best_partner(next_of(c)), left = best_partner(prev_of(c));
       if (right < 0 && left < 0) break;
-      const bool go_n = left < 0 || (right >= 0 && degree_[face_of(uint32_t(right))] <= degree_[face_of(uint32_t(left))]);
+      const bool go_n = left < 0 || (right >= 0 && s.degree[face_of(uint32_t(right))] <= s.degree[face_of(uint32_t(left))]);
       out.push_back(go_n ? token::kN : token::kP);
       c = uint32_t(go_n ? right : left);
       emit_vertex(tri[c]);

@@ -1,11 +1,6 @@
-// The four tokenizers and their detokenizers, all writing EdgeRunner model ids (SPEC 2-4).
-//
-//   edgerunner  the paper's half-edge traversal: S case continues on the N side; twins pair only
-//               half-edges that run in opposite directions, so no face is ever flipped.
-//   meto        bit-exact with the public EdgeRunner release (Engine_LR_ABSCO).
-//   amt         MeshAnythingV2's adjacent mesh tokenization, 128 bins, O(F) traversal.
-//   naive       9 coordinates per face, PolyGen ordering.
-//   edgerunner-opt  EdgeRunner's vocabulary and decoder, a walk that needs fewer sub-sequences.
+// The tokenizers and their detokenizers, all writing EdgeRunner model ids (SPEC 2-4). What
+// each one is, is said once: in tokenizer_table() (tokenizer.cpp). Commands, the Python module,
+// help texts and docs take their lists from it (tests/test_tokenizer_table.cpp checks the docs).
 #pragma once
 #include <memory>
 #include <optional>
@@ -22,9 +17,29 @@ namespace edgebench {
 
 enum class TokenizerKind { EdgeRunner, Meto, Amt, Naive, EdgeRunnerOpt };
 
+struct TokenizerInfo {
+  TokenizerKind kind;
+  std::string_view name;
+  int fixed_bins;              // bins its coordinates always use (AMT: 128); 0: the quantization's
+  bool keeps_orientation;      // every decoded face has its input winding, on every mesh
+  std::string_view summary;    // one line: what it is
+  std::string_view encoder;    // the walk, and its cost
+  std::string_view decoder;
+  std::string_view raw_ids;    // the public code's own numbering (--raw), or "none"
+};
+
+// Every tokenizer, in the order commands list them (stats, report table1).
+std::span<const TokenizerInfo> tokenizer_table();
+const TokenizerInfo& tokenizer_info(TokenizerKind kind);
 std::string_view tokenizer_name(TokenizerKind kind);
 std::optional<TokenizerKind> parse_tokenizer_name(std::string_view name);
 const std::vector<TokenizerKind>& all_tokenizers();
+// "amt, edgerunner, meto, naive, edgerunner-opt" (any separator), for help texts and errors.
+std::string tokenizer_names(std::string_view separator = ", ");
+// "unknown tokenizer 'NAME' (amt, edgerunner, ...)": the one error text for a bad name.
+std::string unknown_tokenizer_message(std::string_view name);
+// The bins of the coordinates a tokenizer writes when the mesh was quantized to `bins`.
+int tokenizer_bins(TokenizerKind kind, int bins);
 
 // --- half-edge traversal (edgerunner, meto) -------------------------------------------------
 
@@ -72,25 +87,45 @@ class HalfEdgeEncoder {
   HalfEdgeEncoder& operator=(HalfEdgeEncoder&&) noexcept;
   // Appends nothing else: `out` is cleared first. Returns the number of sub-sequences.
   size_t encode(const QuantizedMesh& mesh, Tokens& out);
+  // Faces the last encode flipped to pair them (only TwinRule::FirstTwoAnyWinding flips).
+  size_t flipped_faces() const;
 
  private:
   TraversalPolicy policy_;
   std::unique_ptr<detail::TraversalScratch> scratch_;
 };
 
-// edgerunner-opt's encoder (traversal_opt.cpp): greedy generalized strips, lowest unvisited
-// degree first. Same vocabulary, grammar and decoder as edgerunner; every face keeps its
-// winding. Cost: O(V + F). Returns the number of sub-sequences.
-class OptimizedEncoder {
+// Greedy generalized strips (traversal_opt.cpp), lowest unvisited degree first. Same
+// vocabulary, grammar and decoder as edgerunner; every face keeps its winding. Cost: O(V + F).
+// Returns the number of sub-sequences.
+class StripEncoder {
  public:
-  OptimizedEncoder();
-  ~OptimizedEncoder();
-  OptimizedEncoder(OptimizedEncoder&&) noexcept;
-  OptimizedEncoder& operator=(OptimizedEncoder&&) noexcept;
+  StripEncoder();
+  ~StripEncoder();
+  StripEncoder(StripEncoder&&) noexcept;
+  StripEncoder& operator=(StripEncoder&&) noexcept;
   size_t encode(const QuantizedMesh& mesh, Tokens& out);
 
  private:
   std::unique_ptr<detail::StripScratch> scratch_;
+};
+
+// edgerunner-opt: per mesh, the walk with the fewest sub-sequences among strips, the edgerunner
+// traversal and meto's (ties go to the earlier: strips and edgerunner keep every face's
+// winding; meto's walk flips faces where the input's winding is inconsistent). So it never
+// needs more sub-sequences than meto or edgerunner. Cost: the three encoders', O(V + F log F).
+class OptimizedEncoder {
+ public:
+  // `out` is cleared first. Returns the number of sub-sequences.
+  size_t encode(const QuantizedMesh& mesh, Tokens& out);
+  // Faces whose winding the last sequence reverses (0 unless meto's walk won and flipped some).
+  size_t flipped_faces() const { return flipped_; }
+
+ private:
+  StripEncoder strips_;
+  HalfEdgeEncoder edgerunner_{TraversalPolicy::edgerunner()}, meto_{TraversalPolicy::meto()};
+  Tokens candidate_;
+  size_t flipped_ = 0;
 };
 
 // --- decoding --------------------------------------------------------------------------------
@@ -138,19 +173,37 @@ std::vector<int32_t> amt_to_raw(std::span<const int32_t> tokens);
 void naive_encode(const QuantizedMesh& mesh, Tokens& out);
 DecodeResult naive_decode(std::span<const int32_t> tokens, int bins = token::kDefaultBins);
 
-// --- one entry point for all four ----------------------------------------------------------------
+// --- one entry point for all of them -------------------------------------------------------------
 
 struct TokenizedMesh {
   Tokens tokens;
-  size_t faces = 0;          // faces of the mesh that was tokenized (AMT: after its own cleaning)
-  size_t subsequences = 0;   // B tokens; AMT: separators + 1; naive: one per face
+  int bins = 0;               // of the coordinates in `tokens` (AMT: 128)
+  size_t vertices = 0;        // of the mesh that was encoded (AMT: after its own preparation)
+  size_t faces = 0;
+  size_t subsequences = 0;    // B tokens; AMT: separators + 1; naive: one per face
+  size_t flipped_faces = 0;   // faces whose winding the sequence reverses (meto; edgerunner-opt
+                              // only where it takes meto's walk, see tokenizer_table)
 };
 
-// Tokenizes a prepared mesh (quantized for edgerunner/meto/naive, welded float mesh for AMT).
-TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh);
-// The mesh the tokenizer actually encodes (what a round trip must give back).
+// The mesh a tokenizer encodes, which a round trip must give back: AMT prepares its own from the
+// welded float mesh (amt_prepare); the others encode mesh.quantized.
 QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh);
+// Encodes exactly `input` (for AMT: a mesh from amt_prepare).
+TokenizedMesh encode_mesh(TokenizerKind kind, const QuantizedMesh& input);
+// encode_mesh(kind, tokenizer_input(kind, mesh)) without copying the quantized mesh.
+TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh);
 DecodeResult detokenize(TokenizerKind kind, std::span<const int32_t> tokens, int bins = token::kDefaultBins);
+
+// Per-mesh figures of a sequence (Table 1, `tokenize`'s JSON, prep's sample metadata, Python).
+struct SequenceStats {
+  double compression_ratio = 0;  // tokens / (9 F); 0 without faces
+  double tokens_per_face = 0;
+  bool roundtrip_exact = false;  // decodes to the input's triangle set
+  std::optional<bool> orientation_preserved;  // and with its winding; empty when the tokenizer drops winding
+};
+// Decodes `t` and compares it with `input`, the mesh it was encoded from. Cost: one decode and
+// two O(F log F) comparisons.
+SequenceStats sequence_stats(TokenizerKind kind, const TokenizedMesh& t, const QuantizedMesh& input);
 
 // --- comparing meshes ---------------------------------------------------------------------------
 
