@@ -56,24 +56,50 @@ void read_rows(const py::array& a, std::vector<T>& out) {
   throw py::type_error("unsupported dtype " + std::string(py::str(a.dtype())));
 }
 
-Mesh mesh_from_arrays(const py::array& vertices, const py::array& faces) {
+// Positions (any float dtype, kept at double precision when T is double) and faces, checked.
+template <typename T>
+void read_mesh_arrays(const py::array& vertices, const py::array& faces, std::vector<T>& positions,
+                      std::vector<uint32_t>& face_indices) {
   require_shape(vertices, "vertices", 3);
   require_shape(faces, "faces", 3);
   if (vertices.dtype().kind() != 'f') throw py::type_error("vertices must be a float array");
   if (faces.dtype().kind() != 'i' && faces.dtype().kind() != 'u') throw py::type_error("faces must be an integer array");
-  Mesh m;
-  read_rows(vertices, m.positions);
+  read_rows(vertices, positions);
   std::vector<int64_t> f;
   read_rows(faces, f);
-  m.faces.resize(f.size());
+  const size_t vertex_count = positions.size() / 3;
+  face_indices.resize(f.size());
   for (size_t i = 0; i < f.size(); ++i) {
-    if (f[i] < 0 || size_t(f[i]) >= m.vertex_count())
-      throw py::value_error("face index " + std::to_string(f[i]) + " out of range (" + std::to_string(m.vertex_count()) + " vertices)");
-    m.faces[i] = uint32_t(f[i]);
+    if (f[i] < 0 || size_t(f[i]) >= vertex_count)
+      throw py::value_error("face index " + std::to_string(f[i]) + " out of range (" + std::to_string(vertex_count) + " vertices)");
+    face_indices[i] = uint32_t(f[i]);
   }
-  for (float x : m.positions)
+  for (T x : positions)
     if (!std::isfinite(x)) throw py::value_error("vertices contain NaN or infinity");
+}
+
+Mesh mesh_from_arrays(const py::array& vertices, const py::array& faces) {
+  Mesh m;
+  read_mesh_arrays(vertices, faces, m.positions, m.faces);
   return m;
+}
+
+// AMT's input straight from the arrays, in float64 as MeshAnythingV2 computes: AMT normalizes
+// itself, so `normalize` does not apply.
+QuantizedMesh amt_input_from_arrays(const py::array& vertices, const py::array& faces) {
+  std::vector<double> positions;
+  std::vector<uint32_t> face_indices;
+  read_mesh_arrays(vertices, faces, positions, face_indices);
+  py::gil_scoped_release release;
+  return amt_prepare(positions, face_indices);
+}
+
+// normalize=False promises coordinates in [-1, 1]; anything outside is an error, not a clamp.
+void require_unit_cube(const Mesh& m) {
+  for (size_t i = 0; i < m.positions.size(); ++i)
+    if (m.positions[i] < -1.0f || m.positions[i] > 1.0f)
+      throw py::value_error("vertex " + std::to_string(i / 3) + " has coordinate " + std::to_string(m.positions[i]) +
+                            " outside [-1, 1]: normalize=False expects normalized input (or use normalize=True)");
 }
 
 std::vector<int32_t> tokens_from(const py::array& a) {
@@ -91,6 +117,7 @@ std::vector<int32_t> tokens_from(const py::array& a) {
 
 PreparedMesh prepare(const py::array& vertices, const py::array& faces, int bins, bool normalize, double bound) {
   Mesh m = mesh_from_arrays(vertices, faces);
+  if (!normalize) require_unit_cube(m);
   py::gil_scoped_release release;
   if (normalize) return prepare_mesh(std::move(m), {bound, bins});
   PreparedMesh p;
@@ -106,9 +133,15 @@ py::array tokenize_py(const py::array& vertices, const py::array& faces, const s
   if (dtype != "int16" && dtype != "int32") throw py::value_error("dtype must be 'int16' or 'int32'");
   TokenizedMesh t;
   try {
-    const PreparedMesh p = prepare(vertices, faces, bins, normalize, bound);
-    py::gil_scoped_release release;
-    t = tokenize(kind, p);
+    if (kind == TokenizerKind::Amt) {
+      const QuantizedMesh input = amt_input_from_arrays(vertices, faces);
+      py::gil_scoped_release release;
+      t = encode_mesh(kind, input);
+    } else {
+      const PreparedMesh p = prepare(vertices, faces, bins, normalize, bound);
+      py::gil_scoped_release release;
+      t = tokenize(kind, p);
+    }
   } catch (const MeshError& e) {
     throw py::value_error(e.what());
   }
@@ -151,7 +184,16 @@ py::dict validate_py(const py::array& tokens, int bins, bool require_bos_eos) {
   return out;
 }
 
-py::array batch_allowed(const std::vector<py::array>& prefixes, int bins) {
+// max_faces None: no upper bound.
+FaceBounds face_bounds(size_t min_faces, const std::optional<size_t>& max_faces) {
+  FaceBounds b{min_faces, max_faces.value_or(SIZE_MAX)};
+  if (b.min_faces > b.max_faces)
+    throw py::value_error("min_faces (" + std::to_string(b.min_faces) + ") is above max_faces (" + std::to_string(b.max_faces) + ")");
+  return b;
+}
+
+py::array batch_allowed(const std::vector<py::array>& prefixes, int bins, size_t min_faces, std::optional<size_t> max_faces) {
+  const FaceBounds bounds = face_bounds(min_faces, max_faces);
   std::vector<std::vector<int32_t>> seqs;
   for (const auto& p : prefixes) seqs.push_back(tokens_from(p));
   const int vocab = token::kCoord0 + bins;
@@ -162,7 +204,7 @@ py::array batch_allowed(const std::vector<py::array>& prefixes, int bins) {
     std::vector<uint8_t> mask(static_cast<size_t>(vocab));
     for (size_t b = 0; b < seqs.size(); ++b) {
       // A prefix that starts with BOS is checked from BOS; one without it as a bare sequence.
-      Grammar g(bins, seqs[b].empty() || seqs[b][0] == token::kBos);
+      Grammar g(bins, seqs[b].empty() || seqs[b][0] == token::kBos, bounds);
       bool dead = false;
       for (int32_t t : seqs[b]) dead = dead || !g.step(t);
       if (dead) std::fill(mask.begin(), mask.end(), uint8_t(0));  // an invalid prefix allows nothing
@@ -175,15 +217,16 @@ py::array batch_allowed(const std::vector<py::array>& prefixes, int bins) {
 
 py::dict stats_py(const py::array& vertices, const py::array& faces, const std::string& tokenizer, int bins, bool normalize) {
   const TokenizerKind kind = tokenizer_kind(tokenizer);
-  PreparedMesh p;
+  QuantizedMesh input;
   TokenizedMesh t;
   try {
-    p = prepare(vertices, faces, bins, normalize, 0.95);
-    t = tokenize(kind, p);
+    input = kind == TokenizerKind::Amt ? amt_input_from_arrays(vertices, faces)
+                                       : tokenizer_input(kind, prepare(vertices, faces, bins, normalize, 0.95));
+    t = encode_mesh(kind, input);
   } catch (const MeshError& e) {
     throw py::value_error(e.what());
   }
-  const SequenceStats q = sequence_stats(kind, t, tokenizer_input(kind, p));
+  const SequenceStats q = sequence_stats(kind, t, input);
   py::dict out;
   out["faces"] = t.faces;
   out["vertices"] = t.vertices;
@@ -321,16 +364,29 @@ PYBIND11_MODULE(_core, m) {
         py::arg("bound") = 0.95,
         "Tokenize a mesh: vertices (V, 3) float, faces (F, 3) int. Returns EdgeRunner model ids.\n"
         "normalize=True runs SPEC 1 (weld, clean, bbox-normalize to `bound`, quantize); normalize=False\n"
-        "expects coordinates in [-1, 1] and only welds, cleans and quantizes.");
+        "expects coordinates in [-1, 1] (ValueError otherwise, never clamped) and only cleans and\n"
+        "quantizes. tokenizer='amt' always runs AMT's own preparation on the arrays, in float64\n"
+        "(normalize, bound and bins do not apply). docs/TOKENIZERS.md.");
   m.def("detokenize", &detokenize_py, py::arg("tokens"), py::arg("tokenizer") = "edgerunner", py::arg("bins") = 512,
         py::arg("strict") = true,
         "Decode model ids into (vertices float32 (V, 3) at bin centres, faces int32 (F, 3)).\n"
         "strict=True raises ValueError naming the first bad token; strict=False returns what decoded.");
   m.def("validate", &validate_py, py::arg("tokens"), py::arg("bins") = 512, py::arg("require_bos_eos") = false,
         "Check a sequence against the grammar: {valid, error_index, reason, faces, subsequences, decodable}.");
-  m.def("batch_allowed", &batch_allowed, py::arg("prefixes"), py::arg("bins") = 512,
+  m.def("batch_allowed", &batch_allowed, py::arg("prefixes"), py::arg("bins") = 512, py::arg("min_faces") = 0,
+        py::arg("max_faces") = py::none(),
         "Allowed next tokens for each prefix: bool array (B, 6 + bins). A prefix that starts with\n"
-        "BOS is checked from BOS, an empty one expects BOS; an invalid prefix allows nothing.");
+        "BOS is checked from BOS, an empty one expects BOS; an invalid prefix allows nothing.\n"
+        "EOS stays masked until min_faces faces are complete; after max_faces only EOS is allowed.");
+  m.def("face_count_bucket", &face_count_bucket, py::arg("faces"),
+        "The face-count condition bucket of SPEC 8: 0: F <= 1000, 1: <= 2000, 2: <= 4000, 3: above.");
+  m.def("face_count_bucket_range", [](int bucket) {
+          const FaceCountRange r = face_count_bucket_range(bucket);
+          if (r.min > r.max) throw py::value_error("face-count bucket must be 0..3, got " + std::to_string(bucket));
+          return py::make_tuple(r.min, r.max == SIZE_MAX ? py::object(py::none()) : py::object(py::int_(r.max)));
+        }, py::arg("bucket"),
+        "(min_faces, max_faces) of a bucket (max None for the last): bounds for sampling under the\n"
+        "paper's face-count condition.");
   m.def("stats", &stats_py, py::arg("vertices"), py::arg("faces"), py::arg("tokenizer") = "edgerunner",
         py::arg("bins") = 512, py::arg("normalize") = true, "Per-mesh tokenizer statistics (SPEC 5).");
   m.def("chamfer", &chamfer_py, py::arg("a"), py::arg("b"), py::arg("preset") = "mav2", py::arg("seed") = 0,
@@ -348,7 +404,10 @@ PYBIND11_MODULE(_core, m) {
         "Area-uniform surface samples with face normals: float32 (n, 6).");
 
   py::class_<Grammar>(m, "Grammar", "The decoding grammar as a state machine (SPEC 2).")
-      .def(py::init<int, bool>(), py::arg("bins") = 512, py::arg("expect_bos") = true)
+      .def(py::init([](int bins, bool expect_bos, size_t min_faces, std::optional<size_t> max_faces) {
+             return Grammar(bins, expect_bos, face_bounds(min_faces, max_faces));
+           }),
+           py::arg("bins") = 512, py::arg("expect_bos") = true, py::arg("min_faces") = 0, py::arg("max_faces") = py::none())
       .def("reset", &Grammar::reset)
       .def("step", &Grammar::step, py::arg("token"), "Advance; False (state unchanged) when the token is not allowed.")
       .def("is_allowed", &Grammar::is_allowed, py::arg("token"))
@@ -361,5 +420,6 @@ PYBIND11_MODULE(_core, m) {
         return out;
       }, "bool array (6 + bins,): the tokens that may come next.")
       .def_property_readonly("finished", &Grammar::finished)
+      .def_property_readonly("faces", &Grammar::faces, "complete faces so far")
       .def_property_readonly("vocabulary_size", &Grammar::vocabulary_size);
 }

@@ -40,7 +40,7 @@ if(Python3_FOUND AND TARGET edgebench_python)
   add_test(NAME python.bindings
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bindings.py)
   set_tests_properties(python.bindings PROPERTIES TIMEOUT 600 ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EDGEBENCH_CLI=$<TARGET_FILE:edgebench>;EDGEBENCH_CORPUS=${EDGEBENCH_CORPUS};EDGEBENCH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EDGEBENCH_CLI=$<TARGET_FILE:edgebench>;EDGEBENCH_CORPUS=${EDGEBENCH_CORPUS};EDGEBENCH_GOLDEN=${EDGEBENCH_GOLDEN};EDGEBENCH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endif()
 if(Python3_FOUND)
   add_test(NAME python.shards_read_with_tarfile_and_numpy

@@ -176,3 +176,43 @@ TEST(Grammar, SamplingFromTheMaskAlwaysDecodes) {
 
 }  // namespace
 }  // namespace edgebench
+
+namespace edgebench {
+namespace {
+
+// Face bounds: random walks through the masks end with a face count inside [min, max].
+TEST(Grammar, FaceBoundsHoldOnRandomWalks) {
+  std::mt19937 rng(23);
+  for (const FaceBounds b : {FaceBounds{10, SIZE_MAX}, FaceBounds{3, 5}, FaceBounds{1, 1}}) {
+    for (int trial = 0; trial < 200; ++trial) {
+      Grammar g(512, true, b);
+      Tokens t;
+      std::vector<uint8_t> m(518);
+      while (!g.finished() && t.size() < 2000) {
+        g.allowed_mask(m);
+        std::vector<int32_t> allowed;
+        for (int i = 0; i < 518; ++i)
+          if (m[i]) allowed.push_back(i);
+        ASSERT_FALSE(allowed.empty());
+        // EOS often once allowed (else the walk never ends), otherwise any allowed token.
+        const bool stop = g.is_allowed(token::kEos) && rng() % 4 == 0;
+        const int32_t next = stop ? token::kEos : allowed[rng() % allowed.size()];
+        ASSERT_TRUE(g.step(next));
+        t.push_back(next);
+      }
+      ASSERT_TRUE(g.finished());
+      const ValidationResult v = validate_sequence(t, 512, true);
+      ASSERT_TRUE(v.valid);
+      EXPECT_GE(v.faces, b.min_faces);
+      EXPECT_LE(v.faces, b.max_faces);
+      EXPECT_EQ(v.faces, g.faces());
+    }
+  }
+  Grammar g(512, true, {2, 2});
+  ASSERT_TRUE(g.step(token::kBos));
+  EXPECT_NE(g.reject_reason(token::kEos).find("min_faces"), std::string::npos);
+  EXPECT_THROW(Grammar(512, true, {3, 2}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace edgebench

@@ -19,10 +19,10 @@ import tarfile
 import numpy as np
 
 from ._core import (B, BOS, COORD0, EOS, N, P, PAD, VOCABULARY_SIZE, Grammar, batch_allowed, chamfer, detokenize,
-                    load_mesh, sample_points, stats, tokenize, validate)
+                    face_count_bucket, face_count_bucket_range, load_mesh, sample_points, stats, tokenize, validate)
 
 __all__ = ["B", "BOS", "COORD0", "EOS", "N", "P", "PAD", "VOCABULARY_SIZE", "Grammar", "batch_allowed", "chamfer",
-           "detokenize", "load_mesh", "sample_points", "stats", "tokenize", "validate", "EdgeRunnerLogitsProcessor",
+           "detokenize", "face_count_bucket", "face_count_bucket_range", "load_mesh", "sample_points", "stats", "tokenize", "validate", "EdgeRunnerLogitsProcessor",
            "read_shards"]
 
 
@@ -33,10 +33,17 @@ class EdgeRunnerLogitsProcessor:
     input_ids (batch, length) and scores (batch, vocabulary); numpy arrays or torch tensors.
     Sequences are read from their first BOS on, so left padding or a condition prefix is fine.
     The vocabulary may be larger than the grammar's (extra ids are forbidden).
+    ``min_faces`` keeps EOS masked until that many faces are complete (so no empty mesh);
+    ``max_faces`` forces EOS once that many are; ``face_count_bucket_range(b)`` gives both for
+    the paper's face-count condition bucket b.
     """
 
-    def __init__(self, bins=512):
+    def __init__(self, bins=512, min_faces=0, max_faces=None):
+        if max_faces is not None and min_faces > max_faces:
+            raise ValueError(f"min_faces ({min_faces}) is above max_faces ({max_faces})")
         self.bins = bins
+        self.min_faces = min_faces
+        self.max_faces = max_faces
 
     def __call__(self, input_ids, scores):
         ids = input_ids.detach().cpu().numpy() if hasattr(input_ids, "detach") else np.asarray(input_ids)
@@ -44,7 +51,7 @@ class EdgeRunnerLogitsProcessor:
         for row in ids.reshape(ids.shape[0], -1):
             starts = np.flatnonzero(row == BOS)
             prefixes.append(np.ascontiguousarray(row[starts[0]:] if len(starts) else row[:0], dtype=np.int64))
-        allowed = batch_allowed(prefixes, self.bins)
+        allowed = batch_allowed(prefixes, self.bins, self.min_faces, self.max_faces)
         vocabulary = scores.shape[-1]
         mask = np.zeros((len(prefixes), vocabulary), dtype=bool)
         width = min(vocabulary, allowed.shape[1])

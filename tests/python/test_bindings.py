@@ -258,3 +258,71 @@ def test_load_mesh_survives_an_importer_crash():
     r = subprocess.run(["/usr/bin/python3", "-c", code, str(path)], env=env, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "the loader helper crashed" in r.stdout, r.stdout + r.stderr
+
+
+GOLDEN = Path(os.environ.get("EDGEBENCH_GOLDEN", "../shared/golden/dev-reference.jsonl.gz"))
+
+
+def test_amt_on_float64_arrays_equals_every_golden_vector():
+    import gzip
+    assert GOLDEN.is_file(), f"golden vectors missing at {GOLDEN}"
+    checked = 0
+    with gzip.open(GOLDEN, "rt") as lines:
+        for line in lines:
+            g = json.loads(line)
+            v = np.array(g["amt_vertices"], np.float64)
+            f = np.array(g["amt_faces"], np.int64)
+            ids = eb.tokenize(v, f, tokenizer="amt", dtype="int32")
+            raw = np.where(ids == eb.B, 128, ids - eb.COORD0)
+            assert raw.tolist() == g["amt"], g["name"]
+            # AMT normalizes itself: normalize=False and a copy scaled by 4 (exact in float64) give
+            # the same tokens.
+            assert (eb.tokenize(v * 4, f, tokenizer="amt", normalize=False, dtype="int32") == ids).all(), g["name"]
+            checked += 1
+    assert checked == 508
+
+
+def test_normalize_false_refuses_coordinates_outside_the_unit_cube():
+    with pytest.raises(ValueError, match=r"outside \[-1, 1\]"):
+        eb.tokenize(CUBE_V * 1.5, CUBE_F, normalize=False)
+    assert len(eb.tokenize(CUBE_V * 0.5, CUBE_F, normalize=False)) > 0  # inside is fine
+
+
+def sample_with_random_logits(proc, rng, limit=600):
+    seq = [eb.BOS]
+    while seq[-1] != eb.EOS and len(seq) < limit:
+        scores = proc(np.array([seq]), rng.normal(size=(1, 518)).astype(np.float32))
+        seq.append(int(np.argmax(scores[0])))
+    return np.array(seq)
+
+
+def test_min_faces_keeps_random_sampling_from_empty_meshes():
+    rng = np.random.default_rng(5)
+    for _ in range(8):
+        seq = sample_with_random_logits(eb.EdgeRunnerLogitsProcessor(min_faces=10), rng)
+        v, f = eb.detokenize(seq, strict=False)
+        assert len(f) >= 10 or seq[-1] != eb.EOS, seq[:20]
+        assert seq[-1] != eb.EOS or eb.validate(seq, require_bos_eos=True)["faces"] >= 10
+    free = [sample_with_random_logits(eb.EdgeRunnerLogitsProcessor(), rng) for _ in range(8)]
+    assert any(eb.validate(s)["faces"] < 10 for s in free), "without the bound random logits stop early"
+
+
+def test_max_faces_forces_eos_and_buckets_give_the_bounds():
+    rng = np.random.default_rng(6)
+    lo, hi = eb.face_count_bucket_range(0)
+    assert (lo, hi) == (1, 1000) and eb.face_count_bucket_range(3)[1] is None
+    assert eb.face_count_bucket(1000) == 0 and eb.face_count_bucket(1001) == 1
+    with pytest.raises(ValueError):
+        eb.face_count_bucket_range(4)
+    for _ in range(4):
+        seq = sample_with_random_logits(eb.EdgeRunnerLogitsProcessor(min_faces=3, max_faces=5), rng)
+        r = eb.validate(seq, require_bos_eos=True)
+        assert r["valid"] and 3 <= r["faces"] <= 5, seq
+    g = eb.Grammar(min_faces=1, max_faces=1)
+    assert g.step(eb.BOS) and not g.is_allowed(eb.EOS) and g.step(eb.B)
+    for _ in range(9):
+        assert g.step(eb.COORD0)
+    assert g.faces == 1 and g.allowed().sum() == 1 and g.allowed()[eb.EOS]
+    assert "max_faces" in g.reject_reason(eb.N)
+    with pytest.raises(ValueError, match="above max_faces"):
+        eb.Grammar(min_faces=3, max_faces=2)

@@ -14,14 +14,23 @@
 namespace edgebench {
 namespace {
 
-// AMT's normalization and quantization, in float64 as numpy does it.
-std::vector<std::array<int32_t, 3>> amt_quantize(std::span<const double> p) {
+// AMT's normalization and quantization, in float64 as numpy does it. The box is that of the
+// vertices the faces use: the pipeline hands AMT a cleaned mesh, which has no other vertices,
+// and arrays from Python get the same box as that mesh would.
+std::vector<std::array<int32_t, 3>> amt_quantize(std::span<const double> p, std::span<const uint32_t> faces) {
   const size_t n = p.size() / 3;
-  double lo[3], hi[3];
-  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = n ? p[a] : 0.0;
-  for (size_t i = 0; i < 3 * n; ++i) {
-    lo[i % 3] = std::min(lo[i % 3], p[i]);
-    hi[i % 3] = std::max(hi[i % 3], p[i]);
+  std::vector<uint8_t> used(n, 0);
+  for (uint32_t v : faces)
+    if (v < n) used[v] = 1;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool first = true;
+  for (size_t i = 0; i < n; ++i) {
+    if (!used[i]) continue;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = first ? p[3 * i + a] : std::min(lo[a], p[3 * i + a]);
+      hi[a] = first ? p[3 * i + a] : std::max(hi[a], p[3 * i + a]);
+    }
+    first = false;
   }
   const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   std::vector<std::array<int32_t, 3>> q(n);
@@ -49,7 +58,7 @@ QuantizedMesh amt_prepare(const Mesh& welded) {
 }
 
 QuantizedMesh amt_prepare(std::span<const double> positions, std::span<const uint32_t> input_faces) {
-  const auto q = amt_quantize(positions);
+  const auto q = amt_quantize(positions, input_faces);
   // Merge equal bins, drop zero-area faces; duplicates go after sorting (the order is canonical).
   std::unordered_map<uint64_t, uint32_t> bin_to_vertex;
   std::vector<uint32_t> target(q.size());

@@ -2,6 +2,7 @@
 #include "edgebench/tokenizer/grammar.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace edgebench {
 namespace {
@@ -21,19 +22,27 @@ std::string describe(int32_t t, int bins) {
 
 }  // namespace
 
-Grammar::Grammar(int bins, bool expect_bos) : bins_(bins), expect_bos_(expect_bos) { reset(); }
+Grammar::Grammar(int bins, bool expect_bos, FaceBounds bounds) : bins_(bins), expect_bos_(expect_bos), bounds_(bounds) {
+  if (bounds.min_faces > bounds.max_faces)
+    throw std::invalid_argument("min_faces (" + std::to_string(bounds.min_faces) + ") is above max_faces (" +
+                                std::to_string(bounds.max_faces) + ")");
+  reset();
+}
 
 void Grammar::reset() {
   state_ = expect_bos_ ? State::ExpectBos : State::Between;
   remaining_ = 0;
   in_subsequence_ = false;
+  faces_ = 0;
 }
 
 bool Grammar::is_allowed(int32_t t) const {
   switch (state_) {
     case State::ExpectBos: return t == token::kBos;
     case State::Between:
-      return t == token::kB || t == token::kEos || (in_subsequence_ && (t == token::kN || t == token::kP));
+      if (t == token::kEos) return faces_ >= bounds_.min_faces;
+      if (faces_ >= bounds_.max_faces) return false;
+      return t == token::kB || (in_subsequence_ && (t == token::kN || t == token::kP));
     case State::Coordinates: return token::is_coordinate(t, bins_);
     case State::Done: return t == token::kPad;
   }
@@ -54,7 +63,10 @@ bool Grammar::step(int32_t t) {
       }
       break;
     case State::Coordinates:
-      if (--remaining_ == 0) state_ = State::Between;
+      if (--remaining_ == 0) {
+        state_ = State::Between;
+        ++faces_;
+      }
       break;
     case State::Done: break;
   }
@@ -69,6 +81,10 @@ std::string Grammar::reject_reason(int32_t t) const {
   switch (state_) {
     case State::ExpectBos: return "expected BOS" + got;
     case State::Between:
+      if (t == token::kEos && faces_ < bounds_.min_faces)
+        return "EOS before min_faces: " + std::to_string(faces_) + " of at least " + std::to_string(bounds_.min_faces) + " faces";
+      if ((t == token::kB || t == token::kN || t == token::kP) && faces_ >= bounds_.max_faces)
+        return "max_faces (" + std::to_string(bounds_.max_faces) + ") reached: only EOS may follow" + got;
       if (!in_subsequence_ && (t == token::kN || t == token::kP))
         return describe(t, bins_) + " before any B: a sequence must start a sub-sequence first";
       return std::string(in_subsequence_ ? "expected N, P, B or EOS" : "expected B or EOS") + got;

@@ -49,6 +49,16 @@ struct QuantizedMesh {
 
 // Face-count bucket of SPEC 8: 0: F <= 1000, 1: F <= 2000, 2: F <= 4000, 3: above.
 inline int face_count_bucket(size_t faces) { return faces <= 1000 ? 0 : faces <= 2000 ? 1 : faces <= 4000 ? 2 : 3; }
+// The face counts of a bucket, [min, max] (bucket 3: max = SIZE_MAX), e.g. to bound sampling
+// with the paper's face-count condition. Buckets outside 0..3 give {1, 0}: an empty range.
+struct FaceCountRange {
+  size_t min, max;
+};
+inline FaceCountRange face_count_bucket_range(int bucket) {
+  constexpr size_t kUpper[] = {1000, 2000, 4000, SIZE_MAX};
+  if (bucket < 0 || bucket > 3) return {1, 0};
+  return {bucket == 0 ? 1 : kUpper[bucket - 1] + 1, kUpper[bucket]};
+}
 
 // Error about one input (a file, a mesh): the message names what and why.
 class MeshError : public std::runtime_error {

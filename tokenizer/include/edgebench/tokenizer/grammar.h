@@ -2,6 +2,8 @@
 //   BOS (B c c c c c c c c c ((N|P) c c c)*)* EOS PAD*
 // Feed tokens one by one; ask which tokens may come next (the 518-entry mask a constrained
 // sampler needs). Every call is O(1) except allowed_mask, which is O(vocabulary).
+// FaceBounds make it a sampling constraint: EOS is masked until min_faces faces are complete,
+// and once max_faces are, EOS is the only token left.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -12,9 +14,15 @@
 
 namespace edgebench {
 
+struct FaceBounds {
+  size_t min_faces = 0;
+  size_t max_faces = SIZE_MAX;
+};
+
 class Grammar {
  public:
-  explicit Grammar(int bins = token::kDefaultBins, bool expect_bos = true);
+  // Throws std::invalid_argument when bounds.min_faces > bounds.max_faces.
+  explicit Grammar(int bins = token::kDefaultBins, bool expect_bos = true, FaceBounds bounds = {});
 
   void reset();
   bool is_allowed(int32_t token) const;
@@ -30,13 +38,16 @@ class Grammar {
   bool at_boundary() const { return state_ == State::Between; }
   bool finished() const { return state_ == State::Done; }
   bool in_subsequence() const { return in_subsequence_; }
+  size_t faces() const { return faces_; }  // complete faces so far
   int vocabulary_size() const { return token::kCoord0 + bins_; }
 
  private:
   enum class State : uint8_t { ExpectBos, Between, Coordinates, Done };
   int bins_;
   bool expect_bos_;
+  FaceBounds bounds_;
   State state_;
+  size_t faces_ = 0;
   uint8_t remaining_ = 0;  // coordinates still expected
   bool in_subsequence_ = false;
 };
