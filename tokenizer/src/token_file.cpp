@@ -73,7 +73,7 @@ TokenFile read_token_file(const std::string& path, std::optional<TokenizerKind> 
     }
   }
   if (kind) file.tokenizer = *kind;
-  if (file.tokenizer == TokenizerKind::Amt) file.bins = kAmtBins;
+  file.bins = tokenizer_bins(file.tokenizer, file.bins);
   if (file.bins < 2 || file.bins > 65536) throw MeshError(path + ": bins must lie in 2..65536");
   if (raw) file.tokens = from_raw_ids(file.tokenizer, file.tokens);
   return file;

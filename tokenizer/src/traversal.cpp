@@ -3,6 +3,7 @@
 // Phases: build_twins -> order_faces -> Walk::run (sub-sequence by sub-sequence).
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include "halfedge_mesh.h"
 
@@ -166,6 +167,10 @@ class Walk {
 
   bool done(int32_t h) const { return h < 0 || s_.face_visited[face_of(uint32_t(h))]; }
   int32_t twin(uint32_t h) const { return twin_[h]; }
+  // h and its twin (which must exist) run the same way, as meto pairs them anyway; before any flip.
+  bool same_direction_twin(uint32_t h) const {
+    return mesh_.faces[next_of(h)] != mesh_.faces[prev_of(uint32_t(twin_[h]))];
+  }
   // Whether h's twin lies in a face not visited yet.
   bool crossable(uint32_t h) const { return !done(twin_[h]); }
   size_t step_limit() const { return step_limit_; }
@@ -191,6 +196,7 @@ class Walk {
     emit_vertex(he_.opposite(c));
   }
   bool right_loop_shorter(uint32_t right, uint32_t left) const;
+  std::optional<bool> right_loop_shorter_consistent(uint32_t right, uint32_t left) const;
   // The sub-sequence from start half-edge c, deferred S branches included.
   void traverse_from(uint32_t c);
 
@@ -214,11 +220,14 @@ class LoopWalker {
   LoopWalker(const Walk& walk, uint32_t start, bool forward) : w_(walk), start_(start), cur_(start), forward_(forward) {}
   bool running() const { return state_ == State::Running; }
   bool closed() const { return state_ == State::Closed; }
+  bool at(uint32_t h) const { return cur_ == h; }
+  bool crossed_same_direction_twin() const { return mixed_; }
   size_t length() const { return length_; }
   void advance() {
     ++length_;
     cur_ = step(cur_);
     while (w_.crossable(cur_)) {
+      mixed_ |= w_.same_direction_twin(cur_);
       cur_ = step(uint32_t(w_.twin(cur_)));
       if (++steps_ > w_.step_limit()) return void(state_ = State::Unbounded);
     }
@@ -233,6 +242,7 @@ class LoopWalker {
   uint32_t start_, cur_;
   bool forward_;
   size_t length_ = 0, steps_ = 0;
+  bool mixed_ = false;
   State state_ = State::Running;
 };
 
@@ -240,6 +250,7 @@ class LoopWalker {
 // (an unbounded loop is longer than any other). Both are walked in step, so the cost is twice
 // the shorter loop, not the sum of both.
 bool Walk::right_loop_shorter(uint32_t right, uint32_t left) const {
+  if (const auto answer = right_loop_shorter_consistent(right, left)) return *answer;
   LoopWalker r(*this, right, true), l(*this, left, false);
   while (r.running() && l.running()) {
     r.advance();
@@ -249,6 +260,29 @@ bool Walk::right_loop_shorter(uint32_t right, uint32_t left) const {
   if (!r.running() || l.closed()) return false;  // r unbounded, or longer than l
   while (r.running()) r.advance();  // l is unbounded: r is shorter if it closes at all
   return r.closed();
+}
+
+// The same answer where the walks cross only twins that run in opposite directions: there the
+// backward step undoes the forward one, so each loop is a cycle walked either way round, and a
+// walk that meets the other start shows both starts on one loop (equal lengths: not shorter).
+// Each start is walked both ways, so the cost is four times the shorter way between them (one
+// loop) or the shorter loop (two), where meto walks both loops whole. Empty, to fall back on
+// meto's own measure, as soon as a walk crosses a same-direction twin or hits the step bound.
+std::optional<bool> Walk::right_loop_shorter_consistent(uint32_t right, uint32_t left) const {
+  LoopWalker r(*this, right, true), r_back(*this, right, false), l(*this, left, false), l_fwd(*this, left, true);
+  for (;;) {
+    r.advance();
+    r_back.advance();
+    l.advance();
+    l_fwd.advance();
+    if (r.crossed_same_direction_twin() || r_back.crossed_same_direction_twin() || l.crossed_same_direction_twin() ||
+        l_fwd.crossed_same_direction_twin())
+      return std::nullopt;
+    if (r.at(left) || r_back.at(left) || l.at(right) || l_fwd.at(right)) return false;
+    const bool r_closed = r.closed() || r_back.closed(), l_closed = l.closed() || l_fwd.closed();
+    if (r_closed || l_closed) return r_closed && !l_closed;
+    if (!r.running() || !r_back.running() || !l.running() || !l_fwd.running()) return std::nullopt;
+  }
 }
 
 void Walk::traverse_from(uint32_t c) {
