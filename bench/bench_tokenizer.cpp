@@ -135,6 +135,18 @@ void BM_AmtEncodeGrid(benchmark::State& state) {
   state.counters["faces"] = double(grid.face_count());
 }
 
+// The fixed cost of one call: meto on a 2 x n grid (2n faces).
+void BM_MetoEncodeSmallGrid(benchmark::State& state) {
+  const QuantizedMesh m = testing::grid(int(state.range(0)), 1, 512);
+  HalfEdgeEncoder encoder(TraversalPolicy::meto());
+  Tokens tokens;
+  for (auto _ : state) {
+    encoder.encode(m, tokens);
+    benchmark::DoNotOptimize(tokens.data());
+  }
+  set_rates(state, 1, m.face_count());
+}
+
 BENCHMARK(BM_EdgeRunnerEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MetoEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdgeRunnerOptEncodeCorpus)->Unit(benchmark::kMillisecond);
@@ -143,6 +155,7 @@ BENCHMARK(BM_AmtEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NaiveEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PrepareAndEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PrepareAndEncodeGrid1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MetoEncodeSmallGrid)->Arg(1)->Arg(16)->Arg(128)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AmtEncodeGrid)->Arg(1000)->Arg(4000)->Arg(16000)->Arg(64000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -142,8 +142,12 @@ int main(int argc, char** argv) {
         sink += std::get<1>(engine.decode(t)).size();  // by value, as the release takes it
     }));
   }
-  // Where the ratio is lowest: per-mesh times, best of 3 each.
-  std::vector<std::pair<double, size_t>> per_mesh;
+  // Where the ratio is lowest, and where most of our time goes: per-mesh times, best of 3 each.
+  struct MeshTime {
+    double ratio, ours_s;
+    size_t index;
+  };
+  std::vector<MeshTime> per_mesh;
   for (size_t i = 0; i < meshes.size(); ++i) {
     double ours_s = 1e9, release_s = 1e9;
     for (int k = 0; k < 3; ++k) {
@@ -152,13 +156,18 @@ int main(int argc, char** argv) {
         sink += std::get<0>(engine.encode(inputs[i].vertices, inputs[i].triangles)).size();
       }));
     }
-    per_mesh.emplace_back(release_s / ours_s, i);
+    per_mesh.push_back({release_s / ours_s, ours_s, i});
   }
-  std::sort(per_mesh.begin(), per_mesh.end());
-  std::printf("lowest encode ratios (per mesh, best of 3):\n");
-  for (size_t k = 0; k < std::min<size_t>(3, per_mesh.size()); ++k)
-    std::printf("  %.1fx  %zu faces  %s\n", per_mesh[k].first, meshes[per_mesh[k].second]->face_count(),
-                paths[per_mesh[k].second].c_str());
+  auto report = [&](const char* title) {
+    std::printf("%s\n", title);
+    for (size_t k = 0; k < std::min<size_t>(3, per_mesh.size()); ++k)
+      std::printf("  %.1fx  %.3f ms  %zu faces  %s\n", per_mesh[k].ratio, 1e3 * per_mesh[k].ours_s,
+                  meshes[per_mesh[k].index]->face_count(), paths[per_mesh[k].index].c_str());
+  };
+  std::sort(per_mesh.begin(), per_mesh.end(), [](const MeshTime& a, const MeshTime& b) { return a.ratio < b.ratio; });
+  report("lowest encode ratios (per mesh, best of 3):");
+  std::sort(per_mesh.begin(), per_mesh.end(), [](const MeshTime& a, const MeshTime& b) { return a.ours_s > b.ours_s; });
+  report("meshes taking most of edgebench's encode time:");
   auto row = [&](const char* what, const std::vector<double>& a, const std::vector<double>& b) {
     std::printf("%-7s edgebench %8.2f ms (%6.2f M faces/s)  release %8.2f ms (%5.2f M faces/s)  ratio %.1fx\n", what,
                 1e3 * median(a), faces / median(a) / 1e6, 1e3 * median(b), faces / median(b) / 1e6,

@@ -94,13 +94,27 @@ uint32_t label_components(const int32_t* twin, TraversalScratch& s) {
   return uint32_t(components);
 }
 
-// s.order = the faces by (component, centroid), from s.keyed sorted by centroid. Without two
-// equal centroids that order is unique, and a stable counting sort by component finds it in
-// O(F); with ties, std::sort decides, seeing the comparisons meto's std::sort sees.
+// Whether two faces of one component may have equal centroid keys (s.keyed is sorted by key,
+// so equal keys are neighbours). Runs of more than 16 equal keys answer yes unchecked: O(F).
+bool component_has_equal_keys(const TraversalScratch& s) {
+  const std::vector<FaceKey>& keyed = s.keyed;
+  for (size_t i = 1, run = 1; i < keyed.size(); ++i) {
+    run = keyed[i].key == keyed[i - 1].key ? run + 1 : 1;
+    if (run == 1) continue;
+    if (run > 16) return true;
+    for (size_t j = i - run + 1; j < i; ++j)
+      if (s.component[keyed[j].face] == s.component[keyed[i].face]) return true;
+  }
+  return false;
+}
+
+// s.order = the faces by (component, centroid), from s.keyed sorted by centroid. Unless two
+// faces of one component have equal keys that order is unique, and a stable counting sort by
+// component finds it in O(F); otherwise std::sort decides, seeing the comparisons meto's
+// std::sort sees.
 void order_by_component(uint32_t components, TraversalScratch& s) {
   std::vector<FaceKey>& keyed = s.keyed;
-  bool ties = false;
-  for (size_t i = 1; i < keyed.size() && !ties; ++i) ties = keyed[i].key == keyed[i - 1].key;
+  const bool ties = component_has_equal_keys(s);
   const int32_t* comp = s.component.data();
   s.order.resize(keyed.size());
   if (ties) {
