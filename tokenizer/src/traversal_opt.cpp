@@ -48,115 +48,158 @@ size_t OptimizedEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
   return best;
 }
 
-size_t StripEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
-  check_tokenizer_input(mesh);
-  StripScratch& s = *scratch_;
-  out.clear();
-  const uint32_t F = uint32_t(mesh.face_count());
-  if (F == 0) return 0;
-  const uint32_t* tri = mesh.faces.data();
-  auto start = [tri](uint32_t h) { return tri[next_of(h)]; };
-  auto end = [tri](uint32_t h) { return tri[prev_of(h)]; };
+namespace {
 
-  // Half-edges grouped by undirected edge; partners of h are the members of its group that
-  // run the other way.
-  sort_halfedges_by_edge(mesh.faces, mesh.vertex_count(), s.order, s.keys, s.count);
-  s.group.assign(3 * size_t(F), 0);  // half-edge -> its group
-  s.group_begin.clear();
-  for (uint32_t i = 0; i < s.order.size();) {
-    uint32_t j = i + 1;
-    while (j < s.order.size() && s.keys[j] == s.keys[i]) ++j;
-    for (uint32_t k = i; k < j; ++k) s.group[s.order[k]] = uint32_t(s.group_begin.size());
-    s.group_begin.push_back(i);
-    i = j;
-  }
-  s.group_begin.push_back(uint32_t(s.order.size()));
-  auto for_each_partner = [&](uint32_t h, auto&& fn) {
-    const uint32_t g = s.group[h];
-    for (uint32_t k = s.group_begin[g]; k < s.group_begin[g + 1]; ++k) {
-      const uint32_t p = s.order[k];
+// One strip walk over the whole mesh (StripEncoder::encode's state).
+class StripWalk {
+ public:
+  StripWalk(const QuantizedMesh& mesh, StripScratch& s, Tokens& out) : mesh_(mesh), tri_(mesh.faces.data()), s_(s), out_(out) {}
+
+  // Every face, strip by strip. Returns the number of strips (sub-sequences).
+  size_t run();
+
+ private:
+  uint32_t start(uint32_t h) const { return tri_[next_of(h)]; }
+  uint32_t end(uint32_t h) const { return tri_[prev_of(h)]; }
+  // Partners of h: the half-edges of other faces on h's edge that run the other way (every
+  // such face on a non-manifold edge included).
+  template <typename Fn>
+  void for_each_partner(uint32_t h, Fn&& fn) const {
+    const uint32_t g = s_.group[h];
+    for (uint32_t k = s_.group_begin[g]; k < s_.group_begin[g + 1]; ++k) {
+      const uint32_t p = s_.order[k];
       if (face_of(p) != face_of(h) && start(p) == end(h) && end(p) == start(h)) fn(p);
     }
-  };
+  }
+  uint32_t bucket_of(uint32_t f) const { return std::min<uint32_t>(s_.degree[f], kBuckets - 1); }
+  void group_halfedges_by_edge();
+  void count_unvisited_neighbours();
+  void visit(uint32_t f);
+  int64_t best_partner(uint32_t h) const;
+  uint32_t pick_start();
+  uint32_t start_halfedge(uint32_t f) const;
+  void emit_vertex(uint32_t v) {
+    const uint16_t* c = &mesh_.coords[3 * size_t(v)];
+    out_.insert(out_.end(), {token::kCoord0 + c[0], token::kCoord0 + c[1], token::kCoord0 + c[2]});
+  }
 
-  s.visited.assign(F, 0);
-  s.degree.assign(F, 0);
-  for (uint32_t h = 0; h < 3 * F; ++h) for_each_partner(h, [&](uint32_t) { ++s.degree[face_of(h)]; });
-  for (auto& b : s.buckets) b.clear();
-  auto bucket_of = [&](uint32_t f) { return std::min<uint32_t>(s.degree[f], kBuckets - 1); };
-  for (uint32_t f = F; f-- > 0;) s.buckets[bucket_of(f)].push_back(f);  // face 0 on top among equals
+  const QuantizedMesh& mesh_;
+  const uint32_t* tri_;
+  StripScratch& s_;
+  Tokens& out_;
+};
 
-  auto visit = [&](uint32_t f) {
-    s.visited[f] = 1;
-    for (uint32_t h = 3 * f; h < 3 * f + 3; ++h)
-      for_each_partner(h, [&](uint32_t p) {
-        const uint32_t g = face_of(p);
-        if (s.visited[g]) return;
-        --s.degree[g];
-        s.buckets[bucket_of(g)].push_back(g);  // lazy: stale entries are skipped when popped
-      });
-  };
-  // The unvisited partner across h's edge with the fewest unvisited neighbours, or -1.
-  auto best_partner = [&](uint32_t h) {
-    int64_t best = -1;
+// s.group[h] = h's edge; the half-edges of edge g are s.order[s.group_begin[g] ...
+// s.group_begin[g + 1]).
+void StripWalk::group_halfedges_by_edge() {
+  sort_halfedges_by_edge(mesh_.faces, mesh_.vertex_count(), s_.order, s_.keys, s_.count);
+  s_.group.assign(s_.order.size(), 0);
+  s_.group_begin.clear();
+  for (uint32_t i = 0; i < s_.order.size();) {
+    uint32_t j = i + 1;
+    while (j < s_.order.size() && s_.keys[j] == s_.keys[i]) ++j;
+    for (uint32_t k = i; k < j; ++k) s_.group[s_.order[k]] = uint32_t(s_.group_begin.size());
+    s_.group_begin.push_back(i);
+    i = j;
+  }
+  s_.group_begin.push_back(uint32_t(s_.order.size()));
+}
+
+// s.degree[f] = f's partners; every face filed in the bucket of its degree.
+void StripWalk::count_unvisited_neighbours() {
+  const uint32_t F = uint32_t(mesh_.face_count());
+  s_.visited.assign(F, 0);
+  s_.degree.assign(F, 0);
+  for (uint32_t h = 0; h < 3 * F; ++h) for_each_partner(h, [&](uint32_t) { ++s_.degree[face_of(h)]; });
+  for (auto& b : s_.buckets) b.clear();
+  for (uint32_t f = F; f-- > 0;) s_.buckets[bucket_of(f)].push_back(f);  // face 0 on top among equals
+}
+
+void StripWalk::visit(uint32_t f) {
+  s_.visited[f] = 1;
+  for (uint32_t h = 3 * f; h < 3 * f + 3; ++h)
     for_each_partner(h, [&](uint32_t p) {
-      if (!s.visited[face_of(p)] && (best < 0 || s.degree[face_of(p)] < s.degree[face_of(uint32_t(best))])) best = p;
+      const uint32_t g = face_of(p);
+      if (s_.visited[g]) return;
+      --s_.degree[g];
+      s_.buckets[bucket_of(g)].push_back(g);  // lazy: stale entries are skipped when popped
     });
-    return best;
-  };
-  // An unvisited face of the lowest degree; entries whose degree changed are refiled.
-  auto pick_start = [&]() -> uint32_t {
-    for (;;) {
-      int b = 0;
-      while (b < kBuckets && s.buckets[b].empty()) ++b;
-      if (b == kBuckets) {  // unreachable: every unvisited face has an entry in its bucket
-        for (uint32_t f = 0; f < F; ++f)
-          if (!s.visited[f]) return f;
-      }
-      const uint32_t f = s.buckets[b].back();
-      s.buckets[b].pop_back();
-      if (s.visited[f]) continue;
-      if (int(bucket_of(f)) == b) return f;
-      s.buckets[bucket_of(f)].push_back(f);
-    }
-  };
-  auto emit_vertex = [&](uint32_t v) {
-    const uint16_t* c = &mesh.coords[3 * size_t(v)];
-    out.insert(out.end(), {token::kCoord0 + c[0], token::kCoord0 + c[1], token::kCoord0 + c[2]});
-  };
+}
 
-  out.reserve(size_t(F) * 5 + 16);
-  size_t subsequences = 0;
-  for (uint32_t remaining = F; remaining > 0;) {
-    const uint32_t f = pick_start();
-    // Start on the edge whose neighbour we can afford to leave: the start face's own edge cannot
-    // be crossed, so pick the one without an unvisited partner, else the busiest neighbour.
-    uint32_t c = 3 * f;
-    int64_t worst = -1;
-    for (uint32_t h = 3 * f; h < 3 * f + 3; ++h) {
-      const int64_t p = best_partner(h);
-      const int64_t score = p < 0 ? 1 << 30 : int64_t(s.degree[face_of(uint32_t(p))]);
-      if (score > worst) worst = score, c = h;
+// The unvisited partner across h's edge with the fewest unvisited neighbours, or -1.
+int64_t StripWalk::best_partner(uint32_t h) const {
+  int64_t best = -1;
+  for_each_partner(h, [&](uint32_t p) {
+    if (!s_.visited[face_of(p)] && (best < 0 || s_.degree[face_of(p)] < s_.degree[face_of(uint32_t(best))])) best = p;
+  });
+  return best;
+}
+
+// An unvisited face of the lowest degree; entries whose degree changed are refiled.
+uint32_t StripWalk::pick_start() {
+  for (;;) {
+    int b = 0;
+    while (b < kBuckets && s_.buckets[b].empty()) ++b;
+    if (b == kBuckets) {  // unreachable: every unvisited face has an entry in its bucket
+      for (uint32_t f = 0; f < mesh_.face_count(); ++f)
+        if (!s_.visited[f]) return f;
     }
-    out.push_back(token::kB);
-    emit_vertex(tri[c]);
+    const uint32_t f = s_.buckets[b].back();
+    s_.buckets[b].pop_back();
+    if (s_.visited[f]) continue;
+    if (int(bucket_of(f)) == b) return f;
+    s_.buckets[bucket_of(f)].push_back(f);
+  }
+}
+
+// Start on the edge whose neighbour we can afford to leave: the start face's own edge cannot be
+// crossed, so the one without an unvisited partner, else the busiest neighbour's.
+uint32_t StripWalk::start_halfedge(uint32_t f) const {
+  uint32_t c = 3 * f;
+  int64_t worst = -1;
+  for (uint32_t h = 3 * f; h < 3 * f + 3; ++h) {
+    const int64_t p = best_partner(h);
+    const int64_t score = p < 0 ? 1 << 30 : int64_t(s_.degree[face_of(uint32_t(p))]);
+    if (score > worst) worst = score, c = h;
+  }
+  return c;
+}
+
+size_t StripWalk::run() {
+  group_halfedges_by_edge();
+  count_unvisited_neighbours();
+  out_.reserve(mesh_.face_count() * 5 + 16);
+  size_t strips = 0;
+  for (size_t remaining = mesh_.face_count(); remaining > 0;) {
+    uint32_t c = start_halfedge(pick_start());
+    out_.push_back(token::kB);
+    emit_vertex(tri_[c]);
     emit_vertex(start(c));
     emit_vertex(end(c));
-    ++subsequences;
-    visit(f);
+    ++strips;
+    visit(face_of(c));
     --remaining;
-    for (;;) {
+    for (;;) {  // on across the next (N) or previous (P) edge, to the partner with fewer neighbours
       const int64_t right = best_partner(next_of(c)), left = best_partner(prev_of(c));
       if (right < 0 && left < 0) break;
-      const bool go_n = left < 0 || (right >= 0 && s.degree[face_of(uint32_t(right))] <= s.degree[face_of(uint32_t(left))]);
-      out.push_back(go_n ? token::kN : token::kP);
+      const bool go_n = left < 0 || (right >= 0 && s_.degree[face_of(uint32_t(right))] <= s_.degree[face_of(uint32_t(left))]);
+      out_.push_back(go_n ? token::kN : token::kP);
       c = uint32_t(go_n ? right : left);
-      emit_vertex(tri[c]);
+      emit_vertex(tri_[c]);
       visit(face_of(c));
       --remaining;
     }
   }
-  return subsequences;
+  return strips;
+}
+
+}  // namespace
+
+size_t StripEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
+  check_tokenizer_input(mesh);
+  out.clear();
+  if (mesh.face_count() == 0) return 0;
+  return StripWalk(mesh, *scratch_, out).run();
 }
 
 }  // namespace edgebench
