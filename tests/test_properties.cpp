@@ -63,6 +63,20 @@ TEST(Properties, EdgeRunnerOptIsNeverWorseThanMetoOrEdgeRunner) {
   }));
 }
 
+TEST(Properties, FlippingStripsRoundTripAndCountTheirFlips) {
+  EXPECT_TRUE(rc::check("strips with flips round trip", [] {
+    const QuantizedMesh m = generated_mesh();
+    StripEncoder enc(/*allow_flips=*/true);
+    Tokens t;
+    const size_t s = enc.encode(m, t);
+    RC_ASSERT(t.size() == 4 * m.face_count() + 6 * s);
+    const DecodeResult d = decode_edgerunner(t);
+    RC_ASSERT(d.ok());
+    RC_ASSERT(same_triangles(d.mesh, m, false));
+    RC_ASSERT(same_triangles(d.mesh, m, true) == (enc.flipped_faces() == 0));
+  }));
+}
+
 TEST(Properties, StripsKeepEveryFacesWinding) {
   EXPECT_TRUE(rc::check("strips round trip with winding", [] {
     const QuantizedMesh m = generated_mesh();

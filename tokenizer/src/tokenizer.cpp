@@ -21,7 +21,7 @@ constexpr std::array<TokenizerInfo, 5> kTable{{
      "9 coordinates per face", "none"},
     {TokenizerKind::EdgeRunnerOpt, "edgerunner-opt", 0, false,
      "EdgeRunner's vocabulary and decoder, the walk with the fewest sub-sequences per mesh",
-     "the fewest of greedy strips, the edgerunner walk and meto's walk (ties to the winding-keeping ones); the three encoders' cost",
+     "the fewer of greedy strips and the edgerunner walk (both keep the winding); where that exceeds meto, the fewer of meto's walk and strips that may flip faces; three or four encoders' cost",
      "EdgeRunner detokenizer (B, N, P)", "meto numbering: id - 3 (L = 0, R = 1, BOM = 2)"},
 }};
 

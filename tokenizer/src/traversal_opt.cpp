@@ -23,12 +23,12 @@ namespace detail {
 struct StripScratch {
   std::vector<uint32_t> order, count, group, group_begin, degree;
   std::vector<uint64_t> keys;
-  std::vector<uint8_t> visited;
+  std::vector<uint8_t> visited, flipped;
   std::array<std::vector<uint32_t>, kBuckets> buckets;
 };
 }  // namespace detail
 
-StripEncoder::StripEncoder() : scratch_(std::make_unique<detail::StripScratch>()) {}
+StripEncoder::StripEncoder(bool allow_flips) : scratch_(std::make_unique<detail::StripScratch>()), allow_flips_(allow_flips) {}
 StripEncoder::~StripEncoder() = default;
 StripEncoder::StripEncoder(StripEncoder&&) noexcept = default;
 StripEncoder& StripEncoder::operator=(StripEncoder&&) noexcept = default;
@@ -36,39 +36,52 @@ StripEncoder& StripEncoder::operator=(StripEncoder&&) noexcept = default;
 size_t OptimizedEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
   size_t best = strips_.encode(mesh, out);
   flipped_ = 0;
-  auto consider = [&](HalfEdgeEncoder& encoder) {
-    const size_t n = encoder.encode(mesh, candidate_);
+  auto consider = [&](auto& encoder, size_t n) {
     if (n >= best) return;
     best = n;
     out.swap(candidate_);
     flipped_ = encoder.flipped_faces();
   };
-  consider(edgerunner_);
-  consider(meto_);
+  consider(edgerunner_, edgerunner_.encode(mesh, candidate_));
+  const size_t meto = meto_.encode(mesh, meto_tokens_);
+  if (best <= meto) return best;  // the winding kept, and no more sub-sequences than meto
+  // Only a walk that flips faces gets below meto here: the fewer of flipping strips and meto.
+  best = meto;
+  out.swap(meto_tokens_);
+  flipped_ = meto_.flipped_faces();
+  consider(flipping_strips_, flipping_strips_.encode(mesh, candidate_));
   return best;
 }
 
 namespace {
 
-// One strip walk over the whole mesh (StripEncoder::encode's state).
+// One strip walk over the whole mesh (StripEncoder::encode's state). With `allow_flips`, a
+// strip may also cross to a face that runs the same way across an edge, which it then enters
+// flipped (as meto does), so inconsistently wound meshes need no more strips than consistent
+// ones.
 class StripWalk {
  public:
-  StripWalk(const QuantizedMesh& mesh, StripScratch& s, Tokens& out) : mesh_(mesh), tri_(mesh.faces.data()), s_(s), out_(out) {}
+  StripWalk(const QuantizedMesh& mesh, StripScratch& s, Tokens& out, bool allow_flips)
+      : mesh_(mesh), tri_(mesh.faces.data()), s_(s), out_(out), allow_flips_(allow_flips) {}
 
   // Every face, strip by strip. Returns the number of strips (sub-sequences).
   size_t run();
 
  private:
-  uint32_t start(uint32_t h) const { return tri_[next_of(h)]; }
-  uint32_t end(uint32_t h) const { return tri_[prev_of(h)]; }
+  // Half-edge h's endpoints and neighbours as the walk sees its face (reversed when flipped).
+  bool flipped(uint32_t h) const { return s_.flipped[face_of(h)] != 0; }
+  uint32_t start(uint32_t h) const { return tri_[flipped(h) ? prev_of(h) : next_of(h)]; }
+  uint32_t end(uint32_t h) const { return tri_[flipped(h) ? next_of(h) : prev_of(h)]; }
+  uint32_t next(uint32_t h) const { return flipped(h) ? prev_of(h) : next_of(h); }
+  uint32_t prev(uint32_t h) const { return flipped(h) ? next_of(h) : prev_of(h); }
   // Partners of h: the half-edges of other faces on h's edge that run the other way (every
-  // such face on a non-manifold edge included).
+  // such face on a non-manifold edge included), and with flips those that run the same way.
   template <typename Fn>
   void for_each_partner(uint32_t h, Fn&& fn) const {
     const uint32_t g = s_.group[h];
     for (uint32_t k = s_.group_begin[g]; k < s_.group_begin[g + 1]; ++k) {
       const uint32_t p = s_.order[k];
-      if (face_of(p) != face_of(h) && start(p) == end(h) && end(p) == start(h)) fn(p);
+      if (face_of(p) != face_of(h) && (allow_flips_ || (start(p) == end(h) && end(p) == start(h)))) fn(p);
     }
   }
   uint32_t bucket_of(uint32_t f) const { return std::min<uint32_t>(s_.degree[f], kBuckets - 1); }
@@ -78,6 +91,8 @@ class StripWalk {
   int64_t best_partner(uint32_t h) const;
   uint32_t pick_start();
   uint32_t start_halfedge(uint32_t f) const;
+  // Crossing from e to its partner p: p's face is flipped when it runs the same way as e.
+  void enter(uint32_t e, uint32_t p) { s_.flipped[face_of(p)] = !(start(p) == end(e) && end(p) == start(e)); }
   void emit_vertex(uint32_t v) {
     const uint16_t* c = &mesh_.coords[3 * size_t(v)];
     out_.insert(out_.end(), {token::kCoord0 + c[0], token::kCoord0 + c[1], token::kCoord0 + c[2]});
@@ -87,6 +102,7 @@ class StripWalk {
   const uint32_t* tri_;
   StripScratch& s_;
   Tokens& out_;
+  bool allow_flips_;
 };
 
 // s.group[h] = h's edge; the half-edges of edge g are s.order[s.group_begin[g] ...
@@ -109,6 +125,7 @@ void StripWalk::group_halfedges_by_edge() {
 void StripWalk::count_unvisited_neighbours() {
   const uint32_t F = uint32_t(mesh_.face_count());
   s_.visited.assign(F, 0);
+  s_.flipped.assign(F, 0);
   s_.degree.assign(F, 0);
   for (uint32_t h = 0; h < 3 * F; ++h) for_each_partner(h, [&](uint32_t) { ++s_.degree[face_of(h)]; });
   for (auto& b : s_.buckets) b.clear();
@@ -180,11 +197,13 @@ size_t StripWalk::run() {
     visit(face_of(c));
     --remaining;
     for (;;) {  // on across the next (N) or previous (P) edge, to the partner with fewer neighbours
-      const int64_t right = best_partner(next_of(c)), left = best_partner(prev_of(c));
+      const int64_t right = best_partner(next(c)), left = best_partner(prev(c));
       if (right < 0 && left < 0) break;
       const bool go_n = left < 0 || (right >= 0 && s_.degree[face_of(uint32_t(right))] <= s_.degree[face_of(uint32_t(left))]);
       out_.push_back(go_n ? token::kN : token::kP);
+      const uint32_t e = go_n ? next(c) : prev(c);
       c = uint32_t(go_n ? right : left);
+      enter(e, c);
       emit_vertex(tri_[c]);
       visit(face_of(c));
       --remaining;
@@ -199,7 +218,10 @@ size_t StripEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
   check_tokenizer_input(mesh);
   out.clear();
   if (mesh.face_count() == 0) return 0;
-  return StripWalk(mesh, *scratch_, out).run();
+  flipped_ = 0;
+  const size_t strips = StripWalk(mesh, *scratch_, out, allow_flips_).run();
+  if (allow_flips_) flipped_ = size_t(std::count(scratch_->flipped.begin(), scratch_->flipped.end(), uint8_t(1)));
+  return strips;
 }
 
 }  // namespace edgebench

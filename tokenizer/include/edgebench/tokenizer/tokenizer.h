@@ -96,35 +96,41 @@ class HalfEdgeEncoder {
 };
 
 // Greedy generalized strips (traversal_opt.cpp), lowest unvisited degree first. Same
-// vocabulary, grammar and decoder as edgerunner; every face keeps its winding. Cost: O(V + F).
-// Returns the number of sub-sequences.
+// vocabulary, grammar and decoder as edgerunner; every face keeps its winding, unless
+// `allow_flips`: then a strip may also cross to a neighbour wound the same way, entering it
+// flipped (flipped_faces() counts them). Cost: O(V + F). Returns the number of sub-sequences.
 class StripEncoder {
  public:
-  StripEncoder();
+  explicit StripEncoder(bool allow_flips = false);
   ~StripEncoder();
   StripEncoder(StripEncoder&&) noexcept;
   StripEncoder& operator=(StripEncoder&&) noexcept;
   size_t encode(const QuantizedMesh& mesh, Tokens& out);
+  size_t flipped_faces() const { return flipped_; }
 
  private:
   std::unique_ptr<detail::StripScratch> scratch_;
+  bool allow_flips_;
+  size_t flipped_ = 0;
 };
 
-// edgerunner-opt: per mesh, the walk with the fewest sub-sequences among strips, the edgerunner
-// traversal and meto's (ties go to the earlier: strips and edgerunner keep every face's
-// winding; meto's walk flips faces where the input's winding is inconsistent). So it never
-// needs more sub-sequences than meto or edgerunner. Cost: the three encoders', O(V + F log F).
+// edgerunner-opt: per mesh, the fewer sub-sequences of the two walks that keep every face's
+// winding (strips, then the edgerunner traversal on ties), unless that is more than meto's
+// walk needs: then the fewer of meto's and strips that may flip faces (flipped_faces() counts
+// the flips). So it never needs more sub-sequences than meto or edgerunner, and flips faces only
+// where the input's winding is inconsistent and keeping it would cost more than meto.
+// Cost: three or four encoders, O(V + F log F).
 class OptimizedEncoder {
  public:
   // `out` is cleared first. Returns the number of sub-sequences.
   size_t encode(const QuantizedMesh& mesh, Tokens& out);
-  // Faces whose winding the last sequence reverses (0 unless meto's walk won and flipped some).
+  // Faces whose winding the last sequence reverses (0 unless a flipping walk won).
   size_t flipped_faces() const { return flipped_; }
 
  private:
-  StripEncoder strips_;
+  StripEncoder strips_, flipping_strips_{true};
   HalfEdgeEncoder edgerunner_{TraversalPolicy::edgerunner()}, meto_{TraversalPolicy::meto()};
-  Tokens candidate_;
+  Tokens candidate_, meto_tokens_;
   size_t flipped_ = 0;
 };
 
