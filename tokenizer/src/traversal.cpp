@@ -174,6 +174,8 @@ class Walk {
     s.face_visited.assign(mesh.face_count(), 0);
     s.vertex_visited.assign(mesh.vertex_count(), 0);
     he_ = HalfEdges{mesh.faces.data(), s.flipped.data()};
+    for (uint32_t h = 0; h < 3 * mesh.face_count(); ++h)
+      same_direction_pairs_ += twin_[h] > int32_t(h) && same_direction_twin(h);
   }
 
   // Every face, sub-sequences started in s.order. Returns the number of sub-sequences.
@@ -202,7 +204,11 @@ class Walk {
     s_.vertex_visited[he_.start(c)] = s_.vertex_visited[he_.end(c)] = 1;
     ++subsequences_;
   }
-  void visit_face(uint32_t f) { s_.face_visited[f] = 1; }
+  void visit_face(uint32_t f) {
+    for (uint32_t h = 3 * f; h < 3 * f + 3; ++h)
+      same_direction_pairs_ -= twin_[h] >= 0 && !done(twin_[h]) && same_direction_twin(h);
+    s_.face_visited[f] = 1;
+  }
   // Entering c's face across its twin: the face is flipped when it runs the same way as the twin.
   void enter_face(uint32_t c) {
     const uint32_t o = uint32_t(twin_[c]);
@@ -221,6 +227,7 @@ class Walk {
   const int32_t* twin_;
   size_t step_limit_;
   HalfEdges he_{};
+  size_t same_direction_pairs_ = 0;  // twin pairs that run the same way, both faces unvisited
   size_t subsequences_ = 0;
 };
 
@@ -234,14 +241,13 @@ class LoopWalker {
   LoopWalker(const Walk& walk, uint32_t start, bool forward) : w_(walk), start_(start), cur_(start), forward_(forward) {}
   bool running() const { return state_ == State::Running; }
   bool closed() const { return state_ == State::Closed; }
+  bool unbounded() const { return state_ == State::Unbounded; }
   bool at(uint32_t h) const { return cur_ == h; }
-  bool crossed_same_direction_twin() const { return mixed_; }
   size_t length() const { return length_; }
   void advance() {
     ++length_;
     cur_ = step(cur_);
     while (w_.crossable(cur_)) {
-      mixed_ |= w_.same_direction_twin(cur_);
       cur_ = step(uint32_t(w_.twin(cur_)));
       if (++steps_ > w_.step_limit()) return void(state_ = State::Unbounded);
     }
@@ -256,7 +262,6 @@ class LoopWalker {
   uint32_t start_, cur_;
   bool forward_;
   size_t length_ = 0, steps_ = 0;
-  bool mixed_ = false;
   State state_ = State::Running;
 };
 
@@ -276,26 +281,24 @@ bool Walk::right_loop_shorter(uint32_t right, uint32_t left) const {
   return r.closed();
 }
 
-// The same answer where the walks cross only twins that run in opposite directions: there the
-// backward step undoes the forward one, so each loop is a cycle walked either way round, and a
-// walk that meets the other start shows both starts on one loop (equal lengths: not shorter).
-// Each start is walked both ways, so the cost is four times the shorter way between them (one
-// loop) or the shorter loop (two), where meto walks both loops whole. Empty, to fall back on
-// meto's own measure, as soon as a walk crosses a same-direction twin or hits the step bound.
+// The same answer while every twin pair between unvisited faces runs in opposite directions:
+// there the backward step undoes the forward one, so each loop is a cycle walked either way
+// round, and a walk that meets the other start shows both starts on one loop (equal lengths:
+// not shorter). Each start is walked both ways, so the cost is four times the shorter way
+// between them (one loop) or the shorter loop (two), where meto walks both loops whole. Empty,
+// to fall back on meto's own measure, while a same-direction pair remains or at the step bound.
 std::optional<bool> Walk::right_loop_shorter_consistent(uint32_t right, uint32_t left) const {
+  if (same_direction_pairs_ > 0) return std::nullopt;
   LoopWalker r(*this, right, true), r_back(*this, right, false), l(*this, left, false), l_fwd(*this, left, true);
   for (;;) {
     r.advance();
     r_back.advance();
     l.advance();
     l_fwd.advance();
-    if (r.crossed_same_direction_twin() || r_back.crossed_same_direction_twin() || l.crossed_same_direction_twin() ||
-        l_fwd.crossed_same_direction_twin())
-      return std::nullopt;
+    if (r.unbounded() || r_back.unbounded() || l.unbounded() || l_fwd.unbounded()) return std::nullopt;
     if (r.at(left) || r_back.at(left) || l.at(right) || l_fwd.at(right)) return false;
     const bool r_closed = r.closed() || r_back.closed(), l_closed = l.closed() || l_fwd.closed();
     if (r_closed || l_closed) return r_closed && !l_closed;
-    if (!r.running() || !r_back.running() || !l.running() || !l_fwd.running()) return std::nullopt;
   }
 }
 
