@@ -127,21 +127,22 @@ PreparedMesh prepare(const py::array& vertices, const py::array& faces, int bins
   return p;
 }
 
+// The mesh a tokenizer encodes, from the caller's arrays (docs/TOKENIZERS.md, normalize).
+QuantizedMesh tokenizer_input_from_arrays(TokenizerKind kind, const py::array& vertices, const py::array& faces, int bins,
+                                          bool normalize, double bound) {
+  if (kind == TokenizerKind::Amt) return amt_input_from_arrays(vertices, faces);
+  return tokenizer_input(kind, prepare(vertices, faces, bins, normalize, bound));
+}
+
 py::array tokenize_py(const py::array& vertices, const py::array& faces, const std::string& tokenizer, int bins,
                       bool normalize, bool bos_eos, const std::string& dtype, double bound) {
   const TokenizerKind kind = tokenizer_kind(tokenizer);
   if (dtype != "int16" && dtype != "int32") throw py::value_error("dtype must be 'int16' or 'int32'");
   TokenizedMesh t;
   try {
-    if (kind == TokenizerKind::Amt) {
-      const QuantizedMesh input = amt_input_from_arrays(vertices, faces);
-      py::gil_scoped_release release;
-      t = encode_mesh(kind, input);
-    } else {
-      const PreparedMesh p = prepare(vertices, faces, bins, normalize, bound);
-      py::gil_scoped_release release;
-      t = tokenize(kind, p);
-    }
+    const QuantizedMesh input = tokenizer_input_from_arrays(kind, vertices, faces, bins, normalize, bound);
+    py::gil_scoped_release release;
+    t = encode_mesh(kind, input);
   } catch (const MeshError& e) {
     throw py::value_error(e.what());
   }
@@ -220,8 +221,7 @@ py::dict stats_py(const py::array& vertices, const py::array& faces, const std::
   QuantizedMesh input;
   TokenizedMesh t;
   try {
-    input = kind == TokenizerKind::Amt ? amt_input_from_arrays(vertices, faces)
-                                       : tokenizer_input(kind, prepare(vertices, faces, bins, normalize, 0.95));
+    input = tokenizer_input_from_arrays(kind, vertices, faces, bins, normalize, 0.95);
     t = encode_mesh(kind, input);
   } catch (const MeshError& e) {
     throw py::value_error(e.what());
