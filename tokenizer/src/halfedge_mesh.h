@@ -49,9 +49,11 @@ struct FaceKey {
 struct TraversalScratch {
   std::vector<int32_t> twin;
   std::vector<uint32_t> order, count;
-  std::vector<uint64_t> keys, packed;
+  std::vector<uint64_t> keys, packed, radix;
   std::vector<FaceKey> keyed;
-  std::vector<int32_t> component;
+  std::vector<int32_t> component;  // edge-connected component of each face (FaceOrder::MetoCentroid)
+  uint32_t components = 0;
+  std::vector<uint32_t> same_direction_pairs;  // per component, between unvisited faces
   std::vector<uint8_t> face_visited, vertex_visited, flipped;
   std::vector<int32_t> stack;
 };

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include "halfedge_mesh.h"
 
@@ -130,6 +131,22 @@ void order_by_component(uint32_t components, TraversalScratch& s) {
   for (const FaceKey& fk : keyed) s.order[s.count[uint32_t(comp[fk.face])]++] = fk.face;
 }
 
+// Sorts (36-bit key << 28 | face) integers, faces ascending within a key. From 1,024 faces on,
+// three stable counting passes over 12-bit digits of the key beat std::sort.
+void sort_packed(std::vector<uint64_t>& v, std::vector<uint64_t>& tmp) {
+  if (v.size() < 1024) return std::sort(v.begin(), v.end());
+  tmp.resize(v.size());
+  uint32_t count[4096];
+  for (int shift = 28; shift < 64; shift += 12) {
+    std::fill(std::begin(count), std::end(count), 0u);
+    for (uint64_t x : v) ++count[(x >> shift) & 4095];
+    uint32_t sum = 0;
+    for (uint32_t& c : count) sum += std::exchange(c, sum);
+    for (uint64_t x : v) tmp[count[(x >> shift) & 4095]++] = x;
+    v.swap(tmp);
+  }
+}
+
 // s.keyed = the faces sorted by centroid key as meto's std::sort of face pointers sorts them.
 // std::sort on (key, face) pairs sees the same comparisons, so equal keys end up where meto puts
 // them. Without equal keys the order is unique: then one sort of packed 64-bit integers (key,
@@ -140,7 +157,7 @@ void sort_by_centroid(const QuantizedMesh& mesh, TraversalScratch& s) {
   if (mesh.bins <= 1024 && F < (1u << 28)) {
     s.packed.resize(F);
     for (uint32_t f = 0; f < F; ++f) s.packed[f] = centroid_key(mesh, f, 12) << 28 | f;
-    std::sort(s.packed.begin(), s.packed.end());
+    sort_packed(s.packed, s.radix);
     bool ties = false;
     for (uint32_t i = 1; i < F && !ties; ++i) ties = s.packed[i] >> 28 == s.packed[i - 1] >> 28;
     if (!ties) {
@@ -158,11 +175,14 @@ void order_faces(FaceOrder rule, const QuantizedMesh& mesh, const int32_t* twin,
   if (rule == FaceOrder::AsGiven) {
     s.order.resize(F);
     for (uint32_t f = 0; f < F; ++f) s.order[f] = f;
+    s.component.assign(F, 0);  // not needed for this order: one label for all faces
+    s.components = 1;
     return;
   }
   // meto: by centroid, components labelled in that order, then by (component, centroid).
   sort_by_centroid(mesh, s);
-  order_by_component(label_components(twin, s), s);
+  s.components = label_components(twin, s);
+  order_by_component(s.components, s);
 }
 
 // One traversal over the whole mesh: emits the tokens and records flips, face by face.
@@ -174,8 +194,7 @@ class Walk {
     s.face_visited.assign(mesh.face_count(), 0);
     s.vertex_visited.assign(mesh.vertex_count(), 0);
     he_ = HalfEdges{mesh.faces.data(), s.flipped.data()};
-    for (uint32_t h = 0; h < 3 * mesh.face_count(); ++h)
-      same_direction_pairs_ += twin_[h] > int32_t(h) && same_direction_twin(h);
+    if (track_same_direction_pairs_) count_same_direction_pairs();
   }
 
   // Every face, sub-sequences started in s.order. Returns the number of sub-sequences.
@@ -205,9 +224,17 @@ class Walk {
     ++subsequences_;
   }
   void visit_face(uint32_t f) {
-    for (uint32_t h = 3 * f; h < 3 * f + 3; ++h)
-      same_direction_pairs_ -= twin_[h] >= 0 && !done(twin_[h]) && same_direction_twin(h);
+    if (track_same_direction_pairs_)
+      for (uint32_t h = 3 * f; h < 3 * f + 3; ++h)
+        s_.same_direction_pairs[uint32_t(s_.component[f])] -= twin_[h] >= 0 && !done(twin_[h]) && same_direction_twin(h);
     s_.face_visited[f] = 1;
+  }
+  // s.same_direction_pairs[k] = twin pairs of component k that run the same way (both faces
+  // unvisited: all of them, before the walk).
+  void count_same_direction_pairs() {
+    s_.same_direction_pairs.assign(s_.components, 0);
+    for (uint32_t h = 0; h < 3 * mesh_.face_count(); ++h)
+      if (twin_[h] > int32_t(h) && same_direction_twin(h)) ++s_.same_direction_pairs[uint32_t(s_.component[face_of(h)])];
   }
   // Entering c's face across its twin: the face is flipped when it runs the same way as the twin.
   void enter_face(uint32_t c) {
@@ -227,7 +254,8 @@ class Walk {
   const int32_t* twin_;
   size_t step_limit_;
   HalfEdges he_{};
-  size_t same_direction_pairs_ = 0;  // twin pairs that run the same way, both faces unvisited
+  // meto's loop measure has a faster form where no same-direction pair is left (see below).
+  bool track_same_direction_pairs_ = policy_.shorter_loop_first;
   size_t subsequences_ = 0;
 };
 
@@ -281,14 +309,16 @@ bool Walk::right_loop_shorter(uint32_t right, uint32_t left) const {
   return r.closed();
 }
 
-// The same answer while every twin pair between unvisited faces runs in opposite directions:
+// The same answer while every twin pair between unvisited faces of this component (the walks
+// never leave it) runs in opposite directions:
 // there the backward step undoes the forward one, so each loop is a cycle walked either way
 // round, and a walk that meets the other start shows both starts on one loop (equal lengths:
 // not shorter). Each start is walked both ways, so the cost is four times the shorter way
 // between them (one loop) or the shorter loop (two), where meto walks both loops whole. Empty,
 // to fall back on meto's own measure, while a same-direction pair remains or at the step bound.
 std::optional<bool> Walk::right_loop_shorter_consistent(uint32_t right, uint32_t left) const {
-  if (same_direction_pairs_ > 0) return std::nullopt;
+  if (!track_same_direction_pairs_ || s_.same_direction_pairs[uint32_t(s_.component[face_of(right)])] > 0)
+    return std::nullopt;
   LoopWalker r(*this, right, true), r_back(*this, right, false), l(*this, left, false), l_fwd(*this, left, true);
   for (;;) {
     r.advance();
