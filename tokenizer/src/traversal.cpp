@@ -202,15 +202,15 @@ class Walk {
 
   bool done(int32_t h) const { return h < 0 || s_.face_visited[face_of(uint32_t(h))]; }
   int32_t twin(uint32_t h) const { return twin_[h]; }
-  // h and its twin (which must exist) run the same way, as meto pairs them anyway; before any flip.
-  bool same_direction_twin(uint32_t h) const {
-    return mesh_.faces[next_of(h)] != mesh_.faces[prev_of(uint32_t(twin_[h]))];
-  }
   // Whether h's twin lies in a face not visited yet.
   bool crossable(uint32_t h) const { return !done(twin_[h]); }
   size_t step_limit() const { return step_limit_; }
 
  private:
+  // h and its twin (which must exist) run the same way, as meto pairs them anyway; before any flip.
+  bool same_direction_twin(uint32_t h) const {
+    return mesh_.faces[next_of(h)] != mesh_.faces[prev_of(uint32_t(twin_[h]))];
+  }
   void emit_vertex(uint32_t v) {
     const uint16_t* c = &mesh_.coords[3 * size_t(v)];
     out_.insert(out_.end(), {token::kCoord0 + c[0], token::kCoord0 + c[1], token::kCoord0 + c[2]});
