@@ -77,7 +77,8 @@ struct StripScratch;
 
 // Reusable encoder: keeps its buffers between calls, so encoding many meshes allocates only
 // when a mesh is larger than every earlier one. Cost: O(V + F log F) (one sort of the faces by
-// centroid; MetoCentroid only). The mesh must be clean (no face with a repeated vertex, no
+// centroid; MetoCentroid only), and with shorter_loop_first meto's loop walks at every S. The
+// mesh must be clean (no face with a repeated vertex, no
 // duplicate face); indices must be in range. Throws MeshError otherwise.
 class HalfEdgeEncoder {
  public:
@@ -115,9 +116,9 @@ class StripEncoder {
 };
 
 // edgerunner-opt: per mesh, the fewer sub-sequences of the two walks that keep every face's
-// winding (strips, then the edgerunner traversal on ties), unless that is more than meto's
-// walk needs: then the fewer of meto's and strips that may flip faces (flipped_faces() counts
-// the flips). So it never needs more sub-sequences than meto or edgerunner, and flips faces only
+// winding (strips and the edgerunner traversal; ties: strips), unless that is more than meto's
+// walk needs: then the fewer of meto's and strips that may flip faces (ties: meto;
+// flipped_faces() counts the flips). So it never needs more sub-sequences than meto or edgerunner, and flips faces only
 // where the input's winding is inconsistent and keeping it would cost more than meto.
 // Cost: three or four encoders, O(V + F log F).
 class OptimizedEncoder {
