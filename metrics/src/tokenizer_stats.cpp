@@ -1,37 +1,10 @@
 // Table 1 statistics: one encode pass for the figures and the round trip, then timed passes.
 #include <chrono>
 #include <cstdio>
-#include <functional>
-#include <memory>
 
 #include "edgebench/metrics/tokenizer_stats.h"
 
 namespace edgebench {
-namespace {
-
-using Encoder = std::function<size_t(const QuantizedMesh&, Tokens&)>;
-
-Encoder make_encoder(TokenizerKind kind) {
-  switch (kind) {
-    case TokenizerKind::EdgeRunner:
-    case TokenizerKind::Meto: {
-      auto encoder = std::make_shared<HalfEdgeEncoder>(kind == TokenizerKind::Meto ? TraversalPolicy::meto()
-                                                                                   : TraversalPolicy::edgerunner());
-      return [encoder](const QuantizedMesh& m, Tokens& t) { return encoder->encode(m, t); };
-    }
-    case TokenizerKind::Amt: return [](const QuantizedMesh& m, Tokens& t) { return amt_encode(m, t); };
-    case TokenizerKind::Naive:
-      return [](const QuantizedMesh& m, Tokens& t) { return naive_encode(m, t), m.face_count(); };
-    case TokenizerKind::EdgeRunnerOpt: {
-      auto encoder = std::make_shared<OptimizedEncoder>();
-      return [encoder](const QuantizedMesh& m, Tokens& t) { return encoder->encode(m, t); };
-    }
-  }
-  return {};
-}
-
-}  // namespace
-
 TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const StatsOptions& options) {
   TokenizerStats s;
   s.kind = kind;
@@ -43,10 +16,11 @@ TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const
   } else {
     for (const auto& m : corpus.meshes) inputs.push_back(&m.mesh.quantized);
   }
+  MeshEncoder encoder(kind);
   size_t exact = 0, oriented = 0, subsequences_total = 0;
   double ratio_sum = 0, tokens_per_face_sum = 0;
   for (size_t i = 0; i < inputs.size(); ++i) {
-    const TokenizedMesh t = encode_mesh(kind, *inputs[i]);
+    const TokenizedMesh t = encoder.tokenize(*inputs[i]);
     if (t.faces == 0) continue;  // AMT's own cleaning can empty a mesh
     const SequenceStats q = sequence_stats(kind, t, *inputs[i]);
     ++s.meshes;
@@ -71,13 +45,12 @@ TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const
   if (kind != TokenizerKind::Amt) s.orientation_preserved_rate = double(oriented) / n;
 
   using Clock = std::chrono::steady_clock;
-  Encoder encode = make_encoder(kind);
   Tokens tokens;
   size_t passes = 0;
   const auto start = Clock::now();
   double elapsed = 0;
   do {
-    for (const QuantizedMesh* m : inputs) encode(*m, tokens);
+    for (const QuantizedMesh* m : inputs) encoder.encode(*m, tokens);
     ++passes;
     elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   } while (elapsed < options.min_timing_seconds);

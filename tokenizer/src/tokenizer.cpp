@@ -71,36 +71,43 @@ QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh) {
   return kind == TokenizerKind::Amt ? amt_prepare(mesh.welded) : mesh.quantized;
 }
 
-TokenizedMesh encode_mesh(TokenizerKind kind, const QuantizedMesh& input) {
+MeshEncoder::MeshEncoder(TokenizerKind kind)
+    : kind_(kind), half_edge_(kind == TokenizerKind::Meto ? TraversalPolicy::meto() : TraversalPolicy::edgerunner()) {}
+
+size_t MeshEncoder::encode(const QuantizedMesh& input, Tokens& out) {
   if (input.bins > token::kMaxBins)
     throw MeshError("bins must be at most " + std::to_string(token::kMaxBins) + " (token ids are stored as int16), got " +
                     std::to_string(input.bins));
+  switch (kind_) {
+    case TokenizerKind::EdgeRunner:
+    case TokenizerKind::Meto: return half_edge_.encode(input, out);
+    case TokenizerKind::Amt: return amt_encode(input, out);
+    case TokenizerKind::EdgeRunnerOpt: return optimized_.encode(input, out);
+    case TokenizerKind::Naive: return naive_encode(input, out), input.face_count();
+  }
+  return 0;
+}
+
+size_t MeshEncoder::flipped_faces() const {
+  switch (kind_) {
+    case TokenizerKind::EdgeRunner:
+    case TokenizerKind::Meto: return half_edge_.flipped_faces();
+    case TokenizerKind::EdgeRunnerOpt: return optimized_.flipped_faces();
+    default: return 0;
+  }
+}
+
+TokenizedMesh MeshEncoder::tokenize(const QuantizedMesh& input) {
   TokenizedMesh out;
   out.bins = input.bins;
   out.vertices = input.vertex_count();
   out.faces = input.face_count();
-  switch (kind) {
-    case TokenizerKind::EdgeRunner:
-    case TokenizerKind::Meto: {
-      HalfEdgeEncoder encoder(kind == TokenizerKind::Meto ? TraversalPolicy::meto() : TraversalPolicy::edgerunner());
-      out.subsequences = encoder.encode(input, out.tokens);
-      out.flipped_faces = encoder.flipped_faces();
-      break;
-    }
-    case TokenizerKind::Amt: out.subsequences = amt_encode(input, out.tokens); break;
-    case TokenizerKind::EdgeRunnerOpt: {
-      OptimizedEncoder encoder;
-      out.subsequences = encoder.encode(input, out.tokens);
-      out.flipped_faces = encoder.flipped_faces();
-      break;
-    }
-    case TokenizerKind::Naive:
-      naive_encode(input, out.tokens);
-      out.subsequences = out.faces;
-      break;
-  }
+  out.subsequences = encode(input, out.tokens);
+  out.flipped_faces = flipped_faces();
   return out;
 }
+
+TokenizedMesh encode_mesh(TokenizerKind kind, const QuantizedMesh& input) { return MeshEncoder(kind).tokenize(input); }
 
 TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh) {
   return kind == TokenizerKind::Amt ? encode_mesh(kind, amt_prepare(mesh.welded)) : encode_mesh(kind, mesh.quantized);

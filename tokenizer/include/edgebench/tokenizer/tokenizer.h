@@ -195,7 +195,24 @@ struct TokenizedMesh {
 // The mesh a tokenizer encodes, which a round trip must give back: AMT prepares its own from the
 // welded float mesh (amt_prepare); the others encode mesh.quantized.
 QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh);
-// Encodes exactly `input` (for AMT: a mesh from amt_prepare).
+// Any tokenizer as one reusable encoder (buffers kept between calls): what encode_mesh and the
+// timed Table 1 passes run. encode() takes exactly the tokenizer's input (for AMT: a mesh from
+// amt_prepare), clears `out` and returns the number of sub-sequences.
+class MeshEncoder {
+ public:
+  explicit MeshEncoder(TokenizerKind kind);
+  size_t encode(const QuantizedMesh& input, Tokens& out);
+  size_t flipped_faces() const;  // of the last encode
+  // encode() with what it encoded: bins, vertices, faces, sub-sequences, flips.
+  TokenizedMesh tokenize(const QuantizedMesh& input);
+
+ private:
+  TokenizerKind kind_;
+  HalfEdgeEncoder half_edge_;
+  OptimizedEncoder optimized_;
+};
+
+// MeshEncoder(kind).tokenize(input).
 TokenizedMesh encode_mesh(TokenizerKind kind, const QuantizedMesh& input);
 // encode_mesh(kind, tokenizer_input(kind, mesh)) without copying the quantized mesh.
 TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh);
