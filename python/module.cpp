@@ -185,11 +185,10 @@ py::dict validate_py(const py::array& tokens, int bins, bool require_bos_eos) {
   return out;
 }
 
-// max_faces None: no upper bound.
+// max_faces None: no upper bound. Bad bounds: std::invalid_argument, which pybind11 raises as ValueError.
 FaceBounds face_bounds(size_t min_faces, const std::optional<size_t>& max_faces) {
-  FaceBounds b{min_faces, max_faces.value_or(SIZE_MAX)};
-  if (b.min_faces > b.max_faces)
-    throw py::value_error("min_faces (" + std::to_string(b.min_faces) + ") is above max_faces (" + std::to_string(b.max_faces) + ")");
+  const FaceBounds b{min_faces, max_faces.value_or(SIZE_MAX)};
+  check_face_bounds(b);
   return b;
 }
 

@@ -39,8 +39,7 @@ class EdgeRunnerLogitsProcessor:
     """
 
     def __init__(self, bins=512, min_faces=0, max_faces=None):
-        if max_faces is not None and min_faces > max_faces:
-            raise ValueError(f"min_faces ({min_faces}) is above max_faces ({max_faces})")
+        Grammar(bins, True, min_faces, max_faces)  # checks the bounds now (ValueError), not at the first call
         self.bins = bins
         self.min_faces = min_faces
         self.max_faces = max_faces

@@ -22,10 +22,14 @@ std::string describe(int32_t t, int bins) {
 
 }  // namespace
 
-Grammar::Grammar(int bins, bool expect_bos, FaceBounds bounds) : bins_(bins), expect_bos_(expect_bos), bounds_(bounds) {
+void check_face_bounds(const FaceBounds& bounds) {
   if (bounds.min_faces > bounds.max_faces)
     throw std::invalid_argument("min_faces (" + std::to_string(bounds.min_faces) + ") is above max_faces (" +
                                 std::to_string(bounds.max_faces) + ")");
+}
+
+Grammar::Grammar(int bins, bool expect_bos, FaceBounds bounds) : bins_(bins), expect_bos_(expect_bos), bounds_(bounds) {
+  check_face_bounds(bounds);
   reset();
 }
 

@@ -18,10 +18,12 @@ struct FaceBounds {
   size_t min_faces = 0;
   size_t max_faces = SIZE_MAX;
 };
+// Throws std::invalid_argument when min_faces > max_faces.
+void check_face_bounds(const FaceBounds& bounds);
 
 class Grammar {
  public:
-  // Throws std::invalid_argument when bounds.min_faces > bounds.max_faces.
+  // Throws as check_face_bounds does.
   explicit Grammar(int bins = token::kDefaultBins, bool expect_bos = true, FaceBounds bounds = {});
 
   void reset();
