@@ -16,6 +16,15 @@ std::vector<uint8_t> mask_of(const Grammar& g) {
   return m;
 }
 
+// The tokens the grammar allows next, ascending.
+std::vector<int32_t> allowed_tokens(const Grammar& g) {
+  const std::vector<uint8_t> m = mask_of(g);
+  std::vector<int32_t> allowed;
+  for (int32_t t = 0; t < int32_t(m.size()); ++t)
+    if (m[size_t(t)]) allowed.push_back(t);
+  return allowed;
+}
+
 size_t count(const std::vector<uint8_t>& m) { return size_t(std::count(m.begin(), m.end(), uint8_t(1))); }
 
 TEST(Grammar, MasksFollowTheSequenceShape) {
@@ -156,12 +165,8 @@ TEST(Grammar, SamplingFromTheMaskAlwaysDecodes) {
   for (int trial = 0; trial < 500; ++trial) {
     Grammar g;
     Tokens t;
-    std::vector<uint8_t> m(518);
     while (!g.finished() && t.size() < 400) {
-      g.allowed_mask(m);
-      std::vector<int32_t> allowed;
-      for (int i = 0; i < 518; ++i)
-        if (m[i]) allowed.push_back(i);
+      const std::vector<int32_t> allowed = allowed_tokens(g);
       ASSERT_FALSE(allowed.empty());
       int32_t next = allowed[rng() % allowed.size()];
       if (t.size() > 300 && g.is_allowed(token::kEos)) next = token::kEos;
@@ -174,12 +179,6 @@ TEST(Grammar, SamplingFromTheMaskAlwaysDecodes) {
   }
 }
 
-}  // namespace
-}  // namespace edgebench
-
-namespace edgebench {
-namespace {
-
 // Face bounds: random walks through the masks end with a face count inside [min, max].
 TEST(Grammar, FaceBoundsHoldOnRandomWalks) {
   std::mt19937 rng(23);
@@ -187,12 +186,8 @@ TEST(Grammar, FaceBoundsHoldOnRandomWalks) {
     for (int trial = 0; trial < 200; ++trial) {
       Grammar g(512, true, b);
       Tokens t;
-      std::vector<uint8_t> m(518);
       while (!g.finished() && t.size() < 2000) {
-        g.allowed_mask(m);
-        std::vector<int32_t> allowed;
-        for (int i = 0; i < 518; ++i)
-          if (m[i]) allowed.push_back(i);
+        const std::vector<int32_t> allowed = allowed_tokens(g);
         ASSERT_FALSE(allowed.empty());
         // EOS often once allowed (else the walk never ends), otherwise any allowed token.
         const bool stop = g.is_allowed(token::kEos) && rng() % 4 == 0;

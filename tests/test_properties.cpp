@@ -15,6 +15,14 @@ QuantizedMesh generated_mesh() {
   return testing::random_mesh(rng);
 }
 
+// An EdgeRunner-vocabulary sequence of `subsequences` sub-sequences for m: 4F + 6S tokens that
+// the standard detokenizer reads without error. Returns what it decoded.
+DecodeResult decode_encoded(const QuantizedMesh& m, const Tokens& t, size_t subsequences) {
+  RC_ASSERT(t.size() == 4 * m.face_count() + 6 * subsequences);
+  DecodeResult d = decode_edgerunner(t);
+  RC_ASSERT(d.ok());
+  return d;
+}
 
 // The paper's twins with any face order and start edge: the walk is free to choose both.
 TraversalPolicy generated_edgerunner_policy() {
@@ -31,9 +39,7 @@ TEST(Properties, EdgeRunnerRoundTripKeepsTrianglesAndOrientation) {
     HalfEdgeEncoder enc(generated_edgerunner_policy());
     Tokens t;
     const size_t s = enc.encode(m, t);
-    RC_ASSERT(t.size() == 4 * m.face_count() + 6 * s);
-    const DecodeResult d = decode_edgerunner(t);
-    RC_ASSERT(d.ok());
+    const DecodeResult d = decode_encoded(m, t, s);
     RC_ASSERT(same_triangles(d.mesh, m, true));
   }));
 }
@@ -44,10 +50,8 @@ TEST(Properties, EdgeRunnerOptDecodesWithTheStandardDetokenizer) {
     OptimizedEncoder enc;
     Tokens t;
     const size_t s = enc.encode(m, t);
-    RC_ASSERT(t.size() == 4 * m.face_count() + 6 * s);
     RC_ASSERT(validate_sequence(t).valid);
-    const DecodeResult d = decode_edgerunner(t);
-    RC_ASSERT(d.ok());
+    const DecodeResult d = decode_encoded(m, t, s);
     RC_ASSERT(same_triangles(d.mesh, m, false));
     RC_ASSERT(same_triangles(d.mesh, m, true) == (enc.flipped_faces() == 0));
   }));
@@ -69,9 +73,7 @@ TEST(Properties, FlippingStripsRoundTripAndCountTheirFlips) {
     StripEncoder enc(/*allow_flips=*/true);
     Tokens t;
     const size_t s = enc.encode(m, t);
-    RC_ASSERT(t.size() == 4 * m.face_count() + 6 * s);
-    const DecodeResult d = decode_edgerunner(t);
-    RC_ASSERT(d.ok());
+    const DecodeResult d = decode_encoded(m, t, s);
     RC_ASSERT(same_triangles(d.mesh, m, false));
     RC_ASSERT(same_triangles(d.mesh, m, true) == (enc.flipped_faces() == 0));
   }));
@@ -94,9 +96,7 @@ TEST(Properties, MetoRoundTripKeepsTheTriangleSet) {
     HalfEdgeEncoder enc(TraversalPolicy::meto());
     Tokens t;
     const size_t s = enc.encode(m, t);
-    RC_ASSERT(t.size() == 4 * m.face_count() + 6 * s);
-    const DecodeResult d = decode_edgerunner(t);
-    RC_ASSERT(d.ok());
+    const DecodeResult d = decode_encoded(m, t, s);
     RC_ASSERT(same_triangles(d.mesh, m, false));
   }));
 }
