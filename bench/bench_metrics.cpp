@@ -19,7 +19,9 @@ const Clouds& clouds() {
   static const Clouds c = [] {
     // A prediction and a reference that differ a little, as in an evaluation.
     Mesh a = dequantize_mesh(testing::lattice_sphere(40, 60)), b = dequantize_mesh(testing::lattice_sphere(12, 18));
-    normalize_for_preset(a, b, NormalizationMode::JointUnitCube);
+    const Similarity frame = box_map(b, 0.5);  // both in the reference's unit box, as a preset would
+    apply_map(frame, a.positions, 3);
+    apply_map(frame, b.positions, 3);
     return Clouds{sample_surface(a, 100000, 1), sample_surface(b, 100000, 2)};
   }();
   return c;

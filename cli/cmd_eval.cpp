@@ -25,6 +25,10 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--points", o->points, "custom preset: samples per mesh");
   cmd->add_option("--fscore-tau", o->fscore_tau, "custom preset: F-score threshold (L2, normalized units)");
   cmd->add_option("--squared", o->squared, "custom preset: squared L2 in the Chamfer terms (true/false)");
+  cmd->add_option("--align", o->align, "none: the preset's published rule; bbox: map each prediction's bounding box onto "
+                  "the reference's first (scale and offset no longer count)")->capture_default_str();
+  cmd->add_flag("--partial", o->partial, "score unfinished token predictions (no EOS, or cut inside a face) on the faces "
+                "before the cut; the summary reports them apart (metrics_truncated)");
   cmd->callback([o] {
     o->loader = &isolated_loader();
     const EvalSummary s = run_eval(*o);
@@ -35,7 +39,7 @@ void add_eval(CLI::App& app) {
 
 void add_metrics(CLI::App& app) {
   struct Args {
-    std::string a, b, preset = "mav2";
+    std::string a, b, preset = "mav2", align = "none";
     uint64_t seed = 0;
     size_t points = 0;
   };
@@ -48,6 +52,8 @@ void add_metrics(CLI::App& app) {
   chamfer->add_option("--preset", args->preset, "ndc100k, mav2 or bpt")->capture_default_str();
   chamfer->add_option("--points", args->points, "override the preset's sample count (a custom preset)");
   chamfer->add_option("--seed", args->seed, "sampling seed")->capture_default_str();
+  chamfer->add_option("--align", args->align, "none (the preset's rule) or bbox (a's box onto b's first)")
+      ->check(CLI::IsMember({"none", "bbox"}))->capture_default_str();
   chamfer->callback([args] {
     const ChamferPreset* found = find_chamfer_preset(args->preset);
     if (!found) throw CLI::ValidationError("--preset", "unknown preset '" + args->preset + "'");
@@ -57,13 +63,19 @@ void add_metrics(CLI::App& app) {
     Mesh a = isolated_loader().load(args->a, load), b = isolated_loader().load(args->b, load);
     clean_mesh(a);
     clean_mesh(b);
-    GeometryScores g;
+    const ScoreOptions so{.align = args->align == "bbox" ? Align::BoundingBox : Align::None};
+    MeshScores m;
     try {
-      g = compare_meshes(a, b, p, args->seed);
+      m = score_meshes(a, b, p, args->seed, so);
     } catch (const std::invalid_argument& e) {  // no faces, NaN: the input's fault, as a usage error (exit 2)
       throw CLI::ValidationError(std::string(e.what()) + " (a: " + args->a + ", b: " + args->b + ")");
     }
-    nlohmann::json j = {{"preset", p.name}, {"points", p.points}, {"squared", p.squared}, {"chamfer", g.chamfer},
+    const GeometryScores& g = m.scores;
+    auto map_json = [](const Similarity& s) {
+      return nlohmann::json{{"center", {s.center[0], s.center[1], s.center[2]}}, {"scale", s.scale}};
+    };
+    nlohmann::json j = {{"preset", p.name}, {"points", p.points}, {"squared", p.squared}, {"align", args->align},
+                        {"normalization", {{"a", map_json(m.maps.pred)}, {"b", map_json(m.maps.ref)}}}, {"chamfer", g.chamfer},
                         {"chamfer_a_to_b", g.chamfer_ab}, {"chamfer_b_to_a", g.chamfer_ba}, {"hausdorff", g.hausdorff},
                         {"fscore", g.fscore}, {"fscore_tau", p.fscore_tau}, {"normal_consistency", g.normal_consistency},
                         {"normal_consistency_signed", g.normal_consistency_signed}};

@@ -306,27 +306,49 @@ Surface surface_from(const py::object& o, const char* name) {
   return s;
 }
 
+py::dict map_dict(const Similarity& s) {
+  py::dict d;
+  d["center"] = py::make_tuple(s.center[0], s.center[1], s.center[2]);
+  d["scale"] = s.scale;
+  return d;
+}
+
+py::array_t<float> cloud_array(const std::vector<float>& c) {
+  return py::array_t<float>({py::ssize_t(c.size() / 6), py::ssize_t(6)}, c.data());
+}
+
 py::dict chamfer_py(const py::object& a, const py::object& b, const std::string& preset_name, uint64_t seed,
-                    std::optional<size_t> points) {
+                    std::optional<size_t> points, const std::string& align, bool return_samples) {
   const ChamferPreset* found = find_chamfer_preset(preset_name);
   if (!found) throw py::value_error("unknown preset '" + preset_name + "' (ndc100k, mav2, bpt)");
   ChamferPreset p = *found;
   if (points) p.points = *points;
   Surface sa = surface_from(a, "a"), sb = surface_from(b, "b");
   if (sa.mesh.has_value() != sb.mesh.has_value()) throw py::type_error("a and b must both be meshes or both point arrays");
-  GeometryScores g;
+  if (align != "none" && align != "bbox") throw py::value_error("align must be 'none' or 'bbox', not '" + align + "'");
+  if (!sa.mesh && align != "none") throw py::value_error("align applies to meshes; point arrays are compared as given");
+  MeshScores m;
   {
     py::gil_scoped_release release;
     if (sa.mesh) {
       clean_mesh(*sa.mesh);
       clean_mesh(*sb.mesh);
-      g = compare_meshes(*sa.mesh, *sb.mesh, p, seed);
+      m = score_meshes(*sa.mesh, *sb.mesh, p, seed, ScoreOptions{.align = align == "bbox" ? Align::BoundingBox : Align::None});
     } else {
-      g = compare_point_clouds(sa.cloud, sb.cloud, p);  // point arrays are compared as given
+      m.scores = compare_point_clouds(sa.cloud, sb.cloud, p);  // point arrays are compared as given
     }
   }
+  const GeometryScores& g = m.scores;
   py::dict out;
   out["preset"] = p.name;
+  out["align"] = align;
+  // The maps applied (p' = (p - center) * scale): None for point arrays.
+  out["normalization_a"] = sa.mesh ? py::object(map_dict(m.maps.pred)) : py::object(py::none());
+  out["normalization_b"] = sa.mesh ? py::object(map_dict(m.maps.ref)) : py::object(py::none());
+  if (return_samples && sa.mesh) {
+    out["samples_a"] = cloud_array(m.samples_pred);
+    out["samples_b"] = cloud_array(m.samples_ref);
+  }
   // What was compared: the count sampled per mesh, or None for point arrays (compared as given).
   out["points"] = sa.mesh ? py::object(py::int_(p.points)) : py::object(py::none());
   out["points_a"] = sa.mesh ? p.points : sa.cloud.size() / 6;
@@ -389,10 +411,13 @@ PYBIND11_MODULE(_core, m) {
   m.def("stats", &stats_py, py::arg("vertices"), py::arg("faces"), py::arg("tokenizer") = "edgerunner",
         py::arg("bins") = 512, py::arg("normalize") = true, "Per-mesh tokenizer statistics (SPEC 5).");
   m.def("chamfer", &chamfer_py, py::arg("a"), py::arg("b"), py::arg("preset") = "mav2", py::arg("seed") = 0,
-        py::arg("points") = py::none(),
+        py::arg("points") = py::none(), py::arg("align") = "none", py::arg("return_samples") = false,
         "Chamfer, Hausdorff, F-score, normal consistency (and ECD/EF1 for ndc100k) under a named preset.\n"
-        "a, b: meshes as (vertices, faces), normalized and sampled as the preset says; or (n, 6)\n"
-        "point arrays (xyz + normal), compared as given. `points` overrides the preset's count.");
+        "a (prediction), b (reference): meshes as (vertices, faces), sampled and mapped as the preset's\n"
+        "published script does (docs/METRICS.md); or (n, 6) point arrays (xyz + normal), compared as\n"
+        "given. `points` overrides the preset's count; align='bbox' maps a's box onto b's first.\n"
+        "The result states the maps used (normalization_a/_b) and, with return_samples, the samples\n"
+        "as scored (samples_a/_b, in the scoring frame).");
   m.def("load_mesh", &load_mesh_py, py::arg("path"), py::arg("isolated") = true,
         "Load every triangle of a mesh file through assimp (node transforms applied, not welded):\n"
         "(vertices float32 (V, 3), faces int32 (F, 3)). ValueError names the file and the reason.\n"

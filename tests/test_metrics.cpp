@@ -115,7 +115,9 @@ TEST(Metrics, CubeAgainstScaledCubeMatchesTheAnalyticChamfer) {
   const GeometryScores g = compare_meshes(box(0.5), box(0.6), p, 1);
   EXPECT_NEAR(g.chamfer_ab, 0.1, 0.1 * 0.01);
   EXPECT_NEAR(g.chamfer_ba, outer_mean, outer_mean * 0.01);
-  EXPECT_NEAR(g.hausdorff, std::sqrt(0.03), 0.003) << "outer corner to inner corner";
+  // Samples, not surfaces: the inner samples nearest the corner lie up to about their spacing
+  // (sqrt(6 / 100000) = 0.008 here) from the corner, so allow 0.006.
+  EXPECT_NEAR(g.hausdorff, std::sqrt(0.03), 0.006) << "outer corner to inner corner";
 }
 
 TEST(Metrics, PresetsHaveTheDocumentedDefinitions) {
@@ -132,16 +134,60 @@ TEST(Metrics, PresetsHaveTheDocumentedDefinitions) {
   EXPECT_NEAR(compare_point_clouds(a, b, *ndc).chamfer, 2 * 0.1 * 0.1, 1e-7);
   EXPECT_NEAR(compare_point_clouds(a, b, *mav2).chamfer, 2 * 0.1, 1e-7);
   EXPECT_NEAR(compare_point_clouds(a, b, *bpt).hausdorff, 0.1, 1e-7);
-  // Normalization: mav2 and bpt normalize each mesh (scale-invariant); ndc uses the reference's
-  // box for both, so a prediction at another scale is penalized.
-  // (Same seeds and, after normalization, the same meshes: the same samples.)
+  // Normalization as the published scripts: bpt normalizes each mesh (BPT's sample_pc), so a
+  // scaled copy scores as the copy; ndc100k maps the prediction with the reference's map and
+  // mav2 takes it as given, so both penalize it -- unless --align bbox is asked for.
+  // (Same seeds and, after normalization, the same meshes: the same samples up to rounding.)
   Mesh big = box(5), small = box(0.5);
-  EXPECT_NEAR(compare_meshes(big, small, *mav2, 3).chamfer, compare_meshes(small, small, *mav2, 3).chamfer, 1e-6);
   EXPECT_NEAR(compare_meshes(big, small, *bpt, 3).chamfer, compare_meshes(small, small, *bpt, 3).chamfer, 1e-6);
-  EXPECT_GT(compare_meshes(big, small, *ndc, 3).chamfer, 100 * compare_meshes(small, small, *ndc, 3).chamfer);
-  Mesh p = box(5), r = box(0.5);
-  normalize_for_preset(p, r, NormalizationMode::Each095);
-  for (float x : p.positions) EXPECT_NEAR(std::fabs(x), 0.95f, 1e-6);
+  for (const ChamferPreset* p : {ndc, mav2}) {
+    const double perfect = compare_meshes(small, small, *p, 3).chamfer;
+    EXPECT_GT(compare_meshes(big, small, *p, 3).chamfer, 100 * perfect) << p->name;
+    EXPECT_NEAR(compare_meshes(big, small, *p, 3, {.align = Align::BoundingBox}).chamfer, perfect, 1e-6) << p->name;
+  }
+  const ScoringMaps each = scoring_maps(box(5), small, NormalizationMode::Each095, {});
+  EXPECT_NEAR(each.pred.scale, 0.95 / 5, 1e-12);
+  EXPECT_NEAR(each.ref.scale, 0.95 / 0.5, 1e-12);
+  const ScoringMaps diag = scoring_maps(box(5), small, NormalizationMode::ReferenceDiagonal, {});
+  EXPECT_NEAR(diag.ref.scale, 1 / std::sqrt(3.0), 1e-12) << "box(0.5) has sides 1: diagonal sqrt(3)";
+  EXPECT_EQ(diag.pred.scale, diag.ref.scale);
+  const ScoringMaps unit = scoring_maps(box(5), small, NormalizationMode::ReferenceUnitBox, {});
+  EXPECT_EQ(unit.pred.scale, 1.0) << "MeshAnythingV2 does not re-normalize the prediction";
+  EXPECT_EQ(unit.ref.scale, 1.0);
+}
+
+TEST(Metrics, SimilaritiesComposeAndInvert) {
+  const Similarity a{{1, 2, 3}, 2}, b{{-1, 0.5, 4}, 0.25};
+  const double p[3] = {0.3, -7, 11};
+  double via[3], direct[3], back[3];
+  const Similarity ab = a.then(b), inv = ab.inverse();
+  for (int k = 0; k < 3; ++k) via[k] = ((p[k] - a.center[k]) * a.scale - b.center[k]) * b.scale;
+  for (int k = 0; k < 3; ++k) direct[k] = (p[k] - ab.center[k]) * ab.scale;
+  for (int k = 0; k < 3; ++k) back[k] = (direct[k] - inv.center[k]) * inv.scale;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(via[k], direct[k], 1e-12);
+    EXPECT_NEAR(back[k], p[k], 1e-12);
+  }
+}
+
+// NDC's edge rule: a reference without edge points scores ECD 0 / EF1 1 (it counts), a
+// prediction without them is replaced by 486 points at the origin (it counts, badly).
+TEST(Metrics, NdcCountsShapesWithoutEdgePoints) {
+  const ChamferPreset& ndc = *find_chamfer_preset("ndc100k");
+  const Mesh sphere = dequantize_mesh(testing::lattice_sphere(40, 60));
+  Mesh cube = box(0.5);
+  const Similarity shrink{{0, 0, 0}, 0.3};
+  apply_map(shrink, cube.positions, 3);
+  const GeometryScores smooth_ref = compare_meshes(cube, sphere, ndc, 5);
+  ASSERT_EQ(smooth_ref.edge_points_b, 0u) << "a finely tessellated sphere has no sharp edges";
+  EXPECT_EQ(*smooth_ref.ecd, 0.0);
+  EXPECT_EQ(*smooth_ref.ef1, 1.0);
+  const GeometryScores smooth_pred = compare_meshes(sphere, cube, ndc, 5);
+  ASSERT_GT(smooth_pred.edge_points_b, 0u);
+  ASSERT_EQ(smooth_pred.edge_points_a, 0u);
+  ASSERT_TRUE(smooth_pred.ecd && smooth_pred.ef1);
+  EXPECT_GT(*smooth_pred.ecd, 0.0);
+  EXPECT_LT(*smooth_pred.ef1, 0.1) << "the origin is far from the cube's edges";
 }
 
 Mesh flipped_half(const Mesh& m) {

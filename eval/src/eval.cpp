@@ -46,10 +46,12 @@ std::map<std::string, fs::path> list_folder(const std::string& dir, const std::s
   return files;
 }
 
-// One prediction as a mesh plus, for token files, the sequence quality.
+// One prediction as a mesh plus, for token files, the sequence quality and the frame it decoded in.
 struct Prediction {
   Mesh mesh;
   std::optional<SequenceQuality> sequence;
+  std::optional<TokenizerKind> tokenizer;  // decoded: in this tokenizer's frame of the reference
+  std::string truncation;                  // non-empty: only a prefix was decodable (--partial)
 };
 
 Mesh load_with(const MeshLoader* loader, const fs::path& p) {
@@ -57,17 +59,30 @@ Mesh load_with(const MeshLoader* loader, const fs::path& p) {
   return loader ? loader->load(p.string(), load) : load_mesh(p.string(), load);
 }
 
-Prediction load_prediction(const fs::path& p, const std::string& tokenizer, const MeshLoader* loader) {
+// Why a sequence is unfinished, or "": a bad token (the decoder stops there), or BOS without EOS
+// (generation hit its length limit). Without BOS there is no telling, and the sequence counts as whole.
+std::string unfinished_reason(const Tokens& tokens, const DecodeResult& d) {
+  if (d.error) return "token " + std::to_string(d.error->index) + ": " + d.error->reason;
+  if (!tokens.empty() && tokens.front() == token::kBos && std::find(tokens.begin(), tokens.end(), token::kEos) == tokens.end())
+    return "BOS without EOS";
+  return "";
+}
+
+Prediction load_prediction(const fs::path& p, const EvalOptions& o) {
   Prediction out;
   if (!is_token_file(p)) {
-    out.mesh = load_with(loader, p);
+    out.mesh = load_with(o.loader, p);
     clean_mesh(out.mesh);
     return out;
   }
-  const TokenFile file = read_token_file(p.string(), p.extension() == ".npy" ? parse_tokenizer_name(tokenizer) : std::nullopt);
+  const TokenFile file = read_token_file(p.string(), p.extension() == ".npy" ? parse_tokenizer_name(o.tokenizer) : std::nullopt);
   const DecodeResult d = detokenize(file.tokenizer, file.tokens, file.bins);
   out.sequence = sequence_quality(file.tokens, file.bins);
-  if (!d.ok()) throw MeshError("undecodable: token " + std::to_string(d.error->index) + ": " + d.error->reason);
+  out.tokenizer = file.tokenizer;
+  out.truncation = unfinished_reason(file.tokens, d);
+  if (!out.truncation.empty() && !o.partial)
+    throw MeshError((d.error ? "undecodable: " : "unfinished: ") + out.truncation + " (--partial scores the " +
+                    std::to_string(d.mesh.face_count()) + " faces before it)");
   out.mesh = dequantize_mesh(d.mesh);
   return out;
 }
@@ -80,60 +95,81 @@ json sequence_json(const SequenceQuality& q) {
 
 json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
+json failed(json r, const std::string& reason) {
+  r["status"] = "failed", r["reason"] = reason;
+  return r;
+}
+
+// A mesh prediction far outside the frame a preset takes it in is almost surely in another one.
+std::optional<std::string> frame_warning(const Mesh& pred, const ChamferPreset& p, const ScoreOptions& so) {
+  if (p.normalization != NormalizationMode::ReferenceUnitBox || so.align != Align::None || so.prediction_in_reference_frame)
+    return std::nullopt;
+  double lo[3], hi[3], far = 0;
+  bounding_box(pred, lo, hi);
+  for (int k = 0; k < 3; ++k) far = std::max({far, std::fabs(lo[k]), std::fabs(hi[k])});
+  if (far <= 0.55) return std::nullopt;
+  char b[200];
+  std::snprintf(b, sizeof b, "prediction reaches |%g| outside %s's frame [-0.5, 0.5]: scored as given (--align bbox maps it onto the reference)", far, p.name.c_str());
+  return std::string(b);
+}
+
+json metrics_json(const GeometryScores& g, const MeshQuality& q, const Mesh& pred_scored, const MeshScores& m, size_t ref_faces) {
+  return {{"chamfer", g.chamfer}, {"chamfer_pred_to_ref", g.chamfer_ab}, {"chamfer_ref_to_pred", g.chamfer_ba},
+          {"hausdorff", g.hausdorff}, {"fscore", g.fscore}, {"precision", g.precision}, {"recall", g.recall},
+          {"normal_consistency", g.normal_consistency}, {"normal_consistency_signed", g.normal_consistency_signed},
+          {"ecd", optional_json(g.ecd)}, {"ef1", optional_json(g.ef1)},
+          {"orientation_consistency", optional_json(q.orientation_consistency)},
+          {"normal_agreement", optional_json(normal_agreement(pred_scored, m.samples_ref))},
+          {"face_count_ratio", double(q.faces) / double(std::max<size_t>(1, ref_faces))},
+          {"bucket_hit", face_count_bucket(q.faces) == face_count_bucket(ref_faces) ? 1.0 : 0.0}};
+}
+
+json quality_json(const MeshQuality& q, size_t ref_faces) {
+  return {{"faces", q.faces}, {"vertices", q.vertices}, {"boundary_edges", q.boundary_edges},
+          {"non_manifold_edges", q.non_manifold_edges}, {"non_manifold_vertices", q.non_manifold_vertices},
+          {"components", q.components}, {"watertight", q.watertight}, {"degenerate_faces", q.degenerate_faces},
+          {"reference_faces", ref_faces}};
+}
+
 json score(const std::string& uid, const fs::path& pred_path, const fs::path& ref_path, const EvalOptions& o,
-           const ChamferPreset& preset) {
+           const ChamferPreset& preset, Align align) {
   json r = {{"uid", uid}, {"pred", pred_path.string()}, {"ref", ref_path.string()}};
   Mesh ref;
   try {
     ref = load_with(o.loader, ref_path);
     clean_mesh(ref);
   } catch (const std::exception& e) {
-    r["status"] = "failed", r["reason"] = std::string("reference: ") + e.what();
-    return r;
+    return failed(r, std::string("reference: ") + e.what());
   }
-  if (ref.face_count() == 0) {
-    r["status"] = "failed", r["reason"] = "reference: no faces";
-    return r;
-  }
+  if (ref.face_count() == 0) return failed(r, "reference: no faces");
   Prediction pred;
   try {
-    pred = load_prediction(pred_path, o.tokenizer, o.loader);
+    pred = load_prediction(pred_path, o);
   } catch (const std::exception& e) {
-    r["status"] = "failed", r["reason"] = reason_without_path(e.what(), pred_path.string());
-    return r;
+    return failed(r, reason_without_path(e.what(), pred_path.string()));
   }
-  if (pred.sequence) r["sequence"] = sequence_json(*pred.sequence);
-  if (pred.mesh.face_count() == 0) {
-    r["status"] = "failed", r["reason"] = "empty prediction (no faces)";
-    return r;
-  }
+  if (pred.sequence) r["sequence"] = sequence_json(*pred.sequence), r["truncated"] = !pred.truncation.empty();
+  if (!pred.truncation.empty()) r["truncation"] = pred.truncation;
+  if (pred.mesh.face_count() == 0) return failed(r, "empty prediction (no faces)");
 
-  const MeshQuality q = mesh_quality(pred.mesh);
-  Mesh a = pred.mesh, b = ref;
-  normalize_for_preset(a, b, preset.normalization);
-  const uint64_t seed = derive_seed(o.seed, uid, 0, "eval");
-  const std::vector<float> sa = sample_surface(a, preset.points, seed), sb = sample_surface(b, preset.points, seed + 1);
-  GeometryScores g;
-  try {
-    g = compare_point_clouds(sa, sb, preset);
-  } catch (const std::invalid_argument& e) {  // a NaN or infinite coordinate in either mesh
-    r["status"] = "failed", r["reason"] = std::string("cannot score: ") + e.what() + " (a: prediction, b: reference)";
-    return r;
+  ScoreOptions so{.align = align};
+  if (pred.tokenizer) {  // decoded in the tokenizer's frame of the reference: back into the reference's
+    apply_map(box_map(ref, tokenizer_info(*pred.tokenizer).frame_bound).inverse(), pred.mesh.positions, 3);
+    so.prediction_in_reference_frame = true;
   }
+  if (const auto w = frame_warning(pred.mesh, preset, so)) r["warning"] = *w;
+  const MeshQuality q = mesh_quality(pred.mesh);
+  MeshScores m;
+  try {
+    m = score_meshes(pred.mesh, ref, preset, derive_seed(o.seed, uid, 0, "eval"), so);
+  } catch (const std::invalid_argument& e) {  // no area, a NaN or infinite coordinate
+    return failed(r, std::string("cannot score: ") + e.what() + " (a: prediction, b: reference)");
+  }
+  Mesh pred_scored = pred.mesh;
+  apply_map(m.maps.pred, pred_scored.positions, 3);
   r["status"] = "ok";
-  r["metrics"] = {{"chamfer", g.chamfer}, {"chamfer_pred_to_ref", g.chamfer_ab}, {"chamfer_ref_to_pred", g.chamfer_ba},
-                  {"hausdorff", g.hausdorff}, {"fscore", g.fscore}, {"precision", g.precision}, {"recall", g.recall},
-                  {"normal_consistency", g.normal_consistency},
-                  {"normal_consistency_signed", g.normal_consistency_signed}, {"ecd", optional_json(g.ecd)},
-                  {"ef1", optional_json(g.ef1)},
-                  {"orientation_consistency", optional_json(q.orientation_consistency)},
-                  {"normal_agreement", optional_json(normal_agreement(a, sb))},
-                  {"face_count_ratio", double(q.faces) / double(std::max<size_t>(1, ref.face_count()))},
-                  {"bucket_hit", face_count_bucket(q.faces) == face_count_bucket(ref.face_count()) ? 1.0 : 0.0}};
-  r["quality"] = {{"faces", q.faces}, {"vertices", q.vertices}, {"boundary_edges", q.boundary_edges},
-                  {"non_manifold_edges", q.non_manifold_edges}, {"non_manifold_vertices", q.non_manifold_vertices},
-                  {"components", q.components}, {"watertight", q.watertight}, {"degenerate_faces", q.degenerate_faces},
-                  {"reference_faces", ref.face_count()}};
+  r["metrics"] = metrics_json(m.scores, q, pred_scored, m, ref.face_count());
+  r["quality"] = quality_json(q, ref.face_count());
   return r;
 }
 
@@ -157,18 +193,37 @@ json statistics(std::vector<double> v) {
   return {{"count", n}, {"mean", mean}, {"median", median}, {"std", std::sqrt(var / double(n))}};
 }
 
-json preset_json(const ChamferPreset& p) {
-  const char* norm[] = {"both by the reference's bounding box into a unit cube", "each into [-0.5, 0.5]",
-                        "each into [-0.95, 0.95]", "none"};
-  return {{"name", p.name}, {"points", p.points}, {"distance", p.squared ? "squared L2" : "L2"},
-          {"chamfer", "mean(pred->ref) + mean(ref->pred)"}, {"normalization", norm[int(p.normalization)]},
-          {"fscore_tau", p.fscore_tau}, {"edges", p.edges}, {"edge_radius", p.edge_radius},
-          {"edge_max_dot", p.edge_max_dot}, {"ef1_tau", p.ef1_tau}, {"sampling", "area-uniform, seeded per uid"}};
+std::string normalization_text(NormalizationMode n) {
+  switch (n) {
+    case NormalizationMode::ReferenceDiagonal:
+      return "the reference centred on its bounding box and scaled to a box diagonal of 1; the prediction by the same map (NDC)";
+    case NormalizationMode::ReferenceUnitBox:
+      return "the reference centred, longest side 1 ([-0.5, 0.5]); the prediction as given, in that frame (MeshAnythingV2)";
+    case NormalizationMode::Each095: return "each mesh on its own into [-0.95, 0.95] by its longest side (BPT)";
+    case NormalizationMode::None: return "none";
+  }
+  return "";
 }
 
-}  // namespace
+json preset_json(const ChamferPreset& p, Align align, bool partial) {
+  return {{"name", p.name}, {"points", p.points}, {"distance", p.squared ? "squared L2" : "L2"},
+          {"chamfer", "mean(pred->ref) + mean(ref->pred)"}, {"normalization", normalization_text(p.normalization)},
+          {"align", align == Align::BoundingBox ? "bbox: the prediction's box onto the reference's first" : "none"},
+          {"token_predictions", "decoded in the tokenizer's frame, mapped back into the reference's"},
+          {"partial", partial}, {"fscore_tau", p.fscore_tau}, {"edges", p.edges}, {"edge_radius", p.edge_radius},
+          {"edge_max_dot", p.edge_max_dot}, {"ef1_tau", p.ef1_tau}, {"large_reference_faces", p.large_reference_faces},
+          {"sampling", "area-uniform, seeded per uid, in each mesh's own frame, then mapped"}};
+}
 
-EvalSummary run_eval(const EvalOptions& o) {
+// The kind of a failure: its reason up to the first colon or parenthesis ("undecodable",
+// "reference", "missing prediction", ...), for the counts by reason.
+std::string failure_kind(const std::string& reason) {
+  std::string kind = reason.substr(0, reason.find_first_of(":("));
+  while (!kind.empty() && kind.back() == ' ') kind.pop_back();
+  return kind.empty() ? reason : kind;
+}
+
+ChamferPreset chosen_preset(const EvalOptions& o) {
   const ChamferPreset* named = find_chamfer_preset(o.preset);
   if (!named) throw MeshError("unknown preset '" + o.preset + "' (ndc100k, mav2, bpt)");
   ChamferPreset custom = *named;
@@ -176,7 +231,50 @@ EvalSummary run_eval(const EvalOptions& o) {
   if (o.fscore_tau) custom.fscore_tau = *o.fscore_tau;
   if (o.squared) custom.squared = *o.squared;
   if (o.points || o.fscore_tau || o.squared) custom.name += "-custom";
-  const ChamferPreset* preset = &custom;
+  return custom;
+}
+
+Align parse_align(const std::string& a) {
+  if (a == "none") return Align::None;
+  if (a == "bbox") return Align::BoundingBox;
+  throw MeshError("--align must be none or bbox, not '" + a + "'");
+}
+
+// Per metric: values of every scored row, and of the subsets the summary reports apart.
+struct MetricValues {
+  std::map<std::string, std::vector<double>> all, complete, truncated, large;
+};
+
+void collect(const json& r, const ChamferPreset& p, MetricValues& v) {
+  const bool truncated = r.value("truncated", false);
+  const bool large = p.large_reference_faces && r["quality"]["reference_faces"].get<size_t>() > p.large_reference_faces;
+  for (const auto& m : eval_metric_names()) {
+    if (r["metrics"][m].is_null()) continue;
+    const double x = r["metrics"][m].get<double>();
+    v.all[m].push_back(x);
+    (truncated ? v.truncated : v.complete)[m].push_back(x);
+    if (large) v.large[m].push_back(x);
+  }
+}
+
+json metric_table(std::map<std::string, std::vector<double>>& values) {
+  json t = json::object();
+  for (const auto& m : eval_metric_names()) t[m] = statistics(values[m]);
+  return t;
+}
+
+void write_csv_row(std::ostream& csv, const json& r) {
+  csv << csv_field(r["uid"].get<std::string>()) << "," << r["status"].get<std::string>() << "," << csv_field(r.value("reason", ""));
+  for (const auto& m : eval_metric_names()) {
+    csv << ",";
+    if (r.contains("metrics") && !r["metrics"][m].is_null()) csv << r["metrics"][m].get<double>();
+  }
+  csv << "," << (r.contains("quality") ? std::to_string(r["quality"]["faces"].get<size_t>()) : "") << ","
+      << (r.contains("sequence") ? (r["sequence"]["valid"].get<bool>() ? "1" : "0") : "") << ","
+      << (r.contains("truncated") ? (r["truncated"].get<bool>() ? "1" : "0") : "") << "\n";
+}
+
+std::vector<json> score_all(const EvalOptions& o, const ChamferPreset& preset, Align align) {
   if (o.match != "uid" && o.match != "name") throw MeshError("--match must be uid or name");
   const auto refs = list_folder(o.ref_dir, o.match, false);
   const auto preds = list_folder(o.pred_dir, o.match, true);
@@ -185,64 +283,84 @@ EvalSummary run_eval(const EvalOptions& o) {
   tbb::parallel_for(size_t(0), ref_list.size(), [&](size_t i) {
     const auto& [uid, ref] = ref_list[i];
     const auto it = preds.find(uid);
-    if (it == preds.end()) {
-      rows[i] = {{"uid", uid}, {"pred", nullptr}, {"ref", ref.string()}, {"status", "failed"}, {"reason", "missing prediction"}};
-      return;
-    }
-    rows[i] = score(uid, it->second, ref, o, *preset);
+    rows[i] = it == preds.end() ? json{{"uid", uid}, {"pred", nullptr}, {"ref", ref.string()}, {"status", "failed"},
+                                       {"reason", "missing prediction"}}
+                                : score(uid, it->second, ref, o, preset, align);
   });
   for (const auto& [uid, pred] : preds)
     if (!refs.count(uid))
       rows.push_back({{"uid", uid}, {"pred", pred.string()}, {"ref", nullptr}, {"status", "unmatched"}, {"reason", "no reference with this " + o.match}});
+  return rows;
+}
 
-  fs::create_directories(o.out_dir);
-  std::ofstream jsonl(fs::path(o.out_dir) / "per_sample.jsonl"), csv(fs::path(o.out_dir) / "per_sample.csv");
-  const std::vector<std::string> metric_names = {"chamfer", "hausdorff", "fscore", "precision", "recall",
-                                                 "normal_consistency", "normal_consistency_signed", "ecd", "ef1",
-                                                 "orientation_consistency", "normal_agreement", "face_count_ratio",
-                                                 "bucket_hit"};
-  csv << std::setprecision(17);  // every double as it is (round-trips), not 6 digits
-  csv << "uid,status,reason";
-  for (const auto& m : metric_names) csv << "," << m;
-  csv << ",faces,valid_sequence\n";
-  std::map<std::string, std::vector<double>> values;
-  EvalSummary s;
-  s.references = refs.size();
-  s.predictions = preds.size();
-  json failures = json::array();
-  for (const json& r : rows) {
-    jsonl << r.dump(-1, ' ', false, json::error_handler_t::replace) << "\n";
-    csv << csv_field(r["uid"].get<std::string>()) << "," << r["status"].get<std::string>() << "," << csv_field(r.value("reason", ""));
-    for (const auto& m : metric_names) {
-      csv << ",";
-      if (r.contains("metrics") && !r["metrics"][m].is_null()) {
-        const double v = r["metrics"][m].get<double>();
-        csv << v;
-        values[m].push_back(v);
-      }
-    }
-    csv << "," << (r.contains("quality") ? std::to_string(r["quality"]["faces"].get<size_t>()) : "") << ","
-        << (r.contains("sequence") ? (r["sequence"]["valid"].get<bool>() ? "1" : "0") : "") << "\n";
-    if (r["status"] == "ok") ++s.scored;
-    else if (r["status"] == "failed") ++s.failures, failures.push_back({{"uid", r["uid"]}, {"reason", r["reason"]}});
-  }
-  json summary = {{"preset", preset_json(*preset)}, {"seed", o.seed}, {"match", o.match},
-                  {"pred_dir", o.pred_dir}, {"ref_dir", o.ref_dir},
-                  {"counts", {{"references", s.references}, {"predictions", s.predictions}, {"scored", s.scored},
-                              {"failures", s.failures}, {"unmatched_predictions", rows.size() - ref_list.size()}}},
-                  {"failures", failures}, {"versions", {{"edgebench", "0.1.0"}}}};
-  for (const auto& m : metric_names) summary["metrics"][m] = statistics(values[m]);
-  std::ofstream(fs::path(o.out_dir) / "summary.json") << summary.dump(2) << "\n";
+std::string summary_table(const json& summary, const EvalSummary& s, const std::string& preset) {
+  std::string table = "preset " + preset + ": " + std::to_string(s.scored) + " scored (" + std::to_string(s.truncated) +
+                      " truncated), " + std::to_string(s.failures) + " failures of " + std::to_string(s.references) +
+                      " references" + (s.warnings ? ", " + std::to_string(s.warnings) + " warnings (see per_sample.jsonl)" : "") + "\n";
   char line[256];
-  s.table = "preset " + preset->name + ": " + std::to_string(s.scored) + " scored, " + std::to_string(s.failures) +
-            " failures of " + std::to_string(s.references) + " references\n";
-  for (const auto& m : metric_names) {
+  for (const auto& m : eval_metric_names()) {
     const json& st = summary["metrics"][m];
     if (st["count"] == 0) continue;
     std::snprintf(line, sizeof line, "  %-26s mean %-12.6g median %-12.6g n %zu\n", m.c_str(), st["mean"].get<double>(),
                   st["median"].get<double>(), st["count"].get<size_t>());
-    s.table += line;
+    table += line;
   }
+  return table;
+}
+
+}  // namespace
+
+const std::vector<std::string>& eval_metric_names() {
+  static const std::vector<std::string> names = {
+      "chamfer", "hausdorff", "fscore", "precision", "recall", "normal_consistency", "normal_consistency_signed",
+      "ecd", "ef1", "orientation_consistency", "normal_agreement", "face_count_ratio", "bucket_hit"};
+  return names;
+}
+
+EvalSummary run_eval(const EvalOptions& o) {
+  const ChamferPreset preset = chosen_preset(o);
+  const Align align = parse_align(o.align);
+  std::vector<json> rows = score_all(o, preset, align);
+  const size_t references = std::count_if(rows.begin(), rows.end(), [](const json& r) { return r["status"] != "unmatched"; });
+
+  fs::create_directories(o.out_dir);
+  std::ofstream jsonl(fs::path(o.out_dir) / "per_sample.jsonl"), csv(fs::path(o.out_dir) / "per_sample.csv");
+  csv << std::setprecision(17);  // every double as it is (round-trips), not 6 digits
+  csv << "uid,status,reason";
+  for (const auto& m : eval_metric_names()) csv << "," << m;
+  csv << ",faces,valid_sequence,truncated\n";
+  MetricValues values;
+  EvalSummary s;
+  s.references = references;
+  s.predictions = rows.size() - std::count_if(rows.begin(), rows.end(), [](const json& r) { return r["pred"].is_null(); });
+  json failures = json::array(), reasons = json::object();
+  for (const json& r : rows) {
+    jsonl << r.dump(-1, ' ', false, json::error_handler_t::replace) << "\n";
+    write_csv_row(csv, r);
+    if (r.contains("warning")) ++s.warnings;
+    if (r["status"] == "ok") {
+      ++s.scored;
+      s.truncated += r.value("truncated", false);
+      collect(r, preset, values);
+    } else if (r["status"] == "failed") {
+      ++s.failures;
+      failures.push_back({{"uid", r["uid"]}, {"reason", r["reason"]}});
+      const std::string kind = failure_kind(r["reason"].get<std::string>());
+      reasons[kind] = reasons.value(kind, 0) + 1;
+    }
+  }
+  json summary = {{"preset", preset_json(preset, align, o.partial)}, {"seed", o.seed}, {"match", o.match},
+                  {"pred_dir", o.pred_dir}, {"ref_dir", o.ref_dir},
+                  {"counts", {{"references", s.references}, {"predictions", s.predictions}, {"scored", s.scored},
+                              {"truncated", s.truncated}, {"failures", s.failures}, {"warnings", s.warnings},
+                              {"unmatched_predictions", rows.size() - references}}},
+                  {"failures", failures}, {"failures_by_reason", reasons}, {"metric_order", eval_metric_names()},
+                  {"versions", {{"edgebench", "0.1.0"}}}};
+  summary["metrics"] = metric_table(values.all);
+  if (o.partial) summary["metrics_complete"] = metric_table(values.complete), summary["metrics_truncated"] = metric_table(values.truncated);
+  if (preset.large_reference_faces) summary["metrics_large_references"] = metric_table(values.large);
+  std::ofstream(fs::path(o.out_dir) / "summary.json") << summary.dump(2) << "\n";
+  s.table = summary_table(summary, s, preset.name);
   return s;
 }
 

@@ -71,12 +71,14 @@ std::vector<float> edge_points(const std::vector<float>& cloud, double radius, d
   tree.buildIndex();
   const size_t n = cloud.size() / 6;
   std::vector<uint8_t> edge(n, 0);
+  // sklearn's query_radius (NDC) includes neighbours at exactly `radius`; nanoflann's test is strict.
+  const double r2 = std::nextafter(radius * radius, std::numeric_limits<double>::infinity());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 512), [&](const tbb::blocked_range<size_t>& r) {
     std::vector<std::pair<size_t, double>> found;
     for (size_t i = r.begin(); i < r.end(); ++i) {
       const double q[3] = {cloud[6 * i], cloud[6 * i + 1], cloud[6 * i + 2]};
       found.clear();
-      tree.radiusSearch(q, radius * radius, found, nanoflann::SearchParams(32, 0, false));
+      tree.radiusSearch(q, r2, found, nanoflann::SearchParams(32, 0, false));
       for (const auto& [j, d2] : found)
         if (j != i && std::fabs(dot_normals(cloud, i, cloud, j)) < max_dot) {
           edge[i] = 1;
@@ -90,24 +92,13 @@ std::vector<float> edge_points(const std::vector<float>& cloud, double radius, d
   return out;
 }
 
-void bbox(const Mesh& m, double lo[3], double hi[3]) {
-  for (int a = 0; a < 3; ++a) lo[a] = std::numeric_limits<double>::max(), hi[a] = -lo[a];
-  for (size_t i = 0; i < m.positions.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i]));
-    hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
-  }
-}
-
-void transform(Mesh& m, const double center[3], double scale) {
-  for (size_t i = 0; i < m.positions.size(); ++i) m.positions[i] = float((m.positions[i] - center[i % 3]) * scale);
-}
-
 }  // namespace
 
 const std::vector<ChamferPreset>& chamfer_presets() {
   static const std::vector<ChamferPreset> presets = [] {
-    ChamferPreset ndc{"ndc100k", 100000, true, NormalizationMode::JointUnitCube, 0.003, true};
-    ChamferPreset mav2{"mav2", 10000, false, NormalizationMode::EachHalf, 0.003, false};
+    ChamferPreset ndc{"ndc100k", 100000, true, NormalizationMode::ReferenceDiagonal, 0.003, true};
+    ChamferPreset mav2{"mav2", 10000, false, NormalizationMode::ReferenceUnitBox, 0.003, false};
+    mav2.large_reference_faces = 800;  // eval_cond_gpt.py's post_pc_large_chamfer_distance
     ChamferPreset bpt{"bpt", 1024, false, NormalizationMode::Each095, 0.003 * 1.9, false};
     return std::vector<ChamferPreset>{ndc, mav2, bpt};
   }();
@@ -187,11 +178,15 @@ GeometryScores compare_point_clouds(const std::vector<float>& a, const std::vect
     const std::vector<float> eb = edge_points(b, p.edge_radius, p.edge_max_dot);
     s.edge_points_a = ea.size() / 6;
     s.edge_points_b = eb.size() / 6;
-    if (!ea.empty() && !eb.empty()) {
+    if (eb.empty()) {
+      s.ecd = 0, s.ef1 = 1;  // NDC: a reference without sharp edges has nothing to miss
+    } else {
       ChamferPreset edge = p;
       edge.edges = false;
       edge.fscore_tau = p.ef1_tau;
-      const GeometryScores e = compare_point_clouds(ea, eb, edge);
+      // NDC: a prediction without edge points gets 486 points at the origin, so it is scored
+      // (badly) instead of dropped from the mean.
+      const GeometryScores e = compare_point_clouds(ea.empty() ? std::vector<float>(6 * 486, 0.0f) : ea, eb, edge);
       s.ecd = e.chamfer;
       s.ef1 = e.fscore;
     }
@@ -199,33 +194,95 @@ GeometryScores compare_point_clouds(const std::vector<float>& a, const std::vect
   return s;
 }
 
-void normalize_for_preset(Mesh& pred, Mesh& ref, NormalizationMode n) {
-  auto each = [](Mesh& m, double half) {
-    double lo[3], hi[3], c[3];
-    bbox(m, lo, hi);
-    double extent = 0;
-    for (int a = 0; a < 3; ++a) c[a] = (lo[a] + hi[a]) / 2, extent = std::max(extent, hi[a] - lo[a]);
-    transform(m, c, extent > 0 ? 2 * half / extent : 1);
-    return std::make_pair(std::vector<double>(c, c + 3), extent > 0 ? 2 * half / extent : 1.0);
-  };
-  switch (n) {
-    case NormalizationMode::None: return;
-    case NormalizationMode::EachHalf: each(pred, 0.5), each(ref, 0.5); return;
-    case NormalizationMode::Each095: each(pred, 0.95), each(ref, 0.95); return;
-    case NormalizationMode::JointUnitCube: {
-      const auto [center, scale] = each(ref, 0.5);
-      transform(pred, center.data(), scale);  // the reference's box, so their offsets count
-      return;
-    }
+Similarity Similarity::then(const Similarity& next) const {
+  // ((p - c1) s1 - c2) s2 = (p - (c1 + c2 / s1)) s1 s2
+  Similarity out;
+  for (int k = 0; k < 3; ++k) out.center[k] = center[k] + next.center[k] / scale;
+  out.scale = scale * next.scale;
+  return out;
+}
+
+Similarity Similarity::inverse() const {
+  // p = q / s + c = (q - (-c s)) (1 / s)
+  Similarity out;
+  for (int k = 0; k < 3; ++k) out.center[k] = -center[k] * scale;
+  out.scale = 1 / scale;
+  return out;
+}
+
+void bounding_box(const Mesh& m, double lo[3], double hi[3]) {
+  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::max(), hi[k] = -lo[k];
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i]));
+    hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
   }
 }
 
-GeometryScores compare_meshes(const Mesh& pred, const Mesh& ref, const ChamferPreset& p, uint64_t seed) {
+Similarity box_map(const Mesh& m, double half) {
+  double lo[3], hi[3], extent = 0;
+  bounding_box(m, lo, hi);
+  Similarity out;
+  for (int k = 0; k < 3; ++k) out.center[k] = (lo[k] + hi[k]) / 2, extent = std::max(extent, hi[k] - lo[k]);
+  out.scale = extent > 0 ? 2 * half / extent : 1;
+  return out;
+}
+
+void apply_map(const Similarity& map, std::vector<float>& xyz, size_t stride) {
+  for (size_t i = 0; i + 2 < xyz.size(); i += stride)
+    for (int k = 0; k < 3; ++k) xyz[i + k] = float((double(xyz[i + k]) - map.center[k]) * map.scale);
+}
+
+namespace {
+
+// NDC's normalization (data_preprocessing/simplify_obj.py): the box centre, then divide by the
+// box diagonal.
+Similarity diagonal_map(const Mesh& m) {
+  double lo[3], hi[3], d2 = 0;
+  bounding_box(m, lo, hi);
+  Similarity out;
+  for (int k = 0; k < 3; ++k) out.center[k] = (lo[k] + hi[k]) / 2, d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  out.scale = d2 > 0 ? 1 / std::sqrt(d2) : 1;
+  return out;
+}
+
+// The map that puts `pred`'s box onto `ref`'s as `ref_map` places it: same centre, same longest side.
+Similarity box_onto_box(const Mesh& pred, const Mesh& ref, const Similarity& ref_map) {
+  // pred -> unit box -> the reference's box in its file frame -> the reference's scoring frame
+  return box_map(pred, 0.5).then(box_map(ref, 0.5).inverse()).then(ref_map);
+}
+
+}  // namespace
+
+ScoringMaps scoring_maps(const Mesh& pred, const Mesh& ref, NormalizationMode n, const ScoreOptions& o) {
+  ScoringMaps m;
+  switch (n) {
+    case NormalizationMode::None: break;
+    case NormalizationMode::ReferenceDiagonal: m.ref = diagonal_map(ref), m.pred = m.ref; break;
+    case NormalizationMode::ReferenceUnitBox:
+      m.ref = box_map(ref, 0.5);
+      if (o.prediction_in_reference_frame) m.pred = m.ref;
+      break;
+    case NormalizationMode::Each095: m.ref = box_map(ref, 0.95), m.pred = box_map(pred, 0.95); break;
+  }
+  if (o.align == Align::BoundingBox) m.pred = box_onto_box(pred, ref, m.ref);
+  return m;
+}
+
+MeshScores score_meshes(const Mesh& pred, const Mesh& ref, const ChamferPreset& p, uint64_t seed, const ScoreOptions& o) {
   check_surface(pred, "a");
   check_surface(ref, "b");
-  Mesh a = pred, b = ref;
-  normalize_for_preset(a, b, p.normalization);
-  return compare_point_clouds(sample_surface(a, p.points, seed), sample_surface(b, p.points, seed ^ 0x5bd1e995u), p);
+  MeshScores out;
+  out.maps = scoring_maps(pred, ref, p.normalization, o);
+  tbb::parallel_invoke([&] { out.samples_pred = sample_surface(pred, p.points, seed); },
+                       [&] { out.samples_ref = sample_surface(ref, p.points, seed + 1); });
+  apply_map(out.maps.pred, out.samples_pred, 6);
+  apply_map(out.maps.ref, out.samples_ref, 6);
+  out.scores = compare_point_clouds(out.samples_pred, out.samples_ref, p);
+  return out;
+}
+
+GeometryScores compare_meshes(const Mesh& pred, const Mesh& ref, const ChamferPreset& p, uint64_t seed, const ScoreOptions& o) {
+  return score_meshes(pred, ref, p, seed, o).scores;
 }
 
 }  // namespace edgebench

@@ -9,20 +9,20 @@ namespace {
 constexpr std::array<TokenizerInfo, 5> kTable{{
     {TokenizerKind::Amt, "amt", kAmtBins, false, "MeshAnythingV2's adjacent mesh tokenization (AMT)",
      "own preparation (normalize by the longest side, 128 bins, faces sorted), then strips of adjacent faces; O(F log F)",
-     "strips; separator B", "coordinates 0..127, separator 128"},
+     "strips; separator B", "coordinates 0..127, separator 128", 1.0},
     {TokenizerKind::EdgeRunner, "edgerunner", 0, true, "the EdgeRunner paper's half-edge traversal",
      "EdgeBreaker-style walk; twins only across opposite half-edges, so no face is flipped; O(V + F log F)",
-     "EdgeRunner detokenizer (B, N, P)", "meto numbering: id - 3 (L = 0, R = 1, BOM = 2)"},
+     "EdgeRunner detokenizer (B, N, P)", "meto numbering: id - 3 (L = 0, R = 1, BOM = 2)", 0.95},
     {TokenizerKind::Meto, "meto", 0, false, "bit-exact with the public EdgeRunner release (meto, Engine_LR_ABSCO)",
      "the release's walk: first two faces on an edge are twins (flipped if needed), shorter loop first at S; O(V + F log F) plus meto's loop walks",
-     "EdgeRunner detokenizer (B, N, P)", "meto numbering: id - 3 (L = 0, R = 1, BOM = 2)"},
+     "EdgeRunner detokenizer (B, N, P)", "meto numbering: id - 3 (L = 0, R = 1, BOM = 2)", 0.95},
     {TokenizerKind::Naive, "naive", 0, true, "9 coordinates per face, PolyGen ordering",
      "vertices sorted by z, y, x; faces rotated to their lowest index and sorted; O(F log F)",
-     "9 coordinates per face", "none"},
+     "9 coordinates per face", "none", 0.95},
     {TokenizerKind::EdgeRunnerOpt, "edgerunner-opt", 0, false,
      "EdgeRunner's vocabulary and decoder, the walk with the fewest sub-sequences per mesh",
      "the fewer of greedy strips and the edgerunner walk (both keep the winding); where that exceeds meto, the fewer of meto's walk and strips that may flip faces; three or four encoders' cost",
-     "EdgeRunner detokenizer (B, N, P)", "meto numbering: id - 3 (L = 0, R = 1, BOM = 2)"},
+     "EdgeRunner detokenizer (B, N, P)", "meto numbering: id - 3 (L = 0, R = 1, BOM = 2)", 0.95},
 }};
 
 }  // namespace

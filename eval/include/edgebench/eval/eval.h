@@ -18,17 +18,23 @@ struct EvalOptions {
   std::optional<size_t> points;
   std::optional<double> fscore_tau;
   std::optional<bool> squared;
+  std::string align = "none";  // none: the preset's published rule; bbox: the prediction's box onto the reference's first
+  bool partial = false;        // score unfinished token predictions (no EOS, or cut inside a face) on their valid prefix
   const MeshLoader* loader = nullptr;  // null: load in this process; the CLI passes helper processes
 };
 
 struct EvalSummary {
-  size_t references = 0, predictions = 0, scored = 0, failures = 0;
+  size_t references = 0, predictions = 0, scored = 0, failures = 0, truncated = 0, warnings = 0;
   std::string table;  // a short readable table of the means
 };
 
+// The metrics of a scored sample, in the order every output lists them (docs/METRICS.md).
+const std::vector<std::string>& eval_metric_names();
+
 // Writes OUT/per_sample.jsonl, OUT/per_sample.csv and OUT/summary.json. Every reference gets a
-// line: scored, or a failure with its reason (missing, unreadable, undecodable, empty); a
-// prediction without a reference is listed too. Throws MeshError for an unknown preset or
+// line: scored, or a failure with its reason (missing, unreadable, undecodable, unfinished,
+// empty, no area); a prediction without a reference is listed too. Token predictions are decoded
+// in their tokenizer's frame and mapped into the reference's frame (TokenizerInfo::frame_bound). Throws MeshError for an unknown preset or
 // unreadable folders. Deterministic for a given seed.
 EvalSummary run_eval(const EvalOptions& options);
 

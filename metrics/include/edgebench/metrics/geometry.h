@@ -9,23 +9,42 @@
 
 namespace edgebench {
 
+// How a preset brings the two meshes into the frame it scores in (docs/METRICS.md cites the
+// published lines each follows).
 enum class NormalizationMode {
-  JointUnitCube,  // both meshes by the reference's bounding box: centre, longest side 1 (NDC)
-  EachHalf,       // each mesh on its own into [-0.5, 0.5] by its longest side (MeshAnythingV2)
-  Each095,        // each mesh on its own into [-0.95, 0.95] (BPT, EdgeRunner's frame)
-  None,           // as given
+  ReferenceDiagonal,  // NDC: the reference centred on its box, box diagonal 1; the prediction by
+                      //   the same map (it is in the reference's frame)
+  ReferenceUnitBox,   // MeshAnythingV2: the reference centred, longest side 1 ([-0.5, 0.5]); the
+                      //   prediction as given (a model's output is already in that frame)
+  Each095,            // BPT: each mesh on its own, centred, longest side 1.9 ([-0.95, 0.95])
+  None,               // both as given
+};
+
+// Optional, never a preset's default: `BoundingBox` first maps the prediction's bounding box onto
+// the reference's (centre and longest side), so a prediction at another scale or offset scores
+// as if it were in place (normalization-invariant).
+enum class Align { None, BoundingBox };
+
+// p' = (p - center) * scale, scale > 0.
+struct Similarity {
+  double center[3] = {0, 0, 0};
+  double scale = 1;
+  // This map, then `next`.
+  Similarity then(const Similarity& next) const;
+  Similarity inverse() const;
 };
 
 struct ChamferPreset {
   std::string name;
   size_t points = 10000;          // surface samples per mesh
   bool squared = false;           // squared L2 distances in the Chamfer terms
-  NormalizationMode normalization = NormalizationMode::EachHalf;
+  NormalizationMode normalization = NormalizationMode::ReferenceUnitBox;
   double fscore_tau = 0.003;      // on L2 distance, in normalized units
   bool edges = false;             // ECD and EF1 (NDC's edge metrics)
   double edge_radius = 0.004;     // a sample is an edge point when a neighbour within this
   double edge_max_dot = 0.2;      //   radius has |n . n'| below this
   double ef1_tau = 0.005;
+  size_t large_reference_faces = 0;  // > 0: eval also averages over references with more faces
 };
 
 // ndc100k, mav2, bpt (docs/METRICS.md), or nullptr.
@@ -39,7 +58,9 @@ struct GeometryScores {
   double precision = 0, recall = 0, fscore = 0;  // at fscore_tau
   double normal_consistency = 0;         // mean |n . n'| both ways (NDC)
   double normal_consistency_signed = 0;  // mean n . n' both ways: sees flipped faces
-  std::optional<double> ecd, ef1;        // empty unless preset.edges and both have edge points
+  // NDC's rule when a side has no edge points: no reference edge points -> ECD 0, EF1 1; no
+  // prediction edge points -> they are 486 points at the origin. Empty unless preset.edges.
+  std::optional<double> ecd, ef1;
   size_t edge_points_a = 0, edge_points_b = 0;
 };
 
@@ -48,12 +69,41 @@ struct GeometryScores {
 // empty set, a size that is not 6 floats per point, or a NaN / infinite value.
 GeometryScores compare_point_clouds(const std::vector<float>& a, const std::vector<float>& b, const ChamferPreset& preset);
 
-// Normalizes as the preset says, samples preset.points per mesh (seeded), compares. Throws
-// std::invalid_argument for a mesh without faces or with a NaN / infinite coordinate.
-GeometryScores compare_meshes(const Mesh& pred, const Mesh& ref, const ChamferPreset& preset, uint64_t seed);
+struct ScoreOptions {
+  Align align = Align::None;
+  // The prediction is in the reference's file frame (a decoded token prediction mapped back):
+  // presets that take the prediction as given (ReferenceUnitBox) map it as the reference.
+  bool prediction_in_reference_frame = false;
+};
 
-// Applies the preset's normalization in place (JointUnitCube uses `ref` for both).
-void normalize_for_preset(Mesh& pred, Mesh& ref, NormalizationMode normalization);
+// The maps a preset applies to the prediction and the reference (file frame -> scoring frame).
+struct ScoringMaps {
+  Similarity pred, ref;
+};
+ScoringMaps scoring_maps(const Mesh& pred, const Mesh& ref, NormalizationMode normalization, const ScoreOptions& options);
+
+struct MeshScores {
+  GeometryScores scores;
+  ScoringMaps maps;
+  std::vector<float> samples_pred, samples_ref;  // as scored: sampled in the file frame, then mapped
+};
+
+// Samples preset.points per mesh in its own frame (seeded; the reference with seed + 1), maps the
+// samples into the preset's scoring frame (in double, stored as float) and compares them.
+// Throws std::invalid_argument for a mesh without faces or area, or with a NaN / infinite
+// coordinate (`a`: the prediction, `b`: the reference).
+MeshScores score_meshes(const Mesh& pred, const Mesh& ref, const ChamferPreset& preset, uint64_t seed,
+                        const ScoreOptions& options = {});
+// score_meshes(...).scores.
+GeometryScores compare_meshes(const Mesh& pred, const Mesh& ref, const ChamferPreset& preset, uint64_t seed,
+                              const ScoreOptions& options = {});
+
+// The box of a mesh's positions, and the map that centres it with longest side 2 * half (a mesh
+// of zero extent is only centred).
+void bounding_box(const Mesh& m, double lo[3], double hi[3]);
+Similarity box_map(const Mesh& m, double half);
+// Positions (or an n x 6 cloud's xyz) through `map`, in double, stored as float.
+void apply_map(const Similarity& map, std::vector<float>& xyz, size_t stride);
 
 // For each point of `points` (n x 6), the index of the nearest point of `cloud` and the squared
 // distance. Exposed for the orientation metric and for tests.

@@ -26,6 +26,10 @@ struct TokenizerInfo {
   std::string_view encoder;    // the walk, and its cost
   std::string_view decoder;
   std::string_view raw_ids;    // the public code's own numbering (--raw), or "none"
+  // A decoded mesh's frame: its source's box centred, longest side 2 * frame_bound (SPEC 1's
+  // default bound 0.95; AMT's [-0.5, 0.5] at 128 bins decodes into [-1, 1]). eval maps token
+  // predictions back into the reference's frame with it.
+  double frame_bound;
 };
 
 // Every tokenizer, in the order commands list them (stats, report table1).
