@@ -14,7 +14,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev  # tests, property tests, benchmarks
   libopenmesh-dev libcgal-dev libembree-dev libopenimageio-dev libopenexr-dev libarchive-dev
   libspng-dev libturbojpeg0-dev libdeflate-dev  # render: PNG/JPEG textures, PNG and EXR deflate
-  pybind11-dev python3-dev python3-numpy python3-pytest
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
   chromium                           # the report test opens the HTML in headless Chromium
   clang libclang-rt-14-dev           # libFuzzer targets (scripts/fuzz.sh)
   unzip                              # scripts/fetch-corpus.sh --third: game archives (.pk3, .zip)

@@ -41,6 +41,11 @@ if(Python3_FOUND AND TARGET edgebench_python)
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bindings.py)
   set_tests_properties(python.bindings PROPERTIES TIMEOUT 600 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EDGEBENCH_CLI=$<TARGET_FILE:edgebench>;EDGEBENCH_CORPUS=${EDGEBENCH_CORPUS};EDGEBENCH_GOLDEN=${EDGEBENCH_GOLDEN};EDGEBENCH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  # The metric presets against re-implementations of the published scripts (numpy + scipy).
+  add_test(NAME python.presets_match_the_published_scripts
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_presets.py)
+  set_tests_properties(python.presets_match_the_published_scripts PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EDGEBENCH_CORPUS=${EDGEBENCH_CORPUS}")
 endif()
 if(Python3_FOUND)
   add_test(NAME python.shards_read_with_tarfile_and_numpy

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 
 #include "cli_runner.h"
 #include "edgebench/core/quantize.h"
@@ -361,4 +362,57 @@ TEST(Eval, MissingUndecodableAndEmptyPredictionsAreFailuresWithReasons) {
 }
 
 }  // namespace
+// Token predictions decode in their tokenizer's frame of the reference; eval maps them back, so a
+// perfect sequence scores as the perfect mesh under every preset, whatever the reference's own
+// frame. Unfinished sequences fail, or with --partial are scored on their prefix and reported apart.
+TEST(Eval, TokenPredictionsScoreInTheReferencesFrameAndPartialScoresUnfinishedOnes) {
+  const std::string ref = scratch("eval_frame_ref"), pred = scratch("eval_frame_pred");
+  Mesh far = dequantize_mesh(testing::lattice_sphere(10, 16));
+  apply_map(Similarity{{-2, -1, 0}, 3}, far.positions, 3);  // a reference in its own frame: x3, moved
+  for (const char* uid : {"tokens", "amt", "unfinished", "mesh", "flat"}) write_obj(ref + "/" + uid + ".obj", far);
+  TokenFile file;
+  file.tokens = tokenize(TokenizerKind::EdgeRunner, prepare_mesh(far)).tokens;
+  write_token_file(pred + "/tokens.json", file);
+  Tokens unfinished = {token::kBos};
+  unfinished.insert(unfinished.end(), file.tokens.begin(), file.tokens.begin() + long(file.tokens.size() / 2));
+  file.tokens = unfinished;
+  write_token_file(pred + "/unfinished.json", file);
+  TokenFile amt;
+  amt.tokenizer = TokenizerKind::Amt;
+  amt.bins = kAmtBins;
+  amt.tokens = tokenize(TokenizerKind::Amt, prepare_mesh(far)).tokens;
+  write_token_file(pred + "/amt.json", amt);
+  write_obj(pred + "/mesh.obj", far);  // in the reference's file frame, which mav2 does not expect
+  std::ofstream(pred + "/flat.obj") << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
+
+  for (const char* preset : {"ndc100k", "mav2", "bpt"}) {
+    const std::string out = scratch(std::string("eval_frame_out_") + preset);
+    ASSERT_EQ(run_cli("eval --pred " + pred + " --ref " + ref + " --out " + out + " --preset " + preset + " --points 4000").code, 0);
+    std::map<std::string, nlohmann::json> rows;
+    std::istringstream lines(read_file(out + "/per_sample.jsonl"));
+    for (std::string line; std::getline(lines, line);) rows[nlohmann::json::parse(line)["uid"]] = nlohmann::json::parse(line);
+    ASSERT_EQ(rows["tokens"]["status"], "ok") << preset;
+    ASSERT_EQ(rows["amt"]["status"], "ok") << preset << rows["amt"].dump();
+    // 4,000 samples of a sphere of diameter 1 (mav2), sqrt(3) / diagonal (ndc) or 1.9 (bpt): sampling noise only.
+    EXPECT_LT(rows["tokens"]["metrics"]["chamfer"].get<double>(), std::string(preset) == "ndc100k" ? 1e-3 : 0.06) << preset;
+    EXPECT_LT(rows["amt"]["metrics"]["chamfer"].get<double>(), std::string(preset) == "ndc100k" ? 1e-3 : 0.08) << preset;
+    EXPECT_EQ(rows["unfinished"]["status"], "failed");
+    EXPECT_EQ(rows["unfinished"]["reason"].get<std::string>().rfind("unfinished: ", 0), 0u) << rows["unfinished"].dump();
+    EXPECT_EQ(rows["flat"]["status"], "failed");
+    EXPECT_EQ(rows["mesh"].contains("warning"), std::string(preset) == "mav2") << preset << rows["mesh"].dump();
+    const auto s = nlohmann::json::parse(read_file(out + "/summary.json"));
+    EXPECT_EQ(s["failures_by_reason"]["unfinished"], 1);
+    EXPECT_EQ(s["metric_order"][0], "chamfer");
+  }
+  const std::string out = scratch("eval_frame_partial");
+  ASSERT_EQ(run_cli("eval --pred " + pred + " --ref " + ref + " --out " + out + " --preset mav2 --points 4000 --partial").code, 0);
+  const auto s = nlohmann::json::parse(read_file(out + "/summary.json"));
+  EXPECT_EQ(s["counts"]["truncated"], 1);
+  EXPECT_EQ(s["counts"]["scored"], 4);
+  EXPECT_EQ(s["metrics_truncated"]["chamfer"]["count"], 1);
+  EXPECT_EQ(s["metrics_complete"]["chamfer"]["count"], 3);
+  EXPECT_EQ(s["metrics"]["chamfer"]["count"], 4);
+  EXPECT_GT(s["metrics_truncated"]["chamfer"]["mean"].get<double>(), 0.1) << "half a sphere misses the other half";
+}
+
 }  // namespace edgebench

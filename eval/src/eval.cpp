@@ -59,13 +59,21 @@ Mesh load_with(const MeshLoader* loader, const fs::path& p) {
   return loader ? loader->load(p.string(), load) : load_mesh(p.string(), load);
 }
 
-// Why a sequence is unfinished, or "": a bad token (the decoder stops there), or BOS without EOS
-// (generation hit its length limit). Without BOS there is no telling, and the sequence counts as whole.
-std::string unfinished_reason(const Tokens& tokens, const DecodeResult& d) {
-  if (d.error) return "token " + std::to_string(d.error->index) + ": " + d.error->reason;
-  if (!tokens.empty() && tokens.front() == token::kBos && std::find(tokens.begin(), tokens.end(), token::kEos) == tokens.end())
-    return "BOS without EOS";
-  return "";
+// A sequence the decoder could only read in part: "undecodable" (a bad token inside it) or
+// "unfinished" (no EOS: generation stopped at its length limit, mid-face or with BOS but no EOS;
+// without BOS or EOS there is no telling, and a whole sequence counts as finished). "" when whole.
+struct Truncation {
+  std::string kind, reason;
+};
+
+Truncation truncation_of(const Tokens& tokens, const DecodeResult& d) {
+  const bool has_eos = std::find(tokens.begin(), tokens.end(), token::kEos) != tokens.end();
+  if (d.error) {
+    const bool at_end = !has_eos && d.error->index >= tokens.size();
+    return {at_end ? "unfinished" : "undecodable", "token " + std::to_string(d.error->index) + ": " + d.error->reason};
+  }
+  if (!tokens.empty() && tokens.front() == token::kBos && !has_eos) return {"unfinished", "BOS without EOS"};
+  return {};
 }
 
 Prediction load_prediction(const fs::path& p, const EvalOptions& o) {
@@ -79,10 +87,10 @@ Prediction load_prediction(const fs::path& p, const EvalOptions& o) {
   const DecodeResult d = detokenize(file.tokenizer, file.tokens, file.bins);
   out.sequence = sequence_quality(file.tokens, file.bins);
   out.tokenizer = file.tokenizer;
-  out.truncation = unfinished_reason(file.tokens, d);
-  if (!out.truncation.empty() && !o.partial)
-    throw MeshError((d.error ? "undecodable: " : "unfinished: ") + out.truncation + " (--partial scores the " +
-                    std::to_string(d.mesh.face_count()) + " faces before it)");
+  const Truncation t = truncation_of(file.tokens, d);
+  if (!t.kind.empty() && !o.partial)
+    throw MeshError(t.kind + ": " + t.reason + " (--partial scores the " + std::to_string(d.mesh.face_count()) + " faces before it)");
+  out.truncation = t.kind.empty() ? "" : t.kind + ": " + t.reason;
   out.mesh = dequantize_mesh(d.mesh);
   return out;
 }
