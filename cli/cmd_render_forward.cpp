@@ -16,9 +16,7 @@ void add_render_forwarder(CLI::App& app) {
   cmd->prefix_command();
   cmd->set_help_flag();
   cmd->callback([cmd] {
-    std::error_code ec;
-    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    const std::string binary = (self.parent_path() / "edgebench-render").string();
+    const std::string binary = sibling_binary("edgebench-render");
     std::vector<std::string> args = {binary};
     for (const std::string& a : cmd->remaining()) args.push_back(a);
     std::vector<char*> argv;

@@ -1,8 +1,13 @@
 // edgebench report table1 --input DIR|MANIFEST --out OUT [--tokenizers LIST]
 // edgebench report compare --baseline BASE.json --current CUR.json [--rules RULES.json]
 //                          [--markdown OUT.md] [--json OUT.json]
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "tokenizer_options.h"
@@ -11,6 +16,42 @@
 #include "edgebench/reports/table1.h"
 
 namespace edgebench::cli {
+
+namespace {
+
+// `report eval`'s previews: one edgebench-render run over a JSON Lines manifest (any file name
+// survives it), view 21 (front-right, 20 degrees up), 256 px, wireframe with back faces tinted;
+// each PNG then moved to where the page wants it. A mesh render cannot read has no PNG.
+void render_preview_batch(const std::vector<std::pair<std::string, std::string>>& jobs) {
+  namespace fs = std::filesystem;
+  if (jobs.empty()) return;
+  const fs::path work = fs::path(jobs.front().second).parent_path() / ".render";
+  fs::remove_all(work);
+  fs::create_directories(work);
+  {
+    std::ofstream manifest(work / "manifest.jsonl");
+    for (size_t i = 0; i < jobs.size(); ++i)
+      manifest << nlohmann::json{{"uid", "m" + std::to_string(i)}, {"path", fs::absolute(jobs[i].first).string()}}.dump() << "\n";
+  }
+  std::vector<std::string> args = {sibling_binary("edgebench-render"), "--input", (work / "manifest.jsonl").string(), "--out",
+                                   (work / "out").string(), "--views", "21", "--preview", "--res", "256", "--quiet"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  int status = 0;
+  std::printf("report: rendering %zu previews\n", jobs.size());
+  std::fflush(stdout);
+  if (::posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0 || ::waitpid(pid, &status, 0) < 0)
+    std::fprintf(stderr, "edgebench: cannot run %s: the report has no previews\n", argv[0]);
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    std::error_code ec;
+    fs::rename(work / "out" / ("m" + std::to_string(i)) / "00021_preview.png", jobs[i].second, ec);
+  }
+  fs::remove_all(work);
+}
+
+}  // namespace
 
 void add_report(CLI::App& app) {
   auto* report = app.add_subcommand("report", "Reports: Table 1, and baseline comparisons for CI gates");
@@ -42,13 +83,17 @@ void add_report(CLI::App& app) {
 
   struct EvalArgs {
     std::string eval, out;
+    size_t previews = 6;
   };
   auto e = std::make_shared<EvalArgs>();
   auto* eval = report->add_subcommand("eval", "HTML page of an `edgebench eval` run: summary, histograms, worst cases first");
   eval->add_option("--eval", e->eval, "the eval output folder")->required();
-  eval->add_option("--out", e->out, "report folder (index.html)")->required();
+  eval->add_option("--out", e->out, "report folder (index.html, previews/)")->required();
+  eval->add_option("--previews", e->previews, "preview pairs of the N worst and N best samples (0: none)")->capture_default_str();
   eval->callback([e] {
-    write_eval_report(e->eval, e->out);
+    EvalReportOptions options{.previews = e->previews};
+    if (e->previews) options.render_previews = render_preview_batch;
+    write_eval_report(e->eval, e->out, options);
     std::printf("wrote %s/index.html\n", e->out.c_str());
   });
 

@@ -22,6 +22,9 @@ void add_report(CLI::App& app);
 void add_render(CLI::App& app);          // edgebench-render only
 void add_render_forwarder(CLI::App& app);  // edgebench: runs edgebench-render
 
+// The path of a binary installed beside this one (edgebench-render, edgebench-load-worker).
+std::string sibling_binary(const std::string& name);
+
 // argv of the loader helper of edgebench::MeshLoader: edgebench-load-worker beside this binary.
 std::vector<std::string> load_worker_command();
 

@@ -5,12 +5,16 @@
 
 #include "commands.h"
 
+std::string edgebench::cli::sibling_binary(const std::string& name) {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return (self.parent_path() / name).string();
+}
+
 std::vector<std::string> edgebench::cli::load_worker_command() {
   // A separate small binary beside this one: it links only the loader, so a helper starts in
   // milliseconds.
-  std::error_code ec;
-  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return {(self.parent_path() / "edgebench-load-worker").string()};
+  return {sibling_binary("edgebench-load-worker")};
 }
 
 void edgebench::cli::print_failure_reasons(const std::vector<std::pair<std::string, size_t>>& reasons) {

@@ -415,4 +415,53 @@ TEST(Eval, TokenPredictionsScoreInTheReferencesFrameAndPartialScoresUnfinishedOn
   EXPECT_GT(s["metrics_truncated"]["chamfer"]["mean"].get<double>(), 0.1) << "half a sphere misses the other half";
 }
 
+// The eval page a person reads: previews of the worst and best samples (rendered by
+// edgebench-render), failures counted by reason, metrics in eval's order without empty rows,
+// histograms with labelled axes, links to the files; loaded in headless Chromium when installed.
+TEST(EvalReport, HasPreviewsReasonsOrderedMetricsAxesAndLinks) {
+  const std::string ref = scratch("eval_page_ref"), pred = scratch("eval_page_pred"), out = scratch("eval_page_out"),
+                    page = scratch("eval_page");
+  const Mesh sphere = dequantize_mesh(testing::lattice_sphere(8, 12)), coarse = dequantize_mesh(testing::lattice_sphere(4, 6));
+  for (const char* uid : {"a", "b", "c", "missing", "broken"}) write_obj(ref + "/" + uid + ".obj", sphere);
+  write_obj(pred + "/a.obj", sphere);
+  write_obj(pred + "/b.obj", coarse);
+  TokenFile file;
+  file.tokens = tokenize(TokenizerKind::EdgeRunner, prepare_mesh(sphere)).tokens;
+  write_token_file(pred + "/c.json", file);
+  std::ofstream(pred + "/broken.obj") << "garbage";
+  ASSERT_EQ(run_cli("eval --pred " + pred + " --ref " + ref + " --out " + out + " --preset bpt").code, 0);
+  const auto r = run_cli("report eval --eval " + out + " --out " + page + " --previews 1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string html = read_file(page + "/index.html");
+  // Worst and best: two pairs, each prediction | reference, the token prediction decoded for render.
+  for (const char* png : {"previews/0_pred.png", "previews/0_ref.png", "previews/1_pred.png", "previews/1_ref.png"}) {
+    EXPECT_NE(html.find(std::string("<img src=\"") + png), std::string::npos) << png;
+    EXPECT_EQ(read_file(page + "/" + png).substr(1, 3), "PNG") << png;
+  }
+  EXPECT_EQ(html.find("no preview"), std::string::npos);
+  EXPECT_NE(html.find("<tr><td>missing prediction</td><td>1</td></tr>"), std::string::npos);
+  EXPECT_NE(html.find("<tr><td>cannot read</td><td>1</td></tr>"), std::string::npos) << html.substr(0, 2000);
+  const size_t chamfer = html.find("<tr><td>chamfer</td>"), hausdorff = html.find("<tr><td>hausdorff</td>"),
+               fscore = html.find("<tr><td>fscore</td>");
+  EXPECT_TRUE(chamfer < hausdorff && hausdorff < fscore) << "eval's metric order, not alphabetical";
+  EXPECT_EQ(html.find("<tr><td>ecd</td>"), std::string::npos) << "bpt has no edge metrics: no empty row";
+  EXPECT_NE(html.find("class=\"y-label\""), std::string::npos);
+  EXPECT_NE(html.find(">samples</text>"), std::string::npos);
+  EXPECT_NE(html.find("chamfer (n = 3)"), std::string::npos);
+  EXPECT_NE(html.find(">reference</a>"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos) << "offline: nothing fetched";
+  EXPECT_EQ(html.find("href=\"http"), std::string::npos) << "offline: nothing fetched";
+
+  if (std::system("command -v chromium > /dev/null 2>&1") != 0) GTEST_SKIP() << "chromium not installed: page not loaded in a browser";
+  const std::string shot = page + "/shot.png", dom = page + "/dom.html";
+  const std::string chromium = "timeout 120 chromium --headless=new --no-sandbox --disable-gpu --window-size=1200,1600 ";
+  ASSERT_EQ(std::system((chromium + "--dump-dom file://" + page + "/index.html > " + dom + " 2> /dev/null").c_str()), 0);
+  const std::string loaded = read_file(dom);
+  EXPECT_NE(loaded.find("id=\"previews\""), std::string::npos);
+  EXPECT_NE(loaded.find("id=\"samples\""), std::string::npos);
+  ASSERT_EQ(std::system((chromium + "--screenshot=" + shot + " file://" + page + "/index.html > /dev/null 2>&1").c_str()), 0);
+  EXPECT_GT(std::filesystem::file_size(shot), 10000u) << "a rendered page, not a blank one";
+}
+
 }  // namespace edgebench

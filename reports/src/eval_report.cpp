@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "edgebench/core/mesh.h"
+#include "edgebench/core/quantize.h"
+#include "edgebench/core/write.h"
+#include "edgebench/tokenizer/token_file.h"
 #include "svg.h"
 
 namespace edgebench {
@@ -26,63 +29,195 @@ std::string cell(const json& v) {
   return html_escape(v.is_string() ? v.get<std::string>() : v.dump());
 }
 
-}  // namespace
+double chamfer_of(const json& r) {
+  return r.contains("metrics") ? r["metrics"]["chamfer"].get<double>() : std::numeric_limits<double>::infinity();
+}
 
-void write_eval_report(const std::string& eval_dir, const std::string& out_dir) {
+// A link to a file from the report folder (relative where it can be, so the folder can move with its inputs).
+std::string file_link(const json& path, const fs::path& out_dir, const std::string& text) {
+  if (!path.is_string()) return "";
+  std::error_code ec;
+  const fs::path target = fs::absolute(path.get<std::string>(), ec);
+  fs::path rel = fs::relative(target, fs::absolute(out_dir, ec), ec);
+  if (ec || rel.empty()) rel = target;
+  return "<a href=\"" + html_escape(rel.string()) + "\">" + html_escape(text) + "</a>";
+}
+
+struct EvalRun {
+  json summary;
+  std::vector<json> rows;  // worst first: failures, then by descending Chamfer
+};
+
+EvalRun read_eval(const std::string& eval_dir) {
   std::ifstream summary_in(fs::path(eval_dir) / "summary.json"), rows_in(fs::path(eval_dir) / "per_sample.jsonl");
   if (!summary_in || !rows_in) throw MeshError(eval_dir + ": not an eval output (summary.json, per_sample.jsonl)");
-  json summary;
-  std::vector<json> rows;
+  EvalRun run;
   try {
-    summary_in >> summary;
+    summary_in >> run.summary;
     for (std::string line; std::getline(rows_in, line);)
-      if (!line.empty()) rows.push_back(json::parse(line));
+      if (!line.empty()) run.rows.push_back(json::parse(line));
   } catch (const json::exception& e) {
     throw MeshError(eval_dir + ": unreadable eval output: " + e.what());
   }
-  // Worst first: failures, then by descending Chamfer.
-  auto chamfer = [](const json& r) {
-    return r.contains("metrics") ? r["metrics"]["chamfer"].get<double>() : std::numeric_limits<double>::infinity();
-  };
-  std::stable_sort(rows.begin(), rows.end(), [&](const json& a, const json& b) { return chamfer(a) > chamfer(b); });
+  std::stable_sort(run.rows.begin(), run.rows.end(), [](const json& a, const json& b) { return chamfer_of(a) > chamfer_of(b); });
+  return run;
+}
 
-  std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>edgebench eval</title>"
-                     "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
-                     "td,th{border:1px solid #999;padding:3px 6px}tr.failed{background:#fdd}"
-                     "figure{display:inline-block;margin:0 1em 1em 0}</style></head><body><h1>Eval</h1>";
-  const json& p = summary["preset"];
-  html += "<p>Preset <b>" + cell(p["name"]) + "</b>: " + cell(p["points"]) + " points per mesh, " + cell(p["distance"]) +
-          ", " + cell(p["chamfer"]) + ", normalization: " + cell(p["normalization"]) + ", F-score tau " +
-          cell(p["fscore_tau"]) + ". Predictions <code>" + cell(summary["pred_dir"]) + "</code>, references <code>" +
-          cell(summary["ref_dir"]) + "</code>.</p>";
-  const json& c = summary["counts"];
-  html += "<p>" + cell(c["references"]) + " references, " + cell(c["scored"]) + " scored, " + cell(c["failures"]) +
-          " failures, " + cell(c["unmatched_predictions"]) + " predictions without a reference.</p>";
-  html += "<table id=\"summary\"><thead><tr><th>metric</th><th>mean</th><th>median</th><th>std</th><th>n</th></tr></thead><tbody>";
-  for (const auto& [name, st] : summary["metrics"].items())
-    html += "<tr><td>" + html_escape(name) + "</td><td>" + cell(st["mean"]) + "</td><td>" + cell(st["median"]) + "</td><td>" +
-            cell(st["std"]) + "</td><td>" + cell(st["count"]) + "</td></tr>";
-  html += "</tbody></table><h2>Distributions</h2>";
-  for (const auto& [name, st] : summary["metrics"].items()) {
+std::vector<std::string> metric_order(const json& summary) {
+  std::vector<std::string> names;
+  if (summary.contains("metric_order"))
+    for (const auto& m : summary["metric_order"]) names.push_back(m.get<std::string>());
+  else
+    for (const auto& [name, st] : summary["metrics"].items()) names.push_back(name);  // older eval outputs
+  return names;
+}
+
+std::string header_html(const json& s) {
+  const json& p = s["preset"];
+  const json& c = s["counts"];
+  std::string h = "<p>Preset <b>" + cell(p["name"]) + "</b>: " + cell(p["points"]) + " points per mesh, " + cell(p["distance"]) +
+                  ", " + cell(p["chamfer"]) + "; normalization: " + cell(p["normalization"]) + "; align: " +
+                  cell(p.value("align", json("none"))) + "; F-score tau " + cell(p["fscore_tau"]) + (p.value("partial", false) ? "; unfinished sequences scored on their prefix (--partial)" : "") +
+                  ". Predictions <code>" + cell(s["pred_dir"]) + "</code>, references <code>" + cell(s["ref_dir"]) + "</code>, seed " +
+                  cell(s["seed"]) + ".</p>";
+  h += "<p id=\"counts\">" + cell(c["references"]) + " references, " + cell(c["scored"]) + " scored (" +
+       cell(c.value("truncated", json(0))) + " truncated), " + cell(c["failures"]) + " failures, " +
+       cell(c["unmatched_predictions"]) + " predictions without a reference, " + cell(c.value("warnings", json(0))) + " warnings.</p>";
+  return h;
+}
+
+std::string failures_html(const json& s) {
+  if (!s.contains("failures_by_reason") || s["failures_by_reason"].empty()) return "";
+  std::vector<std::pair<std::string, size_t>> kinds;
+  for (const auto& [kind, n] : s["failures_by_reason"].items()) kinds.emplace_back(kind, n.get<size_t>());
+  std::stable_sort(kinds.begin(), kinds.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::string h = "<h2>Failures by reason</h2><table id=\"failure-reasons\"><thead><tr><th>reason</th><th>samples</th></tr></thead><tbody>";
+  for (const auto& [kind, n] : kinds) h += "<tr><td>" + html_escape(kind) + "</td><td>" + std::to_string(n) + "</td></tr>";
+  return h + "</tbody></table>";
+}
+
+std::string metrics_html(const json& s, const std::vector<std::string>& order) {
+  std::string h = "<h2>Metrics</h2><table id=\"summary\"><thead><tr><th>metric</th><th>mean</th><th>median</th><th>std</th><th>n</th></tr></thead><tbody>";
+  for (const auto& name : order) {
+    const json& st = s["metrics"][name];
+    if (st.is_null() || st["count"] == 0) continue;  // e.g. ECD without the ndc100k preset
+    h += "<tr><td>" + html_escape(name) + "</td><td>" + cell(st["mean"]) + "</td><td>" + cell(st["median"]) + "</td><td>" +
+         cell(st["std"]) + "</td><td>" + cell(st["count"]) + "</td></tr>";
+  }
+  return h + "</tbody></table>";
+}
+
+std::string histograms_html(const std::vector<json>& rows, const std::vector<std::string>& order) {
+  std::string h = "<h2>Distributions</h2>";
+  for (const auto& name : order) {
     std::vector<double> values;
     for (const auto& r : rows)
       if (r.contains("metrics") && !r["metrics"][name].is_null()) values.push_back(r["metrics"][name].get<double>());
-    if (!values.empty()) html += "<figure>" + reports::svg_histogram(values, 20, name, name) + "</figure>";
+    if (!values.empty()) h += "<figure>" + reports::svg_histogram(values, 20, name, name) + "</figure>";
   }
-  html += "<h2>Samples, worst first</h2><p>Preview images (wireframe, back faces tinted) need <code>edgebench render"
-          " --preview</code>, which this build does not have yet.</p>";
-  html += "<table id=\"samples\"><thead><tr><th>uid</th><th>status</th><th>reason</th><th>chamfer</th><th>fscore</th>"
-          "<th>normal consistency (signed)</th><th>faces</th></tr></thead><tbody>";
+  return h;
+}
+
+// A mesh file render can read: the prediction itself, or its token file decoded to an OBJ.
+std::string preview_input(const json& r, const fs::path& meshes, size_t index) {
+  const std::string pred = r["pred"].get<std::string>();
+  const std::string ext = fs::path(pred).extension().string();
+  if (ext != ".npy" && ext != ".json") return pred;
+  try {
+    const TokenFile file = read_token_file(pred, std::nullopt);
+    const DecodeResult d = detokenize(file.tokenizer, file.tokens, file.bins);
+    const std::string obj = (meshes / ("pred_" + std::to_string(index) + ".obj")).string();
+    write_obj(obj, dequantize_mesh(d.mesh));
+    return obj;
+  } catch (const std::exception&) {
+    return "";  // shown as "no preview"
+  }
+}
+
+struct Preview {
+  const json* row;
+  std::string label, pred_png, ref_png;
+};
+
+// The worst and the best `n` scored samples (one list if they overlap), rendered in one batch.
+std::vector<Preview> render_previews(const std::vector<json>& rows, const fs::path& out_dir, const EvalReportOptions& o) {
+  std::vector<const json*> scored;
+  for (const auto& r : rows)
+    if (r["status"] == "ok") scored.push_back(&r);
+  std::vector<Preview> previews;
+  const size_t n = std::min(o.previews, scored.size());
+  for (size_t i = 0; i < n; ++i) previews.push_back({scored[i], "worst " + std::to_string(i + 1), "", ""});
+  for (size_t i = std::max(n, scored.size() - n); i < scored.size(); ++i)
+    previews.push_back({scored[i], "best " + std::to_string(scored.size() - i), "", ""});
+  if (!o.render_previews || previews.empty()) return previews;
+  const fs::path dir = out_dir / "previews";
+  fs::create_directories(dir / "meshes");
+  std::vector<std::pair<std::string, std::string>> jobs;
+  for (size_t i = 0; i < previews.size(); ++i) {
+    Preview& p = previews[i];
+    p.pred_png = "previews/" + std::to_string(i) + "_pred.png";
+    p.ref_png = "previews/" + std::to_string(i) + "_ref.png";
+    const std::string pred = preview_input(*p.row, dir / "meshes", i);
+    if (!pred.empty()) jobs.emplace_back(pred, (out_dir / p.pred_png).string());
+    jobs.emplace_back((*p.row)["ref"].get<std::string>(), (out_dir / p.ref_png).string());
+  }
+  o.render_previews(jobs);
+  return previews;
+}
+
+std::string image_html(const fs::path& out_dir, const std::string& png, const std::string& alt) {
+  if (png.empty() || !fs::exists(out_dir / png)) return "<div class=\"missing\">no preview</div>";
+  return "<a href=\"" + png + "\"><img src=\"" + png + "\" width=\"192\" height=\"192\" alt=\"" + html_escape(alt) + "\"></a>";
+}
+
+std::string previews_html(const std::vector<Preview>& previews, const fs::path& out_dir, const EvalReportOptions& o) {
+  std::string h = "<h2>Previews: worst and best by Chamfer</h2>";
+  if (!o.render_previews)
+    return h + "<p>No previews in this report: <code>edgebench report eval</code> renders them with "
+               "<code>edgebench render --preview</code> (wireframe, back faces tinted red).</p>";
+  h += "<p>Prediction beside reference, each normalized to its own box, wireframe, back faces tinted red.</p><div id=\"previews\">";
+  for (const Preview& p : previews) {
+    const json& r = *p.row;
+    h += "<figure class=\"pair\">" + image_html(out_dir, p.pred_png, "prediction " + r["uid"].get<std::string>()) +
+         image_html(out_dir, p.ref_png, "reference " + r["uid"].get<std::string>()) + "<figcaption>" + html_escape(p.label) +
+         ": <b>" + cell(r["uid"]) + "</b>, Chamfer " + cell(r["metrics"]["chamfer"]) + ", F-score " + cell(r["metrics"]["fscore"]) +
+         (r.value("truncated", false) ? ", truncated" : "") + " (prediction | reference)</figcaption></figure>";
+  }
+  return h + "</div>";
+}
+
+std::string samples_html(const std::vector<json>& rows, const fs::path& out_dir) {
+  std::string h = "<h2>Samples, worst first</h2><table id=\"samples\"><thead><tr><th>uid</th><th>status</th><th>reason</th>"
+                  "<th>chamfer</th><th>fscore</th><th>normal consistency (signed)</th><th>faces</th><th>truncated</th><th>files</th></tr></thead><tbody>";
   for (const auto& r : rows) {
     const bool ok = r["status"] == "ok";
-    html += std::string("<tr class=\"") + (ok ? "ok" : "failed") + "\"><td>" + cell(r["uid"]) + "</td><td>" + cell(r["status"]) +
-            "</td><td>" + (r.contains("reason") ? cell(r["reason"]) : "") + "</td><td>" +
-            (ok ? cell(r["metrics"]["chamfer"]) : "") + "</td><td>" + (ok ? cell(r["metrics"]["fscore"]) : "") + "</td><td>" +
-            (ok ? cell(r["metrics"]["normal_consistency_signed"]) : "") + "</td><td>" +
-            (r.contains("quality") ? cell(r["quality"]["faces"]) : "") + "</td></tr>";
+    const std::string reason = r.contains("reason") ? cell(r["reason"]) : r.contains("warning") ? cell(r["warning"]) : "";
+    h += std::string("<tr class=\"") + (ok ? "ok" : "failed") + "\"><td>" + cell(r["uid"]) + "</td><td>" + cell(r["status"]) +
+         "</td><td>" + reason + "</td><td>" + (ok ? cell(r["metrics"]["chamfer"]) : "") + "</td><td>" +
+         (ok ? cell(r["metrics"]["fscore"]) : "") + "</td><td>" + (ok ? cell(r["metrics"]["normal_consistency_signed"]) : "") +
+         "</td><td>" + (r.contains("quality") ? cell(r["quality"]["faces"]) : "") + "</td><td>" +
+         (r.value("truncated", false) ? "yes" : "") + "</td><td>" + file_link(r["pred"], out_dir, "prediction") + " " +
+         file_link(r["ref"], out_dir, "reference") + "</td></tr>";
   }
-  html += "</tbody></table></body></html>\n";
+  return h + "</tbody></table>";
+}
+
+}  // namespace
+
+void write_eval_report(const std::string& eval_dir, const std::string& out_dir, const EvalReportOptions& options) {
+  const EvalRun run = read_eval(eval_dir);
+  const std::vector<std::string> order = metric_order(run.summary);
   fs::create_directories(out_dir);
+  const std::vector<Preview> previews = render_previews(run.rows, out_dir, options);
+  std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>edgebench eval</title>"
+                     "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;margin-bottom:1em}"
+                     "td,th{border:1px solid #999;padding:3px 6px}tr.failed{background:#fdd}"
+                     "figure{display:inline-block;margin:0 1em 1em 0;vertical-align:top}figure.pair img{border:1px solid #ccc;margin-right:4px}"
+                     "figcaption{font-size:12px;max-width:400px}.missing{display:inline-block;width:192px;height:192px;"
+                     "border:1px dashed #999;color:#666;text-align:center;line-height:192px;margin-right:4px}</style></head><body><h1>Eval</h1>";
+  html += header_html(run.summary) + failures_html(run.summary) + metrics_html(run.summary, order) +
+          previews_html(previews, out_dir, options) + histograms_html(run.rows, order) + samples_html(run.rows, out_dir);
+  html += "</body></html>\n";
   std::ofstream(fs::path(out_dir) / "index.html") << html;
 }
 

@@ -38,27 +38,38 @@ std::string svg_histogram(const std::vector<double>& values, int bins, const std
   std::vector<size_t> counts(size_t(bins), 0);
   for (double v : values) counts[size_t(std::clamp(int((v - lo) / (hi - lo) * bins), 0, bins - 1))]++;
   const size_t peak = std::max<size_t>(1, *std::max_element(counts.begin(), counts.end()));
-  const int w = 420, h = 200, left = 40, bottom = 30, top = 24;
-  const double bar = double(w - left - 10) / bins;
+  const int w = 440, h = 210, left = 52, right = 12, bottom = 40, top = 24;
+  const double bar = double(w - left - right) / bins, plot_h = h - bottom - top;
   std::string s = "<svg class=\"histogram\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(w) +
                   "\" height=\"" + std::to_string(h) + "\" role=\"img\" aria-label=\"" + html_escape(title) + "\">";
   s += "<title>" + html_escape(title) + "</title>";
   s += "<text x=\"" + std::to_string(left) + "\" y=\"16\" font-family=\"sans-serif\" font-size=\"12\">" + html_escape(title) + "</text>";
   for (int i = 0; i < bins; ++i) {
-    const double bh = double(h - bottom - top) * double(counts[size_t(i)]) / double(peak);
+    const double bh = plot_h * double(counts[size_t(i)]) / double(peak);
     s += "<rect x=\"" + number(left + i * bar) + "\" y=\"" + number(h - bottom - bh) + "\" width=\"" + number(std::max(1.0, bar - 1)) +
          "\" height=\"" + number(bh) + "\" fill=\"#4a78b0\"><title>" + number(lo + (hi - lo) * i / bins) + "-" +
          number(lo + (hi - lo) * (i + 1) / bins) + ": " + std::to_string(counts[size_t(i)]) + "</title></rect>";
   }
-  s += "<line x1=\"" + std::to_string(left) + "\" y1=\"" + std::to_string(h - bottom) + "\" x2=\"" + std::to_string(w - 10) +
-       "\" y2=\"" + std::to_string(h - bottom) + "\" stroke=\"#333\"/>";
-  s += "<text x=\"" + std::to_string(left) + "\" y=\"" + std::to_string(h - 12) + "\" font-family=\"sans-serif\" font-size=\"10\">" +
-       number(lo) + "</text>";
-  s += "<text x=\"" + std::to_string(w - 10) + "\" y=\"" + std::to_string(h - 12) +
-       "\" text-anchor=\"end\" font-family=\"sans-serif\" font-size=\"10\">" + number(hi) + "</text>";
-  s += "<text x=\"" + std::to_string((w + left) / 2) + "\" y=\"" + std::to_string(h - 2) +
-       "\" text-anchor=\"middle\" font-family=\"sans-serif\" font-size=\"10\">" + html_escape(x_label) + " (n = " +
-       std::to_string(values.size()) + ", peak " + std::to_string(peak) + ")</text>";
+  const std::string axis = "stroke=\"#333\"", font = "font-family=\"sans-serif\" font-size=\"10\"";
+  // Axes: x with ticks at both ends and the middle, y with counts 0, half and the peak.
+  s += "<line class=\"x-axis\" x1=\"" + std::to_string(left) + "\" y1=\"" + std::to_string(h - bottom) + "\" x2=\"" +
+       std::to_string(w - right) + "\" y2=\"" + std::to_string(h - bottom) + "\" " + axis + "/>";
+  s += "<line class=\"y-axis\" x1=\"" + std::to_string(left) + "\" y1=\"" + std::to_string(top) + "\" x2=\"" + std::to_string(left) +
+       "\" y2=\"" + std::to_string(h - bottom) + "\" " + axis + "/>";
+  for (int t = 0; t <= 2; ++t) {
+    const double x = left + (w - left - right) * t / 2.0, y = h - bottom - plot_h * t / 2.0;
+    const char* anchor = t == 0 ? "start" : t == 1 ? "middle" : "end";
+    s += "<line x1=\"" + number(x) + "\" y1=\"" + std::to_string(h - bottom) + "\" x2=\"" + number(x) + "\" y2=\"" +
+         std::to_string(h - bottom + 4) + "\" " + axis + "/><text x=\"" + number(x) + "\" y=\"" + std::to_string(h - bottom + 14) +
+         "\" text-anchor=\"" + anchor + "\" " + font + ">" + number(lo + (hi - lo) * t / 2) + "</text>";
+    s += "<line x1=\"" + std::to_string(left - 4) + "\" y1=\"" + number(y) + "\" x2=\"" + std::to_string(left) + "\" y2=\"" + number(y) +
+         "\" " + axis + "/><text x=\"" + std::to_string(left - 6) + "\" y=\"" + number(y + 3) + "\" text-anchor=\"end\" " + font + ">" +
+         number(double(peak) * t / 2) + "</text>";
+  }
+  s += "<text class=\"x-label\" x=\"" + std::to_string((w + left) / 2) + "\" y=\"" + std::to_string(h - 6) +
+       "\" text-anchor=\"middle\" " + font + ">" + html_escape(x_label) + " (n = " + std::to_string(values.size()) + ")</text>";
+  s += "<text class=\"y-label\" x=\"12\" y=\"" + number(top + plot_h / 2) + "\" text-anchor=\"middle\" transform=\"rotate(-90 12 " +
+       number(top + plot_h / 2) + ")\" " + font + ">samples</text>";
   return s + "</svg>";
 }
 
