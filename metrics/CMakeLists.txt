@@ -1,7 +1,7 @@
 add_library(edgebench_metrics
   src/tokenizer_stats.cpp
   src/corpus.cpp
-  src/geometry.cpp
+  src/geometry.cpp src/point_grid.cpp
   src/mesh_quality.cpp
 )
 target_include_directories(edgebench_metrics PUBLIC include)

@@ -94,6 +94,37 @@ TEST(Metrics, MatchBruteForceOnRandomPointSets) {
   }
 }
 
+// The uniform grid's nearest neighbours equal a brute-force search's (same squared distance;
+// the same index unless two points tie) on surface samples, on queries far outside the grid
+// (the KD-tree fallback), and on degenerate clouds: flat, on a line, a single point.
+TEST(Metrics, GridNearestNeighboursMatchBruteForce) {
+  const Mesh sphere = dequantize_mesh(testing::lattice_sphere(20, 30));
+  std::vector<float> flat = sample_surface(sphere, 3000, 4), line = flat, single = {0.25f, -0.5f, 0.125f, 0, 0, 1};
+  for (size_t i = 0; i < flat.size(); i += 6) flat[i + 2] = 0, line[i + 1] = 0, line[i + 2] = 0;
+  std::vector<float> far = sample_surface(sphere, 2000, 5);
+  for (size_t i = 0; i < far.size(); i += 6) far[i] += (i / 6) % 3 == 0 ? 5.0f : 0.01f;  // a third far outside
+  const std::vector<float> cloud = sample_surface(sphere, 20000, 3);
+  const std::vector<std::pair<const std::vector<float>*, const std::vector<float>*>> cases = {
+      {&cloud, &far}, {&flat, &far}, {&line, &far}, {&single, &far}, {&far, &cloud}};
+  for (const auto& [c, q] : cases) {
+    std::vector<size_t> index;
+    std::vector<double> dist2;
+    nearest_points(*c, *q, index, dist2);
+    for (size_t i = 0; i < q->size() / 6; i += 7) {
+      double best = INFINITY;
+      for (size_t j = 0; j < c->size() / 6; ++j) {
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) d2 += (double((*c)[6 * j + k]) - (*q)[6 * i + k]) * (double((*c)[6 * j + k]) - (*q)[6 * i + k]);
+        best = std::min(best, d2);
+      }
+      ASSERT_EQ(dist2[i], best) << "query " << i;
+      double got = 0;
+      for (int k = 0; k < 3; ++k) got += (double((*c)[6 * index[i] + k]) - (*q)[6 * i + k]) * (double((*c)[6 * index[i] + k]) - (*q)[6 * i + k]);
+      ASSERT_EQ(got, best) << "the index points at a nearest point";
+    }
+  }
+}
+
 Mesh box(double half) {
   Mesh m = testing::unit_cube();
   for (auto& x : m.positions) x = float((x - 0.5) * 2 * half);

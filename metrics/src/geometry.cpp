@@ -10,26 +10,18 @@
 #include <stdexcept>
 #include <string>
 #include <limits>
-#include <nanoflann.hpp>
 
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/sample.h"
 #include "edgebench/metrics/mesh_quality.h"
+#include "kd_tree.h"
+#include "point_grid.h"
 
 namespace edgebench {
 namespace {
 
-// nanoflann's view of an n x 6 float array (only xyz are indexed).
-struct CloudAdaptor {
-  const std::vector<float>& p;
-  size_t kdtree_get_point_count() const { return p.size() / 6; }
-  double kdtree_get_pt(size_t i, size_t d) const { return p[6 * i + d]; }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const { return false; }
-};
-
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor, double>,
-                                                   CloudAdaptor, 3, size_t>;
+using detail::CloudAdaptor;
+using detail::KdTree;
 
 struct Direction {
   std::vector<size_t> index;
@@ -113,21 +105,12 @@ const ChamferPreset* find_chamfer_preset(const std::string& name) {
 
 void nearest_points(const std::vector<float>& cloud, const std::vector<float>& points, std::vector<size_t>& index,
                     std::vector<double>& dist2) {
-  const size_t n = points.size() / 6;
-  index.assign(n, 0);
-  dist2.assign(n, std::numeric_limits<double>::infinity());
-  if (cloud.empty()) return;
-  CloudAdaptor adaptor{cloud};
-  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  tree.buildIndex();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i < r.end(); ++i) {
-      const double q[3] = {points[6 * i], points[6 * i + 1], points[6 * i + 2]};
-      nanoflann::KNNResultSet<double, size_t> result(1);
-      result.init(&index[i], &dist2[i]);
-      tree.findNeighbors(result, q, nanoflann::SearchParams());
-    }
-  });
+  if (cloud.empty()) {
+    index.assign(points.size() / 6, 0);
+    dist2.assign(points.size() / 6, std::numeric_limits<double>::infinity());
+    return;
+  }
+  detail::PointGrid(cloud).nearest(points, index, dist2);
 }
 
 namespace {
