@@ -1,5 +1,5 @@
-// edgebench eval --pred DIR --ref DIR [--preset NAME] [--match uid|name] --out OUT
-// edgebench metrics chamfer A B [--preset NAME] [--points N] [--seed S]
+// edgebench eval --pred DIR --ref DIR [--preset NAME] [--match uid|name] [--align none|bbox] [--partial] --out OUT
+// edgebench metrics chamfer A B [--preset NAME] [--points N] [--seed S] [--align none|bbox]
 #include <cstdio>
 #include <nlohmann/json.hpp>
 

@@ -322,7 +322,7 @@ py::dict chamfer_py(const py::object& a, const py::object& b, const std::string&
   const ChamferPreset* found = find_chamfer_preset(preset_name);
   if (!found) throw py::value_error("unknown preset '" + preset_name + "' (ndc100k, mav2, bpt)");
   ChamferPreset p = *found;
-  if (points) p.points = *points;
+  if (points && *points != p.points) p.points = *points, p.name += "-custom";  // as eval and metrics chamfer name it
   Surface sa = surface_from(a, "a"), sb = surface_from(b, "b");
   if (sa.mesh.has_value() != sb.mesh.has_value()) throw py::type_error("a and b must both be meshes or both point arrays");
   if (align != "none" && align != "bbox") throw py::value_error("align must be 'none' or 'bbox', not '" + align + "'");

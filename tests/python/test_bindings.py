@@ -218,6 +218,7 @@ def test_chamfer_refuses_what_it_cannot_score():
     assert r["points"] is None and r["points_a"] == 2 and r["points_b"] == 1   # what was compared
     r = eb.chamfer((v, f), (v, f), preset="bpt", points=300)
     assert r["points"] == 300 and r["points_a"] == 300 and r["points_b"] == 300
+    assert r["preset"] == "bpt-custom"   # not the published 1,024
 
 
 def test_bins_above_the_int16_range_raise():
