@@ -13,6 +13,9 @@ add_library(edgebench_core
   src/output_lock.cpp
   src/failure_reasons.cpp
   src/check_gltf.cpp
+  src/topology.cpp
+  src/orient_cgal.cpp
 )
 target_include_directories(edgebench_core PUBLIC include)
-target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb)
+find_package(CGAL REQUIRED)
+target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb CGAL::CGAL)

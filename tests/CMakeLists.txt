@@ -18,6 +18,7 @@ function(edgebench_test name)
 endfunction()
 
 edgebench_test(test_core)
+edgebench_test(test_orient)
 edgebench_test(test_tokenizer)
 edgebench_test(test_grammar)
 edgebench_test(test_properties rapidcheck)

@@ -6,28 +6,9 @@
 #include <vector>
 
 #include "edgebench/core/mesh.h"
+#include "edgebench/core/topology.h"  // MeshQuality, mesh_quality
 
 namespace edgebench {
-
-struct MeshQuality {
-  size_t faces = 0, vertices = 0;
-  size_t boundary_edges = 0;         // edges with one face
-  size_t non_manifold_edges = 0;     // edges with three or more faces
-  size_t non_manifold_vertices = 0;  // vertices whose faces form more than one fan
-  size_t components = 0;             // connected through shared edges
-  size_t degenerate_faces = 0;       // repeated vertex or zero area
-  bool watertight = false;           // no boundary and no non-manifold edge
-  // Share of interior manifold edges whose two faces traverse the edge in opposite directions
-  // (1.0 for a consistently oriented mesh; empty when there is no such edge).
-  std::optional<double> orientation_consistency;
-};
-
-// Face f's corners are collinear (exactly, in double from the float positions).
-bool is_zero_area_face(const Mesh& mesh, size_t f);
-
-// Vertices are identified by index: weld first (weld_positions) to measure the surface.
-// Cost: O(V + F log F).
-MeshQuality mesh_quality(const Mesh& mesh);
 
 // Share of faces whose normal agrees (positive dot) with the normal of the nearest reference
 // sample (n x 6): the second orientation measure of SPEC 7. Zero-area faces do not count.
