@@ -10,7 +10,7 @@ namespace edgebench::cli {
 
 void add_tokenize(CLI::App& app) {
   struct Args {
-    std::string tokenizer = "edgerunner", mesh, out;
+    std::string tokenizer = "edgerunner", mesh, out, orient = "keep";
     int bins = token::kDefaultBins;
     double bound = 0.95;
     bool raw = false, bos_eos = false;
@@ -24,10 +24,13 @@ void add_tokenize(CLI::App& app) {
   cmd->add_option("--out", args->out, "output .json (tokens + statistics) or .npy (int16)")->required();
   cmd->add_flag("--raw", args->raw, "write the public code's raw ids (meto: id - 3; AMT: 0..127, separator 128)");
   cmd->add_flag("--bos-eos", args->bos_eos, "wrap the sequence in BOS ... EOS");
+  cmd->add_option("--orient", args->orient, "face orientation before tokenizing: keep, consistent or outward (docs/PREP.md)")
+      ->check(CLI::IsMember({"keep", "consistent", "outward"}))->capture_default_str();
   cmd->callback([args] {
     auto kind = parse_tokenizer_name(args->tokenizer);
     if (!kind) throw CLI::ValidationError("--tokenizer", unknown_tokenizer_message(args->tokenizer));
-    PreparedMesh prepared = prepare_mesh(isolated_loader().load(args->mesh, {.keep_attributes = false}), {args->bound, args->bins});
+    PreparedMesh prepared = prepare_mesh(isolated_loader().load(args->mesh, {.keep_attributes = false}),
+                                         {args->bound, args->bins, *parse_orient_mode(args->orient)});
     const QuantizedMesh input = tokenizer_input(*kind, prepared);
     TokenizedMesh t = encode_mesh(*kind, input);
     const SequenceStats q = sequence_stats(*kind, t, input);
@@ -38,6 +41,8 @@ void add_tokenize(CLI::App& app) {
         {"tokens", t.tokens.size()},
         {"subsequences", t.subsequences},
         {"flipped_faces", t.flipped_faces},
+        {"orient", args->orient},
+        {"flipped_by_orient", prepared.flipped_by_orient},
         {"compression_ratio", q.compression_ratio},
         {"tokens_per_face", q.tokens_per_face},
         {"roundtrip_exact", q.roundtrip_exact},

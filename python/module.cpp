@@ -115,13 +115,21 @@ std::vector<int32_t> tokens_from(const py::array& a) {
   return out;
 }
 
-PreparedMesh prepare(const py::array& vertices, const py::array& faces, int bins, bool normalize, double bound) {
+OrientMode orient_mode(const std::string& name) {
+  const auto mode = parse_orient_mode(name);
+  if (!mode) throw py::value_error("orient must be one of " + std::string(kOrientModes) + ", not '" + name + "'");
+  return *mode;
+}
+
+PreparedMesh prepare(const py::array& vertices, const py::array& faces, int bins, bool normalize, double bound,
+                     OrientMode orient) {
   Mesh m = mesh_from_arrays(vertices, faces);
   if (!normalize) require_unit_cube(m);
   py::gil_scoped_release release;
-  if (normalize) return prepare_mesh(std::move(m), {bound, bins});
+  if (normalize) return prepare_mesh(std::move(m), {bound, bins, orient});
   PreparedMesh p;
   p.clean = clean_mesh(m);
+  p.flipped_by_orient = orient_mesh(m, orient).flipped_faces;
   p.welded = m;
   p.quantized = quantize_mesh(m, bins, &p.requantize);
   return p;
@@ -129,18 +137,18 @@ PreparedMesh prepare(const py::array& vertices, const py::array& faces, int bins
 
 // The mesh a tokenizer encodes, from the caller's arrays (docs/TOKENIZERS.md, normalize).
 QuantizedMesh tokenizer_input_from_arrays(TokenizerKind kind, const py::array& vertices, const py::array& faces, int bins,
-                                          bool normalize, double bound) {
-  if (kind == TokenizerKind::Amt) return amt_input_from_arrays(vertices, faces);
-  return tokenizer_input(kind, prepare(vertices, faces, bins, normalize, bound));
+                                          bool normalize, double bound, OrientMode orient = OrientMode::Keep) {
+  if (kind == TokenizerKind::Amt) return amt_input_from_arrays(vertices, faces);  // AMT drops the winding
+  return tokenizer_input(kind, prepare(vertices, faces, bins, normalize, bound, orient));
 }
 
 py::array tokenize_py(const py::array& vertices, const py::array& faces, const std::string& tokenizer, int bins,
-                      bool normalize, bool bos_eos, const std::string& dtype, double bound) {
+                      bool normalize, bool bos_eos, const std::string& dtype, double bound, const std::string& orient) {
   const TokenizerKind kind = tokenizer_kind(tokenizer);
   if (dtype != "int16" && dtype != "int32") throw py::value_error("dtype must be 'int16' or 'int32'");
   TokenizedMesh t;
   try {
-    const QuantizedMesh input = tokenizer_input_from_arrays(kind, vertices, faces, bins, normalize, bound);
+    const QuantizedMesh input = tokenizer_input_from_arrays(kind, vertices, faces, bins, normalize, bound, orient_mode(orient));
     py::gil_scoped_release release;
     t = encode_mesh(kind, input);
   } catch (const MeshError& e) {
@@ -382,12 +390,13 @@ PYBIND11_MODULE(_core, m) {
 
   m.def("tokenize", &tokenize_py, py::arg("vertices"), py::arg("faces"), py::arg("tokenizer") = "edgerunner",
         py::arg("bins") = 512, py::arg("normalize") = true, py::arg("bos_eos") = false, py::arg("dtype") = "int16",
-        py::arg("bound") = 0.95,
+        py::arg("bound") = 0.95, py::arg("orient") = "keep",
         "Tokenize a mesh: vertices (V, 3) float, faces (F, 3) int. Returns EdgeRunner model ids.\n"
         "normalize=True runs SPEC 1 (weld, clean, bbox-normalize to `bound`, quantize); normalize=False\n"
         "expects coordinates in [-1, 1] (ValueError otherwise, never clamped) and only cleans and\n"
         "quantizes. tokenizer='amt' always runs AMT's own preparation on the arrays, in float64\n"
-        "(normalize, bound and bins do not apply). docs/TOKENIZERS.md.");
+        "(normalize, bound and bins do not apply). orient='consistent'|'outward' repairs the faces'\n"
+        "winding after cleaning, as prep's orient stage (docs/PREP.md). docs/TOKENIZERS.md.");
   m.def("detokenize", &detokenize_py, py::arg("tokens"), py::arg("tokenizer") = "edgerunner", py::arg("bins") = 512,
         py::arg("strict") = true,
         "Decode model ids into (vertices float32 (V, 3) at bin centres, faces int32 (F, 3)).\n"

@@ -7,6 +7,7 @@
 
 #include "edgebench/core/load.h"
 #include "edgebench/core/load_isolated.h"
+#include "edgebench/core/orient.h"
 #include "edgebench/metrics/tokenizer_stats.h"
 
 namespace edgebench {
@@ -93,7 +94,51 @@ TEST_F(DevelopmentCorpus, EdgeRunnerOptNeedsFewerSubsequencesThanMetoAndFewerTok
 // The same on the other corpora (docs/CORPUS2.md: scripts/fetch-corpus.sh --second, --third),
 // loaded in helper processes (their files include some that crash assimp). Skipped when absent;
 // EDGEBENCH_OTHER_CORPORA=DIR[:DIR...] names others.
-TEST(OtherCorpora, EdgeRunnerOptNeedsFewerSubsequencesThanMeto) {
+double cube_of_extent(const Mesh& m) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (size_t i = 0; i < m.positions.size(); ++i)
+    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i])), hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
+  const double e = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  return e * e * e;
+}
+
+// orient = "outward" on real assets (issue 16): no closed component is left inside-out (a
+// two-sided sheet closes with zero volume), every edge-manifold component is consistently wound
+// unless CGAL had to cut the surface to orient it, and a mesh that needed nothing comes back
+// untouched, with the same tokens as under "keep".
+void expect_outward_orientation(const Corpus& corpus) {
+  size_t repaired = 0, untouched = 0;
+  for (const CorpusMesh& cm : corpus.meshes) {
+    Mesh m = cm.mesh.welded;
+    const OrientReport r = orient_mesh(m, OrientMode::Outward);
+    MeshComponents c;
+    mesh_quality(m, &c);
+    const double tolerance = 1e-9 * cube_of_extent(m);
+    for (const ComponentSummary& s : c.components)
+      if (s.closed) EXPECT_GE(s.signed_volume, -tolerance) << cm.path;
+    if (!r.cut_by_cgal) EXPECT_EQ(r.after.inconsistent_manifold_components, 0u) << cm.path;
+    if (r.flipped_faces > 0) {
+      ++repaired;
+      continue;
+    }
+    ++untouched;
+    ASSERT_EQ(m.faces, cm.mesh.welded.faces) << cm.path;
+    PrepareOptions keep, outward;
+    outward.orient = OrientMode::Outward;
+    EXPECT_EQ(tokenize(TokenizerKind::EdgeRunner, prepare_mesh(cm.mesh.welded, outward)).tokens,
+              tokenize(TokenizerKind::EdgeRunner, prepare_mesh(cm.mesh.welded, keep)).tokens) << cm.path;
+  }
+  EXPECT_GT(repaired, 0u) << "real assets have inside-out and mixed-winding meshes";
+  EXPECT_GT(untouched, repaired);
+  std::printf("orient outward: %zu meshes repaired, %zu untouched\n", repaired, untouched);
+}
+
+TEST_F(DevelopmentCorpus, OrientOutwardLeavesNoClosedComponentInsideOut) { expect_outward_orientation(corpus()); }
+
+// Runs `check` on each corpus of EDGEBENCH_OTHER_CORPORA (default: the second and third,
+// docs/CORPUS2.md) that is present; skips when none is.
+template <class Check>
+void on_other_corpora(Check check) {
   const char* env = std::getenv("EDGEBENCH_OTHER_CORPORA");
   std::string list = env ? env : std::string(EDGEBENCH_CORPUS) + "2:" + EDGEBENCH_CORPUS + "3";
   IsolationOptions isolation;
@@ -110,11 +155,15 @@ TEST(OtherCorpora, EdgeRunnerOptNeedsFewerSubsequencesThanMeto) {
     const Corpus c = load_corpus(collect_mesh_files({dir}), options);
     ASSERT_GT(c.meshes.size(), 100u) << dir;
     SCOPED_TRACE(dir);
-    expect_edgerunner_opt_bound(c);
+    check(c);
     ++checked;
   }
   if (checked == 0) GTEST_SKIP() << "no other corpus present (scripts/fetch-corpus.sh --second / --third)";
 }
+
+TEST(OtherCorpora, EdgeRunnerOptNeedsFewerSubsequencesThanMeto) { on_other_corpora(expect_edgerunner_opt_bound); }
+
+TEST(OtherCorpora, OrientOutwardLeavesNoClosedComponentInsideOut) { on_other_corpora(expect_outward_orientation); }
 
 TEST_F(DevelopmentCorpus, EdgeRunnerTokenCountIs4FPlus6S) {
   HalfEdgeEncoder enc;

@@ -37,21 +37,23 @@ Soup soup_of(const Mesh& m) {
 
 // CGAL's orient_polygon_soup, which splits non-manifold vertices (appending copies of them);
 // the copies map back to their vertex by position (the mesh is welded: one vertex per position).
-void orient_soup(const Mesh& m, Soup& s) {
+// Returns false when CGAL had to cut the surface (non-manifold vertices, or a non-orientable one).
+bool orient_soup(const Mesh& m, Soup& s) {
   const size_t n = s.points.size();
-  PMP::orient_polygon_soup(s.points, s.polygons);
+  const bool whole = PMP::orient_polygon_soup(s.points, s.polygons);
   std::map<std::array<double, 3>, uint32_t> by_position;
   for (uint32_t v = 0; v < n; ++v) by_position.emplace(std::array<double, 3>{s.points[v].x(), s.points[v].y(), s.points[v].z()}, v);
   s.source.resize(s.points.size());
   for (size_t v = 0; v < s.points.size(); ++v)
     s.source[v] = v < n ? uint32_t(v) : by_position.at({s.points[v].x(), s.points[v].y(), s.points[v].z()});
   if (s.polygons.size() != m.face_count()) throw MeshError("orient: CGAL changed the number of faces");
+  return whole;
 }
 
 // Per face: CGAL's polygon runs against the face's winding.
-std::vector<uint8_t> reversed_by_cgal(const Mesh& m) {
+std::vector<uint8_t> reversed_by_cgal(const Mesh& m, bool& cut) {
   Soup s = soup_of(m);
-  orient_soup(m, s);
+  cut = !orient_soup(m, s);
   std::vector<uint8_t> reversed(m.face_count(), 0);
   for (size_t f = 0; f < m.face_count(); ++f) {
     const uint32_t* t = &m.faces[3 * f];
@@ -67,8 +69,8 @@ void flip_face(Mesh& m, size_t f) { std::swap(m.faces[3 * f + 1], m.faces[3 * f 
 // CGAL orients each piece from an arbitrary seed face; a training set wants the artist's
 // winding wherever it was consistent, so each component keeps the orientation most of its faces
 // already had (docs/SPEC-NOTES.md).
-void make_consistent(Mesh& m, const MeshComponents& c) {
-  const std::vector<uint8_t> reversed = reversed_by_cgal(m);
+void make_consistent(Mesh& m, const MeshComponents& c, bool& cut) {
+  const std::vector<uint8_t> reversed = reversed_by_cgal(m, cut);
   std::vector<size_t> flips(c.components.size(), 0);
   for (size_t f = 0; f < m.face_count(); ++f) flips[c.face_component[f]] += reversed[f];
   for (size_t f = 0; f < m.face_count(); ++f) {
@@ -112,7 +114,7 @@ OrientReport orient_mesh(Mesh& mesh, OrientMode mode) {
   if (mode == OrientMode::Keep) return r;
   const std::vector<uint32_t> original = mesh.faces;
   if (r.before.inconsistent_edges > 0) {
-    make_consistent(mesh, c);
+    make_consistent(mesh, c, r.cut_by_cgal);
     r.used_cgal = true;
     r.after = mesh_quality(mesh, &c);
   }

@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "edgebench/core/quantize.h"
+#include "edgebench/core/orient.h"
 
 namespace edgebench {
 
@@ -77,6 +78,7 @@ PreparedMesh prepare_mesh(Mesh mesh, const PrepareOptions& options) {
   validate_mesh(mesh);
   PreparedMesh out;
   out.clean = clean_mesh(mesh);
+  if (options.orient != OrientMode::Keep) out.flipped_by_orient = orient_mesh(mesh, options.orient).flipped_faces;
   out.welded = mesh;
   out.normalization = normalize_mesh(mesh, options.bound);
   out.quantized = quantize_mesh(mesh, options.bins, &out.requantize);

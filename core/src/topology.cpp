@@ -137,7 +137,7 @@ MeshQuality mesh_quality(const Mesh& m, MeshComponents* components) {
       rim[find(rim, edges[i].lo)] = find(rim, edges[i].hi);
       on_rim[edges[i].lo] = on_rim[edges[i].hi] = 1;
     }
-    if (n >= 3) ++q.non_manifold_edges;
+    if (n >= 3) ++q.non_manifold_edges, ++owner.non_manifold_edges;
     if (n == 2) {
       ++interior;
       const bool opposite = edges[i].forward != edges[i + 1].forward;
@@ -155,6 +155,7 @@ MeshQuality mesh_quality(const Mesh& m, MeshComponents* components) {
   for (const ComponentSummary& s : c.components) {
     q.closed_components += s.closed;
     q.outward_closed_components += s.closed && s.signed_volume > 0;
+    q.inconsistent_manifold_components += s.non_manifold_edges == 0 && s.inconsistent_edges > 0;
   }
   q.inconsistent_edges = interior - consistent;
   q.non_manifold_vertices = count_non_manifold_vertices(m, edges);

@@ -5,6 +5,7 @@
 #include <toml++/toml.h>
 
 #include "edgebench/core/json_number.h"
+#include "edgebench/core/orient.h"
 #include "edgebench/core/text_file.h"
 #include "edgebench/tokenizer/tokenizer.h"
 
@@ -24,6 +25,9 @@ nlohmann::json to_json(const PrepConfig& c) {
           {"rotation_step_degrees", c.rotation_step_degrees},
           {"decimate_probability", c.decimate_probability},
           {"decimate_min_faces", c.decimate_min_faces},
+          {"orient", c.orient},
+          {"self_intersection_budget", c.self_intersection_budget},
+          {"max_self_intersections", c.max_self_intersections},
           {"dedupe", c.dedupe},
           {"write_mesh", c.write_mesh},
           {"shard_max_samples", c.shard_max_samples},
@@ -62,6 +66,9 @@ void apply_prep_config_json(PrepConfig& c, const std::string& text, const std::s
     take(j, "rotation_step_degrees", c.rotation_step_degrees);
     take(j, "decimate_probability", c.decimate_probability);
     take(j, "decimate_min_faces", c.decimate_min_faces);
+    take(j, "orient", c.orient);
+    take(j, "self_intersection_budget", c.self_intersection_budget);
+    take(j, "max_self_intersections", c.max_self_intersections);
     take(j, "dedupe", c.dedupe);
     take(j, "write_mesh", c.write_mesh);
     take(j, "shard_max_samples", c.shard_max_samples);
@@ -106,6 +113,7 @@ void check_prep_config(const PrepConfig& c) {
   if (!(c.scale_bound_min > 0 && c.scale_bound_min <= c.scale_bound_max && c.scale_bound_max <= 1))
     fail("need 0 < scale_bound_min <= scale_bound_max <= 1");
   if (c.min_faces > c.max_faces) fail("min_faces > max_faces");
+  if (!parse_orient_mode(c.orient)) fail("orient must be one of " + std::string(kOrientModes) + ", not '" + c.orient + "'");
   if (c.augment < 0) fail("augment must be >= 0");
   if (c.rotation_step_degrees <= 0 || c.rotation_step_degrees > 360) fail("rotation_step_degrees must lie in 1..360");
   if (c.shard_max_samples == 0 || c.shard_max_bytes == 0) fail("shard limits must be positive");

@@ -5,6 +5,7 @@
 
 #include "edgebench/core/load.h"
 #include "edgebench/core/npy.h"
+#include "edgebench/core/orient.h"
 #include "edgebench/core/path_text.h"
 #include "edgebench/core/random.h"
 #include "edgebench/core/sample.h"
@@ -25,8 +26,25 @@ std::string face_count_problem(const QuantizedMesh& m, const PrepConfig& c) {
   return {};
 }
 
+// What `orient` found and did, of the cleaned input before augmentation (docs/PREP.md).
+nlohmann::json surface_json(const OrientReport& r, const std::string& mode, const std::optional<SelfIntersections>& si) {
+  const MeshQuality& b = r.before;
+  const MeshQuality& a = r.after;
+  return {{"orient", mode}, {"flipped_faces", r.flipped_faces}, {"components", a.components},
+          {"closed_components", a.closed_components}, {"outward_closed_components_before", b.outward_closed_components},
+          {"outward_closed_components", a.outward_closed_components}, {"inconsistent_edges_before", b.inconsistent_edges},
+          {"inconsistent_edges", a.inconsistent_edges},
+          {"inconsistent_manifold_components_before", b.inconsistent_manifold_components},
+          {"inconsistent_manifold_components", a.inconsistent_manifold_components}, {"non_manifold_edges", a.non_manifold_edges},
+          {"non_manifold_vertices", a.non_manifold_vertices}, {"boundary_loops", a.boundary_loops},
+          {"signed_volume_before", b.signed_volume}, {"signed_volume", a.signed_volume},
+          {"self_intersections", si ? nlohmann::json(si->pairs) : nlohmann::json(nullptr)},
+          {"self_intersections_capped", si ? si->capped : false}};
+}
+
 Sample make_sample(size_t index, const InputItem& item, const PrepConfig& c, TokenizerKind kind,
-                   const PreparedMesh& prepared, const Mesh& normalized, const Augmentation& a, uint64_t hash) {
+                   const PreparedMesh& prepared, const Mesh& normalized, const Augmentation& a, uint64_t hash,
+                   const nlohmann::json& surface) {
   Sample s;
   s.variant = a.variant;
   s.key = sample_key(index, item.uid, a.variant);
@@ -58,6 +76,7 @@ Sample make_sample(size_t index, const InputItem& item, const PrepConfig& c, Tok
         {"note", a.decimate_note}}},
       {"content_hash", hex64(hash)},
       {"collapsed_by_quantization", prepared.requantize.degenerate_faces + prepared.requantize.duplicate_faces},
+      {"surface", surface},
   };
   put_name_field(j, "uid", item.uid);
   put_name_field(j, "source", item.path);
@@ -66,6 +85,20 @@ Sample make_sample(size_t index, const InputItem& item, const PrepConfig& c, Tok
   s.members.emplace_back(s.key + ".json", j.dump() + "\n");
   if (c.write_mesh) s.members.emplace_back(s.key + ".mesh.ply", ply_bytes(stored));
   return s;
+}
+
+// `orient` and the self-intersection count; "refused" names a filter the input fails.
+nlohmann::json orient_stage(Mesh& welded, const PrepConfig& c) {
+  const OrientReport r = orient_mesh(welded, *parse_orient_mode(c.orient));
+  const size_t budget = c.max_self_intersections >= 0 ? std::max(c.self_intersection_budget, size_t(c.max_self_intersections) + 1)
+                                                      : c.self_intersection_budget;
+  std::optional<SelfIntersections> si;
+  if (budget > 0) si = count_self_intersections(welded, budget);
+  nlohmann::json j = surface_json(r, c.orient, si);
+  if (si && c.max_self_intersections >= 0 && si->pairs > size_t(c.max_self_intersections))
+    j["refused"] = std::string(si->capped ? "at least " : "") + std::to_string(si->pairs) +
+                   " self-intersecting face pairs > max_self_intersections " + std::to_string(c.max_self_intersections);
+  return j;
 }
 
 }  // namespace
@@ -122,6 +155,17 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
     return out;
   }
   clean_mesh(welded);
+  nlohmann::json surface;
+  try {
+    surface = orient_stage(welded, c);
+  } catch (const std::exception& e) {  // CGAL's exceptions on a soup it cannot handle
+    fail("orient", e.what());
+    return out;
+  }
+  if (surface.contains("refused")) {
+    fail("filter", surface["refused"].get<std::string>());
+    return out;
+  }
 
   for (int variant = 0; variant <= c.augment; ++variant) {
     try {
@@ -143,7 +187,7 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
       }
       const uint64_t hash = content_hash(prepared.quantized);
       if (variant == 0) out.content_hash = hash, out.accepted = true;
-      out.samples.push_back(make_sample(index, item, c, kind, prepared, mesh, a, hash));
+      out.samples.push_back(make_sample(index, item, c, kind, prepared, mesh, a, hash, surface));
     } catch (const std::exception& e) {
       if (variant == 0) {
         fail("tokenize", e.what());

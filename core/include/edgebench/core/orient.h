@@ -24,6 +24,8 @@ std::string_view orient_mode_name(OrientMode mode);
 struct OrientReport {
   size_t flipped_faces = 0;  // faces whose winding orient reversed
   bool used_cgal = false;    // some winding disagreed: CGAL's orient_polygon_soup ran
+  bool cut_by_cgal = false;  // CGAL split vertices to orient (non-manifold or non-orientable):
+                             // across such a cut an edge may still join opposite windings
   MeshQuality before, after;
 };
 

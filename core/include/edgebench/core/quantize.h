@@ -2,6 +2,7 @@
 #pragma once
 #include "edgebench/core/clean.h"
 #include "edgebench/core/mesh.h"
+#include "edgebench/core/orient.h"
 
 namespace edgebench {
 
@@ -29,6 +30,7 @@ Mesh dequantize_mesh(const QuantizedMesh& mesh);
 struct PrepareOptions {
   double bound = 0.95;
   int bins = 512;
+  OrientMode orient = OrientMode::Keep;  // after cleaning (orient.h); prep's default is outward
 };
 
 struct PreparedMesh {
@@ -37,10 +39,12 @@ struct PreparedMesh {
   Normalization normalization;
   CleanReport clean;         // before quantization
   CleanReport requantize;    // what quantization collapsed
+  size_t flipped_by_orient = 0;
 };
 
 // The reference preparation (SPEC 1): weld identical positions, drop degenerate and duplicate
-// faces, normalize, quantize, merge equal bins, drop collapsed and duplicate faces.
+// faces, orient (options.orient; keep by default), normalize, quantize, merge equal bins, drop
+// collapsed and duplicate faces.
 PreparedMesh prepare_mesh(Mesh mesh, const PrepareOptions& options = {});
 
 }  // namespace edgebench

@@ -20,6 +20,7 @@ struct MeshQuality {
   size_t outward_closed_components = 0;  // closed components of positive signed volume
   size_t degenerate_faces = 0;       // repeated vertex or zero area
   size_t inconsistent_edges = 0;     // interior manifold edges whose two faces run the same way
+  size_t inconsistent_manifold_components = 0;  // edge-manifold components with such an edge
   bool watertight = false;           // no boundary and no non-manifold edge
   // Share of interior manifold edges whose two faces traverse the edge in opposite directions
   // (1.0 for a consistently oriented mesh; empty when there is no such edge).
@@ -34,6 +35,7 @@ struct ComponentSummary {
   size_t faces = 0;
   bool closed = true;             // every edge has exactly two faces
   size_t inconsistent_edges = 0;  // interior manifold edges whose two faces run the same way
+  size_t non_manifold_edges = 0;
   double signed_volume = 0;       // the volume it bounds when closed; negative inside-out
 };
 

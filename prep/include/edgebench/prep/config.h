@@ -20,6 +20,9 @@ struct PrepConfig {
   int rotation_step_degrees = 30;      // augmentation: azimuth about +Y, a multiple of this in [0, 360)
   double decimate_probability = 0.5;   // augmentation: quadric decimation, for meshes of at least
   size_t decimate_min_faces = 200;     //   decimate_min_faces, to a target in [max(100, F/4), F)
+  std::string orient = "outward";      // keep | consistent | outward (docs/PREP.md, "Orientation")
+  size_t self_intersection_budget = 0; // > 0: count self-intersecting face pairs up to this (CGAL)
+  int64_t max_self_intersections = -1; // >= 0: refuse inputs with more pairs (counts up to this + 1)
   bool dedupe = true;                  // drop later meshes with the same quantized triangles
   bool write_mesh = true;              // KEY.mesh.ply beside the tokens
   size_t shard_max_samples = 1000;     // a shard is closed after the input that reaches either limit
