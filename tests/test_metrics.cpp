@@ -434,6 +434,8 @@ TEST(Eval, TokenPredictionsScoreInTheReferencesFrameAndPartialScoresUnfinishedOn
     const auto s = nlohmann::json::parse(read_file(out + "/summary.json"));
     EXPECT_EQ(s["failures_by_reason"]["unfinished"], 1);
     EXPECT_EQ(s["metric_order"][0], "chamfer");
+    // A closed sphere decoded with its winding: every closed component bounds its volume outward.
+    EXPECT_EQ(rows["tokens"]["metrics"]["outward_rate"], 1.0) << preset;
   }
   const std::string out = scratch("eval_frame_partial");
   ASSERT_EQ(run_cli("eval --pred " + pred + " --ref " + ref + " --out " + out + " --preset mav2 --points 4000 --partial").code, 0);

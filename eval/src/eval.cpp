@@ -127,6 +127,7 @@ json metrics_json(const GeometryScores& g, const MeshQuality& q, const Mesh& pre
           {"normal_consistency", g.normal_consistency}, {"normal_consistency_signed", g.normal_consistency_signed},
           {"ecd", optional_json(g.ecd)}, {"ef1", optional_json(g.ef1)},
           {"orientation_consistency", optional_json(q.orientation_consistency)},
+          {"outward_rate", q.closed_components ? json(double(q.outward_closed_components) / double(q.closed_components)) : json(nullptr)},
           {"normal_agreement", optional_json(normal_agreement(pred_scored, m.samples_ref))},
           {"face_count_ratio", double(q.faces) / double(std::max<size_t>(1, ref_faces))},
           {"bucket_hit", face_count_bucket(q.faces) == face_count_bucket(ref_faces) ? 1.0 : 0.0}};
@@ -135,7 +136,9 @@ json metrics_json(const GeometryScores& g, const MeshQuality& q, const Mesh& pre
 json quality_json(const MeshQuality& q, size_t ref_faces) {
   return {{"faces", q.faces}, {"vertices", q.vertices}, {"boundary_edges", q.boundary_edges},
           {"non_manifold_edges", q.non_manifold_edges}, {"non_manifold_vertices", q.non_manifold_vertices},
-          {"components", q.components}, {"watertight", q.watertight}, {"degenerate_faces", q.degenerate_faces},
+          {"components", q.components}, {"closed_components", q.closed_components},
+          {"outward_closed_components", q.outward_closed_components}, {"watertight", q.watertight},
+          {"degenerate_faces", q.degenerate_faces},
           {"reference_faces", ref_faces}};
 }
 
@@ -321,7 +324,7 @@ std::string summary_table(const json& summary, const EvalSummary& s, const std::
 const std::vector<std::string>& eval_metric_names() {
   static const std::vector<std::string> names = {
       "chamfer", "hausdorff", "fscore", "precision", "recall", "normal_consistency", "normal_consistency_signed",
-      "ecd", "ef1", "orientation_consistency", "normal_agreement", "face_count_ratio", "bucket_hit"};
+      "ecd", "ef1", "orientation_consistency", "outward_rate", "normal_agreement", "face_count_ratio", "bucket_hit"};
   return names;
 }
 
