@@ -327,3 +327,17 @@ def test_max_faces_forces_eos_and_buckets_give_the_bounds():
     assert "max_faces" in g.reject_reason(eb.N)
     with pytest.raises(ValueError, match="above max_faces"):
         eb.Grammar(min_faces=3, max_faces=2)
+
+
+def test_orient_repairs_an_inside_out_mesh_and_leaves_a_good_one():
+    v, f = CUBE_V.astype(np.float64), CUBE_F
+    p0, p1, p2 = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
+    outward = f if (p0 * np.cross(p1, p2)).sum() > 0 else f[:, ::-1]   # positive signed volume
+    inside_out = outward[:, ::-1]
+    want = eb.tokenize(v, outward)
+    assert np.array_equal(eb.tokenize(v, outward, orient="outward"), want)      # nothing to repair: same tokens
+    assert not np.array_equal(eb.tokenize(v, inside_out), want)                 # keep (default): the file's winding
+    assert np.array_equal(eb.tokenize(v, inside_out, orient="outward"), want)   # repaired
+    assert np.array_equal(eb.tokenize(v, inside_out, orient="consistent"), eb.tokenize(v, inside_out))
+    with pytest.raises(ValueError, match="orient must be one of"):
+        eb.tokenize(v, f, orient="inward")
