@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "tokenizer_options.h"
+#include "edgebench/metrics/input_quality.h"
 #include "edgebench/metrics/tokenizer_stats.h"
 
 namespace edgebench::cli {
@@ -51,6 +52,8 @@ void add_stats(CLI::App& app) {
     std::printf("inputs: %zu files, %zu meshes tokenized, %zu skipped\n", files.size(), corpus.meshes.size(),
                 corpus.skipped.size());
     for (const auto& [reason, count] : reasons) std::printf("  skipped %4zu: %s\n", count, reason.c_str());
+    const InputQuality quality = input_quality(corpus);
+    std::printf("%s", format_input_quality(quality).c_str());
     std::printf("%s", format_stats_table(stats).c_str());
     std::printf("ratio = mean of per-mesh tokens/(9F); ratio_tot = all tokens/(9 * all F); speed = encode alone, 1 thread\n");
 
@@ -63,6 +66,7 @@ void add_stats(CLI::App& app) {
     j["skipped"] = nlohmann::json::array();
     for (const auto& s : corpus.skipped) j["skipped"].push_back({{"path", s.path}, {"reason", s.reason}});
     j["skipped_by_reason"] = reasons;
+    j["input_quality"] = input_quality_json(quality);
     for (const auto& s : stats) j["tokenizers"][std::string(tokenizer_name(s.kind))] = tokenizer_stats_json(s);
     std::ofstream out(args->json);
     out << j.dump(2) << "\n";

@@ -3,6 +3,7 @@ add_library(edgebench_metrics
   src/corpus.cpp
   src/geometry.cpp src/point_grid.cpp
   src/mesh_quality.cpp
+  src/input_quality.cpp
 )
 target_include_directories(edgebench_metrics PUBLIC include)
 target_link_libraries(edgebench_metrics PUBLIC edgebench_tokenizer edgebench_core nlohmann_json::nlohmann_json PRIVATE TBB::tbb)

@@ -144,6 +144,15 @@ TEST(Cli, StatsCountsEveryInputAndWritesJson) {
   }
   EXPECT_EQ(j["tokenizers"]["edgerunner"]["compression_ratio_mean"], (10.0 + 4 * 11) / (9 * 12));
   EXPECT_TRUE(j["tokenizers"]["amt"]["orientation_preserved_rate"].is_null());
+  // What the input looks like (issue 16): testing::unit_cube() is closed, consistent and inside-out.
+  const auto& q = j["input_quality"];
+  EXPECT_EQ(q["meshes"], 1);
+  EXPECT_EQ(q["watertight"], 1);
+  EXPECT_EQ(q["with_closed_component"], 1);
+  EXPECT_EQ(q["outward"], 0) << "its faces wind inward";
+  EXPECT_EQ(q["consistent"], 1);
+  EXPECT_EQ(q["non_manifold"], 0);
+  EXPECT_NE(r.output.find("input quality: 1 meshes: watertight 100.0%, outward 0.0%"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -17,10 +17,13 @@
 #include "cli_runner.h"
 #include "edgebench/core/load.h"
 #include "edgebench/core/load_isolated.h"
+#include "edgebench/core/orient.h"
+#include "edgebench/core/quantize.h"
 #include "edgebench/render/batch.h"
 #include "edgebench/render/camera.h"
 #include "edgebench/render/render.h"
 #include "image_files.h"
+#include "test_meshes.h"
 #include "textures.h"
 
 namespace edgebench::render {
@@ -390,6 +393,32 @@ TEST(RenderPreview, BackFacesAreTintedAndEdgesDrawn) {
   for (int y = 255; y <= 257; ++y)
     for (int x = 255; x <= 257; ++x) darkest = std::min<int>(darkest, at(above, x, y)[0]);
   EXPECT_LT(darkest, 40);
+}
+
+// An inside-out asset (issue 16, a mirrored export): its previews show back faces everywhere;
+// after orient "outward" not one pixel is tinted.
+TEST(RenderPreview, OrientOutwardRemovesTheBackFaceTintOfAnInsideOutMesh) {
+  Mesh inside_out = dequantize_mesh(testing::lattice_sphere(12, 18));
+  for (size_t f = 0; f < inside_out.face_count(); ++f) std::swap(inside_out.faces[3 * f + 1], inside_out.faces[3 * f + 2]);
+  Mesh repaired = inside_out;
+  ASSERT_EQ(orient_mesh(repaired, OrientMode::Outward).flipped_faces, repaired.face_count());
+  auto tinted_pixels = [](const Mesh& m) {
+    const ObjectScene scene(to_render_frame(m), nullptr);
+    size_t tinted = 0, covered = 0;
+    for (const auto& c : {camera_at(0, -2.6, 0.8, 128), camera_at(2.6, 0, 0, 128), camera_at(0, 0, 2.6, 128)}) {
+      const ViewImages v = scene.render(c, {.spp = 1, .preview = true});
+      for (size_t p = 0; p < v.color.size(); p += 4) {
+        covered += v.color[p + 3] > 0;
+        tinted += v.color[p + 3] > 0 && v.color[p] > v.color[p + 1] + 60;
+      }
+    }
+    return std::make_pair(tinted, covered);
+  };
+  const auto [before, covered] = tinted_pixels(inside_out);
+  const auto [after, covered_after] = tinted_pixels(repaired);
+  EXPECT_GT(before, covered / 2) << "inside-out: the camera sees back faces";
+  EXPECT_EQ(after, 0u);
+  EXPECT_EQ(covered_after, covered);
 }
 
 TEST(RenderBatch, BadInputsAreLoggedAndTheBatchGoesOn) {

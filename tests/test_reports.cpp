@@ -61,6 +61,15 @@ TEST(Table1, MeasuredRowsForEveryTokenizerBesideThePublishedOnes) {
   const std::string md = read_file(table1_dir() + "/table1.md");
   EXPECT_NE(md.find("| edgerunner (measured) |"), std::string::npos) << md;
   EXPECT_NE(md.find("| amt (published, paper) |"), std::string::npos) << md;
+  // The input-quality summary: counts of the same meshes the table measured.
+  const auto& q = j["input_quality"];
+  EXPECT_EQ(q["meshes"], j["corpus"]["meshes"]);
+  for (const char* k : {"watertight", "with_closed_component", "consistent", "non_manifold"})
+    EXPECT_LE(q[k].get<size_t>(), q["meshes"].get<size_t>()) << k;
+  EXPECT_LE(q["outward"].get<size_t>(), q["with_closed_component"].get<size_t>());
+  EXPECT_GT(q["consistent"].get<size_t>(), 0u);
+  EXPECT_NE(md.find("input quality: "), std::string::npos) << md;
+  EXPECT_NE(read_file(table1_dir() + "/index.html").find("<p id=\"input-quality\">"), std::string::npos);
 }
 
 TEST(Table1, HtmlIsSelfContained) {

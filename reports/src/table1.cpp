@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "edgebench/metrics/input_quality.h"
 #include <thread>
 
 #include "edgebench/core/mesh.h"
@@ -65,6 +67,8 @@ std::string write_table1(const Corpus& corpus, const Table1Options& o) {
   json j;
   j["corpus"] = {{"input", o.input}, {"meshes", corpus.meshes.size()}, {"skipped", corpus.skipped.size()},
                  {"face_count", percentiles(faces)}};
+  const InputQuality quality = input_quality(corpus);
+  j["input_quality"] = input_quality_json(quality);
   j["machine"] = {{"cpu", cpu_model()}, {"cores", std::thread::hardware_concurrency()},
                   {"system", std::string(u.sysname) + " " + u.release}};
   j["threads"] = {{"encode", 1}, {"load", o.threads}};
@@ -80,7 +84,7 @@ std::string write_table1(const Corpus& corpus, const Table1Options& o) {
   std::string md = "# Table 1: tokenizer comparison\n\nCorpus: `" + o.input + "`, " + std::to_string(corpus.meshes.size()) +
                    " meshes (" + std::to_string(corpus.skipped.size()) + " inputs skipped), faces per mesh: median " +
                    fixed(j["corpus"]["face_count"].is_null() ? 0 : j["corpus"]["face_count"]["median"].get<double>(), 0) +
-                   ". Machine: " + cpu_model() + ", encoding on 1 thread.\n\n";
+                   ". Machine: " + cpu_model() + ", encoding on 1 thread.\n\n" + format_input_quality(quality) + "\n";
   md += "| Method | Compression ratio (mean) | Compression ratio (total) | #Sub-sequences | Speed (meshes/s) | Speed (faces/s) | Round trip |\n";
   md += "|---|---|---|---|---|---|---|\n";
   for (const auto& s : stats)
@@ -100,7 +104,8 @@ std::string write_table1(const Corpus& corpus, const Table1Options& o) {
                      "</head><body><h1>Table 1: tokenizer comparison</h1>";
   html += "<p>Corpus <code>" + html_escape(o.input) + "</code>: " + std::to_string(corpus.meshes.size()) + " meshes, " +
           std::to_string(corpus.skipped.size()) + " inputs skipped. Machine: " + html_escape(cpu_model()) + ", " +
-          std::to_string(std::thread::hardware_concurrency()) + " cores; encoding timed on 1 thread.</p>";
+          std::to_string(std::thread::hardware_concurrency()) + " cores; encoding timed on 1 thread.</p><p id=\"input-quality\">" +
+          html_escape(format_input_quality(quality)) + "</p>";
   html += "<table id=\"table1\"><thead><tr><th>Method</th><th>Compression ratio (mean)</th><th>Compression ratio (total)</th>"
           "<th>#Sub-sequences</th><th>Speed (meshes/s)</th><th>Speed (faces/s)</th><th>Round trip</th></tr></thead><tbody>";
   for (const auto& s : stats)
