@@ -8,6 +8,7 @@
 #include <chrono>
 #include <random>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
@@ -15,11 +16,13 @@
 #include "cli_runner.h"
 #include "edgebench/core/load_isolated.h"
 #include "edgebench/core/npy.h"
+#include "edgebench/core/quantize.h"
 #include "edgebench/core/write.h"
 #include "edgebench/prep/config.h"
 #include "edgebench/prep/inputs.h"
 #include "edgebench/prep/shard.h"
 #include "edgebench/tokenizer/tokenizer.h"
+#include "test_meshes.h"
 
 namespace edgebench {
 namespace {
@@ -299,6 +302,56 @@ TEST(PrepKeys, AreTarSafeForHostileUids) {
     EXPECT_EQ(key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-"), std::string::npos) << key;
     EXPECT_LE(key.size() + std::string(".tokens.npy").size(), 100u);
   }
+}
+
+// Every sample's KEY.json, by uid (the file name in these flat folders).
+std::map<std::string, nlohmann::json> sample_metadata(const std::string& out) {
+  std::map<std::string, nlohmann::json> by_uid;
+  const auto index = nlohmann::json::parse(read_file(out + "/index.json"));
+  for (const auto& shard : index["shards"])
+    for (auto& m : read_shard(out + "/" + shard["name"].get<std::string>()))
+      if (m.name.size() > 5 && m.name.compare(m.name.size() - 5, 5, ".json") == 0) {
+        const auto j = nlohmann::json::parse(m.data);
+        by_uid[j["uid"].get<std::string>()] = j;
+      }
+  return by_uid;
+}
+
+// The orient stage (issue 16): an inside-out input comes out outward by default, as it was with
+// "keep"; a self-intersecting one is refused by max_self_intersections with the count.
+TEST(PrepOrient, InsideOutInputsComeOutOutwardAndSelfIntersectingOnesCanBeRefused) {
+  const std::string in = scratch("orient_in");
+  const Mesh sphere = dequantize_mesh(testing::lattice_sphere(8, 12));
+  Mesh inside_out = sphere, overlapping = sphere;
+  for (size_t f = 0; f < inside_out.face_count(); ++f) std::swap(inside_out.faces[3 * f + 1], inside_out.faces[3 * f + 2]);
+  for (size_t i = 0; i < sphere.positions.size(); ++i) overlapping.positions.push_back(sphere.positions[i] + (i % 3 == 0 ? 0.5f : 0));
+  for (uint32_t v : sphere.faces) overlapping.faces.push_back(v + uint32_t(sphere.vertex_count()));
+  write_obj(in + "/sphere.obj", dequantize_mesh(testing::lattice_sphere(6, 10)));  // another mesh: dedupe keeps it
+  write_obj(in + "/inside_out.obj", inside_out);
+  write_obj(in + "/overlapping.obj", overlapping);
+  const std::string configs = scratch("orient_configs");
+  std::ofstream(configs + "/filter.json") << R"({"max_self_intersections": 0, "points": 64})";
+  std::ofstream(configs + "/keep.json") << R"({"orient": "keep", "points": 64})";
+  const std::string out = scratch("orient_out"), kept = scratch("orient_kept");
+  ASSERT_EQ(run_cli("prep --quiet --input " + in + " --out " + out + " --config " + configs + "/filter.json").code, 0);
+  ASSERT_EQ(run_cli("prep --quiet --input " + in + " --out " + kept + " --config " + configs + "/keep.json").code, 0);
+  auto samples = sample_metadata(out), keep = sample_metadata(kept);
+  ASSERT_EQ(samples.size(), 2u) << read_file(out + "/failures.jsonl");
+  const auto& repaired = samples["inside_out.obj"]["surface"];
+  EXPECT_EQ(repaired["orient"], "outward");
+  EXPECT_EQ(repaired["flipped_faces"], inside_out.face_count());
+  EXPECT_LT(repaired["signed_volume_before"].get<double>(), 0);
+  EXPECT_GT(repaired["signed_volume"].get<double>(), 0);
+  EXPECT_EQ(repaired["closed_components"], 1);
+  EXPECT_EQ(repaired["outward_closed_components"], 1);
+  EXPECT_EQ(repaired["self_intersections"], 0);
+  EXPECT_EQ(samples["sphere.obj"]["surface"]["flipped_faces"], 0);
+  EXPECT_EQ(keep["inside_out.obj"]["surface"]["flipped_faces"], 0);
+  EXPECT_LT(keep["inside_out.obj"]["surface"]["signed_volume"].get<double>(), 0);
+  EXPECT_TRUE(keep["inside_out.obj"]["surface"]["self_intersections"].is_null()) << "not counted by default";
+  const std::string failures = read_file(out + "/failures.jsonl");
+  EXPECT_NE(failures.find("overlapping.obj"), std::string::npos);
+  EXPECT_NE(failures.find("self-intersecting face pairs > max_self_intersections 0"), std::string::npos) << failures;
 }
 
 TEST(PrepHostile, BadFilesAreLoggedAndTheRunGoesOn) {
