@@ -32,6 +32,8 @@ void add_tokenize(CLI::App& app) {
     PreparedMesh prepared = prepare_mesh(isolated_loader().load(args->mesh, {.keep_attributes = false}),
                                          {args->bound, args->bins, *parse_orient_mode(args->orient)});
     const QuantizedMesh input = tokenizer_input(*kind, prepared);
+    if (input.face_count() == count_zero_area_faces(input))  // never an empty token file that looks like a result
+      throw MeshError(args->mesh + ": no face with area left after cleaning and quantization: nothing to tokenize");
     TokenizedMesh t = encode_mesh(*kind, input);
     const SequenceStats q = sequence_stats(*kind, t, input);
     nlohmann::json stats = {

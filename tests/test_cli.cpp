@@ -117,6 +117,13 @@ TEST(Cli, TokenizeReportsBadInput) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("does-not-exist.obj: no such file"), std::string::npos) << r.output;
   EXPECT_NE(run("tokenize --tokenizer bogus " + cube_obj() + " --out " + tmp("x.json")).code, 0);
+  // A file whose every face collapses: an error, not an empty token file that looks like a result.
+  std::ofstream(tmp("flat.obj")) << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
+  fs::remove(tmp("flat.json"));
+  const CliRun flat = run("tokenize " + tmp("flat.obj") + " --out " + tmp("flat.json"));
+  EXPECT_EQ(flat.code, 1) << flat.output;
+  EXPECT_NE(flat.output.find("nothing to tokenize"), std::string::npos) << flat.output;
+  EXPECT_FALSE(fs::exists(tmp("flat.json")));
 }
 
 TEST(Cli, StatsCountsEveryInputAndWritesJson) {

@@ -66,6 +66,38 @@ void expect_hierarchy_applied(const Mesh& m) {
   for (int i = 0; i < 9; ++i) EXPECT_NEAR(m.positions[i], want[i], 1e-6) << i;
 }
 
+// glTF extensions the importer would read as wrong geometry (gltfpack's default
+// KHR_mesh_quantization came out as an empty mesh; EXT_meshopt_compression as missing data) are
+// refused by name; shading-only and Draco pass on to assimp (issue 15, the refusal part).
+TEST(Load, GltfExtensionsThatWouldGiveWrongGeometryAreRefusedByName) {
+  const std::string triangle = R"("scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+      "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+      "buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+      "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36}],
+      "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}]})";
+  auto load_with = [&](const std::string& extensions) {
+    const std::string path = tmp("ext.gltf");
+    write_text(path, R"({"asset":{"version":"2.0"},)" + extensions + triangle);
+    return load_mesh(path);
+  };
+  EXPECT_EQ(load_with("").face_count(), 1u);
+  EXPECT_EQ(load_with(R"("extensionsUsed":["KHR_materials_unlit","KHR_texture_transform"],)").face_count(), 1u);
+  for (const char* ext : {"KHR_mesh_quantization", "EXT_meshopt_compression", "EXT_mesh_gpu_instancing"}) {
+    try {
+      load_with(std::string(R"("extensionsUsed":[")") + ext + R"("],)");
+      ADD_FAILURE() << ext << " was read";
+    } catch (const MeshError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("uses ") + ext + ", not supported"), std::string::npos) << e.what();
+    }
+  }
+  try {
+    load_with(R"("extensionsUsed":["VENDOR_magic"],"extensionsRequired":["VENDOR_magic"],)");
+    ADD_FAILURE() << "an unknown required extension was read";
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("requires glTF extension VENDOR_magic, not supported"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Load, GltfBuffersOutsideTheFolderAreRefused) {
   const std::string outside = std::string(EDGEBENCH_TEST_TMP) + "/secret.bin";
   write_text(outside, std::string(44, '\0'));

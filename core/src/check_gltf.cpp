@@ -2,7 +2,8 @@
 // file declares but does not hold (a 190-byte GLB whose JSON chunk claims 4 GB made assimp
 // allocate for minutes), and node hierarchies deep or cyclic enough to exhaust the importer's
 // recursion (a 600 KB glTF with a 20,000-level chain crashed it), in 1.0 and 2.0 files.
-// Cost: one read of the JSON part, one pass over the nodes.
+// Also extensions it would read as wrong geometry (check_extensions). Cost: one read of the JSON
+// part, one pass over the nodes.
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -129,6 +130,33 @@ void check_nodes(const nlohmann::json& gltf) {
   if (reached != n) throw MeshError("the node hierarchy has a cycle");
 }
 
+// Extensions the importer would read as wrong geometry, or not at all (issue 15): quantized
+// attributes come out as garbage or NaN, meshopt-compressed buffers as missing data. Refused by
+// name before assimp sees the file, never turned into wrong triangles. Extensions that only
+// shade (KHR_materials_*, KHR_texture_transform, KHR_lights_punctual) and Draco (assimp decodes
+// it) pass.
+void check_extensions(const nlohmann::json& gltf) {
+  static const char* const kUnsupported[] = {"KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_meshopt_compression",
+                                             "EXT_mesh_gpu_instancing", "KHR_texture_basisu"};
+  static const char* const kReadable[] = {"KHR_draco_mesh_compression", "KHR_texture_transform", "KHR_lights_punctual",
+                                          "KHR_mesh_variants", "KHR_materials_variants"};
+  auto listed = [&](const char* key) {
+    std::vector<std::string> names;
+    if (gltf.contains(key) && gltf[key].is_array())
+      for (const auto& n : gltf[key])
+        if (n.is_string()) names.push_back(n.get<std::string>());
+    return names;
+  };
+  for (const std::string& name : listed("extensionsUsed"))
+    for (const char* bad : kUnsupported)
+      if (name == bad) throw MeshError("uses " + name + ", not supported (edgebench would read wrong geometry; e.g. gltfpack -noq writes plain attributes)");
+  for (const std::string& name : listed("extensionsRequired")) {
+    bool readable = name.rfind("KHR_materials_", 0) == 0;
+    for (const char* ok : kReadable) readable = readable || name == ok;
+    if (!readable) throw MeshError("requires glTF extension " + name + ", not supported");
+  }
+}
+
 }  // namespace
 
 void check_gltf_structure(const std::string& path, const std::string& ext) {
@@ -150,7 +178,7 @@ void check_gltf_structure(const std::string& path, const std::string& ext) {
     gltf = nlohmann::json::parse(text);
     const nlohmann::json version = gltf.contains("asset") && gltf["asset"].is_object() ? gltf["asset"].value("version", nlohmann::json()) : nullptr;
     const bool version2 = version.is_string() && version.get<std::string>().rfind("2", 0) == 0;  // 1.0 files may give a number
-    if (version2) check_buffers(gltf, fs::path(path).parent_path(), bin_bytes);
+    if (version2) check_extensions(gltf), check_buffers(gltf, fs::path(path).parent_path(), bin_bytes);
     check_nodes(gltf);
   } catch (const nlohmann::json::exception& e) {
     throw MeshError(std::string("malformed glTF JSON: ") + e.what());
