@@ -13,7 +13,7 @@
 namespace edgebench::detail {
 namespace {
 
-constexpr double kPointsPerCell = 8;         // measured: 4-8 are within a few percent (docs/BENCHMARKS.md)
+constexpr double kPointsPerCell = 8;         // measured: 6 to 16 within noise, 2 and 3 slower (docs/BENCHMARKS.md)
 constexpr double kMaxCells = double(1 << 24);
 constexpr int kMaxRing = 3;                  // beyond: the KD-tree (a query far from every sample)
 

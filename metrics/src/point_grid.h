@@ -12,7 +12,7 @@ namespace edgebench::detail {
 class PointGrid {
  public:
   // `cloud`: n x 6 floats (xyz, normal), n > 0, finite; only xyz are indexed. Cost: O(n + cells)
-  // time, 16 bytes per point plus 4 per cell (cells ~ n / 6 occupied, at most 2^24 in all).
+  // time, 16 bytes per point plus 4 per cell (about n / 8 occupied, at most 2^24 in all).
   explicit PointGrid(const std::vector<float>& cloud);
 
   // For each query point (n x 6), the index of the nearest cloud point and the squared distance,
@@ -33,7 +33,7 @@ class PointGrid {
     }
     return {c[0], c[1], c[2]};
   }
-  // Searches rings 0..max_ring around q's cell; false when the nearest point may lie beyond them.
+  // Searches rings 0..kMaxRing (3) around q's cell; false when the nearest point may lie beyond them.
   bool search(const float* q, size_t& best, double& best_d2) const;
 
   struct Point {
