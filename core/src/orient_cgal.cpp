@@ -135,14 +135,19 @@ SelfIntersections count_self_intersections(const Mesh& m, size_t budget) {
   PMP::polygon_soup_to_polygon_mesh(s.points, s.polygons, sm);
   if (sm.number_of_faces() != m.face_count()) throw MeshError("self-intersections: CGAL could not build the surface");
   struct Stop {};
-  auto shares_vertex = [&](SurfaceMesh::Face_index a, SurfaceMesh::Face_index b) {
-    for (uint32_t u : {m.faces[3 * size_t(a)], m.faces[3 * size_t(a) + 1], m.faces[3 * size_t(a) + 2]})
-      for (uint32_t v : {m.faces[3 * size_t(b)], m.faces[3 * size_t(b) + 1], m.faces[3 * size_t(b) + 2]})
+  auto share = [](const auto& a, const auto& b) {
+    for (auto u : a)
+      for (auto v : b)
         if (u == v) return true;
     return false;
   };
+  auto corners = [&](SurfaceMesh::Face_index f) {
+    const size_t i = size_t(f);
+    return std::array<uint32_t, 3>{m.faces[3 * i], m.faces[3 * i + 1], m.faces[3 * i + 2]};
+  };
   auto count = boost::make_function_output_iterator([&](const std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>& p) {
-    if (shares_vertex(p.first, p.second)) return;  // touching at a vertex CGAL split for being non-manifold
+    // Two faces around a vertex CGAL split for being non-manifold only touch there: not counted.
+    if (share(corners(p.first), corners(p.second)) && !share(s.polygons[size_t(p.first)], s.polygons[size_t(p.second)])) return;
     if (++out.pairs >= budget) throw Stop{};
   });
   try {

@@ -40,8 +40,8 @@ struct SelfIntersections {
   bool capped = false;  // counting stopped at the budget: there are at least `pairs`
 };
 
-// CGAL's self_intersections over the mesh (non-manifold vertices split first; pairs that share
-// an input vertex are not counted). Cost: O(F log F + k) box intersections, exact predicates.
+// CGAL's self_intersections over the mesh (non-manifold vertices split first; two faces that
+// share an input vertex only through such a split are not counted, as they only touch there). Cost: O(F log F + k) box intersections, exact predicates.
 SelfIntersections count_self_intersections(const Mesh& mesh, size_t budget);
 
 }  // namespace edgebench
