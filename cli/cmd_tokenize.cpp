@@ -25,7 +25,9 @@ void add_tokenize(CLI::App& app) {
   cmd->add_flag("--raw", args->raw, "write the public code's raw ids (meto: id - 3; AMT: 0..127, separator 128)");
   cmd->add_flag("--bos-eos", args->bos_eos, "wrap the sequence in BOS ... EOS");
   cmd->add_option("--orient", args->orient, "face orientation before tokenizing: keep, consistent or outward (docs/PREP.md)")
-      ->check(CLI::IsMember({"keep", "consistent", "outward"}))->capture_default_str();
+      ->check([](const std::string& mode) {
+        return parse_orient_mode(mode) ? std::string() : "must be one of " + std::string(kOrientModes);
+      })->capture_default_str();
   cmd->callback([args] {
     auto kind = parse_tokenizer_name(args->tokenizer);
     if (!kind) throw CLI::ValidationError("--tokenizer", unknown_tokenizer_message(args->tokenizer));

@@ -14,6 +14,7 @@ add_library(edgebench_core
   src/failure_reasons.cpp
   src/check_gltf.cpp
   src/topology.cpp
+  src/similarity.cpp
   src/orient_cgal.cpp
 )
 target_include_directories(edgebench_core PUBLIC include)

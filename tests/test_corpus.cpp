@@ -8,6 +8,7 @@
 #include "edgebench/core/load.h"
 #include "edgebench/core/load_isolated.h"
 #include "edgebench/core/orient.h"
+#include "edgebench/core/similarity.h"
 #include "edgebench/metrics/tokenizer_stats.h"
 
 namespace edgebench {
@@ -95,9 +96,8 @@ TEST_F(DevelopmentCorpus, EdgeRunnerOptNeedsFewerSubsequencesThanMetoAndFewerTok
 // loaded in helper processes (their files include some that crash assimp). Skipped when absent;
 // EDGEBENCH_OTHER_CORPORA=DIR[:DIR...] names others.
 double cube_of_extent(const Mesh& m) {
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (size_t i = 0; i < m.positions.size(); ++i)
-    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i])), hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
+  double lo[3], hi[3];
+  bounding_box(m, lo, hi);
   const double e = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   return e * e * e;
 }

@@ -10,23 +10,8 @@
 namespace edgebench {
 
 Normalization normalize_mesh(Mesh& mesh, double bound) {
-  Normalization n;
-  if (mesh.positions.empty()) return n;
-  double lo[3], hi[3];
-  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = mesh.positions[a];
-  for (size_t i = 0; i < mesh.positions.size(); ++i) {
-    double x = mesh.positions[i];
-    lo[i % 3] = std::min(lo[i % 3], x);
-    hi[i % 3] = std::max(hi[i % 3], x);
-  }
-  double extent = 0;
-  for (int a = 0; a < 3; ++a) {
-    n.center[a] = (lo[a] + hi[a]) / 2;
-    extent = std::max(extent, hi[a] - lo[a]);
-  }
-  n.scale = extent > 0 ? 2 * bound / extent : 1;
-  for (size_t i = 0; i < mesh.positions.size(); ++i)
-    mesh.positions[i] = float((mesh.positions[i] - n.center[i % 3]) * n.scale);
+  const Normalization n = box_map(mesh, bound);
+  apply_map(n, mesh.positions, 3);
   return n;
 }
 

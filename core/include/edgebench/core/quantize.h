@@ -3,13 +3,12 @@
 #include "edgebench/core/clean.h"
 #include "edgebench/core/mesh.h"
 #include "edgebench/core/orient.h"
+#include "edgebench/core/similarity.h"
 
 namespace edgebench {
 
-struct Normalization {
-  double center[3] = {0, 0, 0};  // bounding-box centre before scaling
-  double scale = 1;              // multiply (p - center) by this
-};
+// The bounding-box centre before scaling and the factor (p - center) is multiplied by.
+using Normalization = Similarity;
 
 // Centres on the bounding-box centre and scales so the longest side is 2 * bound.
 // A mesh of zero extent is only centred. Cost: two passes over the positions.

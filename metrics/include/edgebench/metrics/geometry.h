@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "edgebench/core/mesh.h"
+#include "edgebench/core/similarity.h"  // Similarity, bounding_box, box_map, apply_map
 
 namespace edgebench {
 
@@ -24,15 +25,6 @@ enum class NormalizationMode {
 // the reference's (centre and longest side), so a prediction at another scale or offset scores
 // as if it were in place (normalization-invariant).
 enum class Align { None, BoundingBox };
-
-// p' = (p - center) * scale, scale > 0.
-struct Similarity {
-  double center[3] = {0, 0, 0};
-  double scale = 1;
-  // This map, then `next`.
-  Similarity then(const Similarity& next) const;
-  Similarity inverse() const;
-};
 
 struct ChamferPreset {
   std::string name;
@@ -97,13 +89,6 @@ MeshScores score_meshes(const Mesh& pred, const Mesh& ref, const ChamferPreset& 
 // score_meshes(...).scores.
 GeometryScores compare_meshes(const Mesh& pred, const Mesh& ref, const ChamferPreset& preset, uint64_t seed,
                               const ScoreOptions& options = {});
-
-// The box of a mesh's positions, and the map that centres it with longest side 2 * half (a mesh
-// of zero extent is only centred).
-void bounding_box(const Mesh& m, double lo[3], double hi[3]);
-Similarity box_map(const Mesh& m, double half);
-// Positions (or an n x 6 cloud's xyz) through `map`, in double, stored as float.
-void apply_map(const Similarity& map, std::vector<float>& xyz, size_t stride);
 
 // For each point of `points` (n x 6), the index of the nearest point of `cloud` and the squared
 // distance. Exposed for the orientation metric and for tests.
