@@ -13,10 +13,17 @@ add_library(edgebench_core
   src/output_lock.cpp
   src/failure_reasons.cpp
   src/check_gltf.cpp
+  src/gltf_document.cpp
+  src/gltf_plain.cpp
   src/topology.cpp
   src/similarity.cpp
   src/orient_cgal.cpp
 )
 target_include_directories(edgebench_core PUBLIC include)
 find_package(CGAL REQUIRED)
-target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb CGAL::CGAL)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_path(MESHOPTIMIZER_INCLUDE meshoptimizer.h REQUIRED)
+find_library(MESHOPTIMIZER_LIBRARY meshoptimizer REQUIRED)
+target_include_directories(edgebench_core PRIVATE ${MESHOPTIMIZER_INCLUDE})
+target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb CGAL::CGAL Eigen3::Eigen
+                      ${MESHOPTIMIZER_LIBRARY})

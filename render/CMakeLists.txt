@@ -4,6 +4,7 @@ pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp)
 # Debian's OpenImageIO CMake package insists on the command-line tools (openimageio-tools);
 # pkg-config needs only the library.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
@@ -21,7 +22,7 @@ add_library(edgebench_render
 )
 target_include_directories(edgebench_render PUBLIC include PRIVATE src)
 target_link_libraries(edgebench_render PUBLIC edgebench_core
-  PRIVATE embree PkgConfig::SPNG PkgConfig::TURBOJPEG PkgConfig::OPENEXR PkgConfig::DEFLATE TBB::tbb nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  PRIVATE embree PkgConfig::SPNG PkgConfig::TURBOJPEG PkgConfig::OPENEXR PkgConfig::DEFLATE PkgConfig::WEBP TBB::tbb nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 # OpenImageIO pulls in some 260 shared libraries (0.45 s of dynamic linking per process): it
 # lives in a module that textures.cpp loads only when an image is neither PNG nor JPEG.

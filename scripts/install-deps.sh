@@ -6,6 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git ca-certificates ccache
   libassimp-dev assimp-utils        # mesh loading (GLB/glTF, OBJ, PLY, FBX, ...) + GLB fixtures in tests
+  libmeshoptimizer-dev gltfpack     # EXT_meshopt_compression decoding; quantized/compressed GLB test variants
   libeigen3-dev libtbb-dev           # linear algebra, parallel loops
   libnanoflann-dev                   # KD-tree nearest neighbours (metrics)
   nlohmann-json3-dev libcli11-dev    # JSON I/O, command line
@@ -14,6 +15,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev  # tests, property tests, benchmarks
   libopenmesh-dev libcgal-dev libembree-dev libopenimageio-dev libopenexr-dev libarchive-dev
   libspng-dev libturbojpeg0-dev libdeflate-dev  # render: PNG/JPEG textures, PNG and EXR deflate
+  libwebp-dev                        # render: WebP textures (EXT_texture_webp)
   pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
   chromium                           # the report test opens the HTML in headless Chromium
   clang libclang-rt-14-dev           # libFuzzer targets (scripts/fuzz.sh)

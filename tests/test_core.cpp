@@ -66,10 +66,10 @@ void expect_hierarchy_applied(const Mesh& m) {
   for (int i = 0; i < 9; ++i) EXPECT_NEAR(m.positions[i], want[i], 1e-6) << i;
 }
 
-// glTF extensions the importer would read as wrong geometry (gltfpack's default
-// KHR_mesh_quantization came out as an empty mesh; EXT_meshopt_compression as missing data) are
-// refused by name; shading-only and Draco pass on to assimp (issue 15, the refusal part).
-TEST(Load, GltfExtensionsThatWouldGiveWrongGeometryAreRefusedByName) {
+// glTF extensions edgebench converts (gltf_plain.cpp) load whether declared used or required;
+// a required extension it cannot read is refused by name, never read as wrong geometry
+// (issue 15; tests/test_gltf_variants.cpp has the files the tools write).
+TEST(Load, GltfRequiredExtensionsAreReadOrRefusedByName) {
   const std::string triangle = R"("scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
       "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
       "buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
@@ -82,19 +82,16 @@ TEST(Load, GltfExtensionsThatWouldGiveWrongGeometryAreRefusedByName) {
   };
   EXPECT_EQ(load_with("").face_count(), 1u);
   EXPECT_EQ(load_with(R"("extensionsUsed":["KHR_materials_unlit","KHR_texture_transform"],)").face_count(), 1u);
-  for (const char* ext : {"KHR_mesh_quantization", "EXT_meshopt_compression", "EXT_mesh_gpu_instancing"}) {
+  for (const char* ext : {"KHR_mesh_quantization", "EXT_meshopt_compression", "EXT_mesh_gpu_instancing"})
+    EXPECT_EQ(load_with(std::string(R"("extensionsUsed":[")") + ext + R"("],"extensionsRequired":[")" + ext + R"("],)").face_count(), 1u)
+        << ext;
+  for (const char* ext : {"VENDOR_magic", "KHR_texture_basisu"}) {
     try {
-      load_with(std::string(R"("extensionsUsed":[")") + ext + R"("],)");
-      ADD_FAILURE() << ext << " was read";
+      load_with(std::string(R"("extensionsUsed":[")") + ext + R"("],"extensionsRequired":[")" + ext + R"("],)");
+      ADD_FAILURE() << ext << ": a required extension edgebench cannot read was read";
     } catch (const MeshError& e) {
       EXPECT_NE(std::string(e.what()).find(std::string("uses ") + ext + ", not supported"), std::string::npos) << e.what();
     }
-  }
-  try {
-    load_with(R"("extensionsUsed":["VENDOR_magic"],"extensionsRequired":["VENDOR_magic"],)");
-    ADD_FAILURE() << "an unknown required extension was read";
-  } catch (const MeshError& e) {
-    EXPECT_NE(std::string(e.what()).find("requires glTF extension VENDOR_magic, not supported"), std::string::npos) << e.what();
   }
 }
 

@@ -29,7 +29,7 @@ uint32_t le32(const char* p) {
 }
 
 // The JSON chunk of a GLB and the length of its BIN chunk (0 when there is none).
-std::string glb_json(const std::string& path, uint64_t size, uint64_t* bin_bytes) {
+std::string glb_json(const std::string& path, uint64_t size, uint64_t* bin_bytes, uint64_t* bin_offset) {
   std::ifstream in(path, std::ios::binary);
   char header[20];
   if (size < 20 || !in.read(header, 20)) throw MeshError("GLB shorter than its 20-byte header");
@@ -40,6 +40,7 @@ std::string glb_json(const std::string& path, uint64_t size, uint64_t* bin_bytes
     if (20 + json_bytes > total)
       throw MeshError("GLB JSON part declares " + std::to_string(json_bytes) + " bytes but the file has " + std::to_string(size));
     *bin_bytes = total - 20 - json_bytes;
+    *bin_offset = 20 + json_bytes;
     std::string json(json_bytes, '\0');
     in.read(json.data(), std::streamsize(json_bytes));
     return json;
@@ -53,6 +54,7 @@ std::string glb_json(const std::string& path, uint64_t size, uint64_t* bin_bytes
   char chunk[8];
   if (20 + json_bytes + 8 <= total && in.read(chunk, 8) && std::memcmp(chunk + 4, "BIN\0", 4) == 0) {
     *bin_bytes = le32(chunk);
+    *bin_offset = 28 + json_bytes;
     if (28 + json_bytes + *bin_bytes > total)
       throw MeshError("GLB BIN chunk declares " + std::to_string(*bin_bytes) + " bytes but the file has " + std::to_string(size));
   }
@@ -78,6 +80,12 @@ void check_buffers(const nlohmann::json& gltf, const fs::path& folder, uint64_t 
   if (!gltf.contains("buffers")) return;
   size_t i = 0;
   for (const auto& b : gltf.at("buffers")) {
+    const bool fallback = b.contains("extensions") && (b["extensions"].contains("EXT_meshopt_compression") ||
+                                                       b["extensions"].contains("KHR_meshopt_compression"));
+    if (fallback && !b.contains("uri")) {  // a meshopt fallback buffer need not hold data
+      ++i;
+      continue;
+    }
     const uint64_t declared = b.contains("byteLength") ? json_number<uint64_t>(b["byteLength"], "buffer byteLength") : 0;
     const uint64_t has = available_bytes(b, folder, bin_bytes);
     if (declared > has)
@@ -130,59 +138,59 @@ void check_nodes(const nlohmann::json& gltf) {
   if (reached != n) throw MeshError("the node hierarchy has a cycle");
 }
 
-// Extensions the importer would read as wrong geometry, or not at all (issue 15): quantized
-// attributes come out as garbage or NaN, meshopt-compressed buffers as missing data. Refused by
-// name before assimp sees the file, never turned into wrong triangles. Extensions that only
-// shade (KHR_materials_*, KHR_texture_transform, KHR_lights_punctual) and Draco (assimp decodes
-// it) pass.
+// Required extensions edgebench cannot read: refused by name before assimp sees the file,
+// never turned into wrong triangles. Optional ones (in extensionsUsed only) have a fallback by
+// the glTF rules and are ignored; gltf_plain.cpp converts the geometry ones assimp misreads.
 void check_extensions(const nlohmann::json& gltf) {
-  static const char* const kUnsupported[] = {"KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_meshopt_compression",
-                                             "EXT_mesh_gpu_instancing", "KHR_texture_basisu"};
-  static const char* const kReadable[] = {"KHR_draco_mesh_compression", "KHR_texture_transform", "KHR_lights_punctual",
-                                          "KHR_mesh_variants", "KHR_materials_variants"};
-  auto listed = [&](const char* key) {
-    std::vector<std::string> names;
-    if (gltf.contains(key) && gltf[key].is_array())
-      for (const auto& n : gltf[key])
-        if (n.is_string()) names.push_back(n.get<std::string>());
-    return names;
-  };
-  for (const std::string& name : listed("extensionsUsed"))
-    for (const char* bad : kUnsupported)
-      if (name == bad) throw MeshError("uses " + name + ", not supported (edgebench would read wrong geometry; e.g. gltfpack -noq writes plain attributes)");
-  for (const std::string& name : listed("extensionsRequired")) {
+  static const char* const kReadable[] = {
+      "KHR_draco_mesh_compression", "KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_meshopt_compression",
+      "EXT_mesh_gpu_instancing",    "KHR_texture_transform", "KHR_lights_punctual",     "KHR_materials_variants",
+      "EXT_texture_webp"};
+  if (!gltf.contains("extensionsRequired") || !gltf["extensionsRequired"].is_array()) return;
+  for (const auto& n : gltf["extensionsRequired"]) {
+    const std::string name = n.is_string() ? n.get<std::string>() : n.dump();
     bool readable = name.rfind("KHR_materials_", 0) == 0;
     for (const char* ok : kReadable) readable = readable || name == ok;
-    if (!readable) throw MeshError("requires glTF extension " + name + ", not supported");
+    if (!readable) throw MeshError("uses " + name + ", not supported (a required glTF extension)");
   }
 }
 
 }  // namespace
 
-void check_gltf_structure(const std::string& path, const std::string& ext) {
-  if (ext != ".glb" && ext != ".gltf") return;
+std::optional<GltfFile> check_gltf_structure(const std::string& path, const std::string& ext) {
+  if (ext != ".glb" && ext != ".gltf") return std::nullopt;
   std::error_code ec;
   const uint64_t size = fs::file_size(path, ec);
-  uint64_t bin_bytes = 0;
+  GltfFile file;
   std::string text;
   if (ext == ".gltf") {
     text = read_whole_file(path);
   } else {
     char magic[4] = {};
     std::ifstream(path, std::ios::binary).read(magic, 4);
-    if (std::memcmp(magic, "glTF", 4) != 0) return;  // a text glTF named .glb: assimp decides
-    text = glb_json(path, size, &bin_bytes);
+    if (std::memcmp(magic, "glTF", 4) != 0) return std::nullopt;  // a text glTF named .glb: assimp decides
+    text = glb_json(path, size, &file.bin_bytes, &file.bin_offset);
   }
-  nlohmann::json gltf;
   try {
-    gltf = nlohmann::json::parse(text);
+    file.json = nlohmann::json::parse(text);
+    const nlohmann::json& gltf = file.json;
     const nlohmann::json version = gltf.contains("asset") && gltf["asset"].is_object() ? gltf["asset"].value("version", nlohmann::json()) : nullptr;
     const bool version2 = version.is_string() && version.get<std::string>().rfind("2", 0) == 0;  // 1.0 files may give a number
-    if (version2) check_extensions(gltf), check_buffers(gltf, fs::path(path).parent_path(), bin_bytes);
+    if (version2) check_extensions(gltf), check_buffers(gltf, fs::path(path).parent_path(), file.bin_bytes);
     check_nodes(gltf);
+    if (!version2) return std::nullopt;
   } catch (const nlohmann::json::exception& e) {
     throw MeshError(std::string("malformed glTF JSON: ") + e.what());
   }
+  return file;
+}
+
+std::string read_glb_bin(const std::string& path, const GltfFile& file) {
+  std::string bin(file.bin_bytes, '\0');
+  std::ifstream in(path, std::ios::binary);
+  if (file.bin_bytes && !(in.seekg(std::streamoff(file.bin_offset)) && in.read(bin.data(), std::streamsize(bin.size()))))
+    throw MeshError("cannot read the GLB's BIN chunk");
+  return bin;
 }
 
 }  // namespace edgebench

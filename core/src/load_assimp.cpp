@@ -264,7 +264,8 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   if (!fs::is_regular_file(path, ec)) throw MeshError(path + ": no such file");
   if (!is_supported_mesh_file(path)) throw MeshError(path + ": unsupported format");
   check_declared_counts(path, lower_extension(path));
-  check_gltf_structure(path, lower_extension(path));
+  const std::optional<GltfFile> gltf = check_gltf_structure(path, lower_extension(path));
+  std::optional<PlainGltf> plain = gltf ? plain_gltf(path, *gltf) : std::nullopt;
 
   Assimp::Importer importer;
   auto* io = new ConfinedIOSystem(path);  // owned by the importer
@@ -275,7 +276,8 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   // would also reject whole files for animation-key quirks the suite never reads.)
   // An absolute path: assimp joins referenced files (OBJ material libraries) onto the input's
   // folder, and gets that wrong for relative paths that start with "../".
-  const aiScene* scene = importer.ReadFile(fs::absolute(path).string(), 0);
+  const aiScene* scene = plain ? importer.ReadFileFromMemory(plain->glb.data(), plain->glb.size(), 0, "glb")
+                               : importer.ReadFile(fs::absolute(path).string(), 0);
   if (scene) {
     check_scene(scene);
     scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
@@ -294,6 +296,8 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   Flattener{scene, options, mesh}.visit(scene->mRootNode, aiMatrix4x4());
   if (mesh.face_count() == 0) throw MeshError(path + ": no triangles in the file");
   validate_mesh(mesh);
+  if (gltf) mesh.notes = gltf_notes(gltf->json);
+  if (plain) mesh.notes.insert(mesh.notes.end(), plain->notes.begin(), plain->notes.end());
   if (options.keep_attributes) {
     const fs::path folder = fs::absolute(path).parent_path();
     for (unsigned i = 0; i < scene->mNumMaterials; ++i)

@@ -36,6 +36,8 @@ std::string encode_mesh(const Mesh& m) {
   for (const Material& x : m.materials) w.put(x.base_color), w.put(x.base_color_texture), w.put(x.texture_file), w.put(x.texture_image);
   w.put(uint64_t(m.images.size()));
   for (const EncodedImage& x : m.images) w.put(x.format), w.put(x.bytes);
+  w.put(uint64_t(m.notes.size()));
+  for (const std::string& x : m.notes) w.put(x);
   return std::move(w.bytes);
 }
 
@@ -47,6 +49,8 @@ Mesh decode_mesh(const std::string& bytes) {
   for (Material& x : m.materials) r.get(x.base_color), r.get(x.base_color_texture), r.get(x.texture_file), r.get(x.texture_image);
   m.images.resize(r.count());
   for (EncodedImage& x : m.images) r.get(x.format), r.get(x.bytes);
+  m.notes.resize(r.count());
+  for (std::string& x : m.notes) r.get(x);
   return m;
 }
 

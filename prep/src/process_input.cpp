@@ -44,7 +44,7 @@ nlohmann::json surface_json(const OrientReport& r, const std::string& mode, cons
 
 Sample make_sample(size_t index, const InputItem& item, const PrepConfig& c, TokenizerKind kind,
                    const PreparedMesh& prepared, const Mesh& normalized, const Augmentation& a, uint64_t hash,
-                   const nlohmann::json& surface) {
+                   const nlohmann::json& input_facts) {
   Sample s;
   s.variant = a.variant;
   s.key = sample_key(index, item.uid, a.variant);
@@ -76,8 +76,8 @@ Sample make_sample(size_t index, const InputItem& item, const PrepConfig& c, Tok
         {"note", a.decimate_note}}},
       {"content_hash", hex64(hash)},
       {"collapsed_by_quantization", prepared.requantize.degenerate_faces + prepared.requantize.duplicate_faces},
-      {"surface", surface},
   };
+  j.update(input_facts);  // "surface", and "load_notes" when the loader converted or ignored something
   put_name_field(j, "uid", item.uid);
   put_name_field(j, "source", item.path);
   s.members.emplace_back(s.key + ".tokens.npy", npy_bytes_int16(tokens));
@@ -166,6 +166,8 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
     fail("filter", surface["refused"].get<std::string>());
     return out;
   }
+  nlohmann::json input_facts = {{"surface", surface}};
+  if (!welded.notes.empty()) input_facts["load_notes"] = welded.notes;
 
   for (int variant = 0; variant <= c.augment; ++variant) {
     try {
@@ -187,7 +189,7 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
       }
       const uint64_t hash = content_hash(prepared.quantized);
       if (variant == 0) out.content_hash = hash, out.accepted = true;
-      out.samples.push_back(make_sample(index, item, c, kind, prepared, mesh, a, hash, surface));
+      out.samples.push_back(make_sample(index, item, c, kind, prepared, mesh, a, hash, input_facts));
     } catch (const std::exception& e) {
       if (variant == 0) {
         fail("tokenize", e.what());

@@ -31,6 +31,8 @@ extern "C" __attribute__((visibility("default"))) int edgebench_image_decode(con
   OIIO::ImageSpec config;
   void* ptr = &proxy;
   config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &ptr);
+  // Textures are straight alpha (glTF, PNG): readers that would premultiply (TGA) do not.
+  config.attribute("oiio:UnassociatedAlpha", 1);
   // The extension tells OpenImageIO which reader to try first; the name is never opened.
   const std::string name = std::string("image.") + (format && *format ? format : "png");
   auto in = OIIO::ImageInput::open(name, &config);

@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 #include <spng.h>
+#include <webp/decode.h>
 #include <turbojpeg.h>
 
 #include <algorithm>
@@ -66,6 +67,17 @@ bool decode_jpeg(const uint8_t* bytes, size_t size, DecodedImage& out, std::stri
   tjDestroy(tj);
   out.width = w, out.height = h;
   return ok;
+}
+
+// libwebp directly: OpenImageIO's WebP reader premultiplies alpha, and textures are straight.
+bool decode_webp(const uint8_t* bytes, size_t size, DecodedImage& out, std::string& error) {
+  int w = 0, h = 0;
+  if (!WebPGetInfo(bytes, size, &w, &h) || w < 1 || h < 1 || w > EDGEBENCH_MAX_IMAGE_SIDE || h > EDGEBENCH_MAX_IMAGE_SIDE)
+    return error = "not a WebP image of at most " + std::to_string(EDGEBENCH_MAX_IMAGE_SIDE) + " pixels on a side", false;
+  out.rgba.resize(size_t(w) * size_t(h) * 4);
+  if (!WebPDecodeRGBAInto(bytes, size, out.rgba.data(), out.rgba.size(), w * 4)) return error = "WebP data does not decode", false;
+  out.width = w, out.height = h;
+  return true;
 }
 
 bool decode_with_module(const uint8_t* bytes, size_t size, const std::string& format, DecodedImage& out, std::string& error) {
@@ -152,6 +164,8 @@ bool decode_image(const uint8_t* bytes, size_t size, const std::string& format, 
   // refuse (CMYK JPEG, say), so it has the last word.
   if (size >= 8 && std::memcmp(bytes, kPng, 8) == 0 && decode_png(bytes, size, out.rgba, out.width, out.height, fast_error)) return true;
   if (size >= 3 && std::memcmp(bytes, kJpeg, 3) == 0 && decode_jpeg(bytes, size, out, fast_error)) return true;
+  if (size >= 12 && std::memcmp(bytes, "RIFF", 4) == 0 && std::memcmp(bytes + 8, "WEBP", 4) == 0)
+    return decode_webp(bytes, size, out, error);  // EXT_texture_webp
   if (decode_with_module(bytes, size, format, out, error)) return true;
   if (!fast_error.empty()) error = fast_error + "; " + error;
   return false;

@@ -32,6 +32,7 @@ struct Mesh {
   std::vector<uint32_t> face_material;  // 1 per triangle, or empty
   std::vector<Material> materials;
   std::vector<EncodedImage> images;
+  std::vector<std::string> notes;     // what the loader converted or ignored (e.g. a glTF extension)
 
   size_t vertex_count() const { return positions.size() / 3; }
   size_t face_count() const { return faces.size() / 3; }

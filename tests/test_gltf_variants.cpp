@@ -1,0 +1,482 @@
+// glTF as the web ships it (issue 15): a conformance corpus made in the test from
+// development-corpus meshes (assimp export -> GLB, then Debian's gltfpack and, when
+// scripts/install-deps.sh could install it from npm, glTF-Transform), every variant loaded and
+// compared with its uncompressed source; plus hand-written files for the features the tools
+// do not produce (sparse accessors, skins, instancing nodes, vertex colours, texture transform).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+#include "edgebench/core/load.h"
+#include "edgebench/core/quantize.h"
+#include "edgebench/render/camera.h"
+#include "edgebench/render/render.h"
+#include "edgebench/tokenizer/tokenizer.h"
+#include "textures.h"
+
+namespace edgebench {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// {in} and {out} are replaced by the source and the variant. position_bits: the quantization
+// the tool applies to positions (0: none, the variant must be exact). keeps_face_order: the
+// tool writes the triangles in their order; the tokenizers' tie-breaks follow the input's face
+// order (SPEC 3, as the published code does), so only then are the token counts equal too.
+// rewrites_hidden_texels: the codec replaces the colour of fully transparent texels (WebP
+// lossless without "exact"), which bilinear filtering blends into visible pixels.
+struct Variant {
+  const char* name;
+  const char* command;
+  int position_bits;
+  bool keeps_face_order;
+  bool rewrites_hidden_texels = false;
+};
+
+const Variant kVariants[] = {
+    {"gltfpack_noq", "gltfpack -noq -i {in} -o {out}", 0, false},
+    {"gltfpack_quantized", "gltfpack -i {in} -o {out}", 14, false},
+    {"gltfpack_vp16_normalized", "gltfpack -vp 16 -vpn -i {in} -o {out}", 16, false},
+    {"gltfpack_c", "gltfpack -c -i {in} -o {out}", 14, false},
+    {"gltfpack_cc", "gltfpack -cc -i {in} -o {out}", 14, false},
+    {"gltfpack_cf_fallback", "gltfpack -cf -i {in} -o {out}", 14, false},
+    {"gltfpack_kn", "gltfpack -kn -i {in} -o {out}", 14, false},
+    {"gltfpack_km", "gltfpack -km -i {in} -o {out}", 14, false},
+    {"gltfpack_mi", "gltfpack -mi -i {in} -o {out}", 14, false},
+    {"gt_quantize", "{gt} quantize {in} {out}", 14, true},
+    {"gt_meshopt", "{gt} meshopt {in} {out}", 14, false},
+    {"gt_draco", "{gt} draco {in} {out}", 14, false},
+    {"gt_instance", "{gt} instance {in} {out} --min 2", 0, true},
+    {"gt_weld", "{gt} weld {in} {out}", 0, true},
+    {"gt_reorder", "{gt} reorder {in} {out}", 0, false},
+    {"gt_webp_lossless", "{gt} webp {in} {out} --lossless true", 0, true, true},
+};
+
+std::string gltf_transform() {
+  if (const char* env = std::getenv("EDGEBENCH_GLTF_TRANSFORM")) return env;
+  const fs::path p = fs::path(EDGEBENCH_SOURCE_DIR) / ".cache/npm/node_modules/.bin/gltf-transform";
+  return fs::exists(p) ? p.string() : "";
+}
+
+std::string replaced(std::string s, const std::string& key, const std::string& value) {
+  for (size_t at; (at = s.find(key)) != std::string::npos;) s.replace(at, key.size(), value);
+  return s;
+}
+
+bool run_quietly(const std::string& cmd) { return std::system((cmd + " > /dev/null 2>&1").c_str()) == 0; }
+
+// One source mesh of the conformance corpus: its GLB beside copies of its folder's images.
+struct Source {
+  std::string corpus_file, glb;
+};
+
+const std::vector<Source>& sources() {
+  static const std::vector<Source> s = [] {
+    std::vector<Source> out;
+    const auto files = list_mesh_files(EDGEBENCH_CORPUS);
+    std::vector<std::string> picked;
+    for (const auto& f : files)
+      if (f.find("fir1.ac") != std::string::npos) picked.push_back(f);  // textured (AC3D + PNG)
+    for (size_t i = 0; i < files.size() && picked.size() < 16; i += 37) picked.push_back(files[i]);
+    for (const std::string& file : picked) {
+      const fs::path dir = testing::scratch("gltf-variants/" + std::to_string(out.size()));
+      for (const auto& e : fs::directory_iterator(fs::path(file).parent_path()))
+        for (const char* ext : {".png", ".jpg", ".jpeg"})
+          if (e.path().extension() == ext) fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing);
+      const std::string glb = (dir / "source.glb").string();
+      if (!run_quietly("assimp export '" + file + "' '" + glb + "' -fglb2")) continue;
+      try {
+        // Only sources whose textures resolve: the tools refuse (glTF-Transform) or blank
+        // (gltfpack) an image they cannot find.
+        const Mesh m = load_mesh(glb);
+        const bool textures_found = std::all_of(m.materials.begin(), m.materials.end(), [](const Material& x) {
+          return x.base_color_texture.empty() || !x.texture_file.empty() || x.texture_image >= 0;
+        });
+        if (m.face_count() > 4000 || !textures_found) continue;
+      } catch (const MeshError&) {
+        continue;
+      }
+      out.push_back({file, glb});
+    }
+    return out;
+  }();
+  return s;
+}
+
+// The variant's file beside its source, made once; empty when its tool is not installed.
+std::string variant_file(const Source& s, const Variant& v) {
+  const std::string out = (fs::path(s.glb).parent_path() / (std::string(v.name) + ".glb")).string();
+  if (fs::exists(out)) return out;
+  std::string cmd = v.command;
+  if (cmd.find("{gt}") != std::string::npos) {
+    if (gltf_transform().empty()) return "";
+    cmd = replaced(cmd, "{gt}", gltf_transform());
+  }
+  cmd = replaced(replaced(cmd, "{in}", "'" + s.glb + "'"), "{out}", "'" + out + "'");
+  EXPECT_TRUE(run_quietly(cmd)) << cmd;
+  return out;
+}
+
+using Triangle = std::array<std::array<double, 3>, 3>;
+
+std::vector<Triangle> triangles(const Mesh& m) {
+  std::vector<Triangle> t(m.face_count());
+  for (size_t f = 0; f < t.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) t[f][k][c] = m.positions[3 * m.faces[3 * f + k] + c];
+  return t;
+}
+
+struct Match {
+  size_t unmatched_source = 0, unmatched_variant = 0;
+  double max_error = 0;  // Chebyshev distance of matched corners
+};
+
+// One-to-one matching of triangles whose corners lie within `tol` of each other in the same
+// cyclic order (the same winding). Candidates come from a grid of triangle centroids.
+Match match_triangles(const std::vector<Triangle>& a, const std::vector<Triangle>& b, double tol, double cell) {
+  auto key = [&](const Triangle& t) {
+    std::array<long, 3> k;
+    for (int c = 0; c < 3; ++c) k[c] = long(std::floor((t[0][c] + t[1][c] + t[2][c]) / 3 / cell));
+    return k;
+  };
+  std::map<std::array<long, 3>, std::vector<size_t>> grid;
+  for (size_t i = 0; i < a.size(); ++i) grid[key(a[i])].push_back(i);
+  std::vector<bool> used(a.size(), false);
+  Match m;
+  for (const Triangle& t : b) {
+    const auto k = key(t);
+    double best = tol;
+    long found = -1;
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
+          if (it == grid.end()) continue;
+          for (size_t i : it->second)
+            for (int r = 0; r < 3 && !used[i]; ++r) {
+              double e = 0;
+              for (int q = 0; q < 3; ++q)
+                for (int c = 0; c < 3; ++c) e = std::max(e, std::abs(a[i][(q + r) % 3][c] - t[q][c]));
+              if (e <= best) best = e, found = long(i);
+            }
+        }
+    if (found < 0) {
+      ++m.unmatched_variant;
+      continue;
+    }
+    used[size_t(found)] = true;
+    m.max_error = std::max(m.max_error, best);
+  }
+  m.unmatched_source = size_t(std::count(used.begin(), used.end(), false));
+  return m;
+}
+
+double longest_side(const Mesh& m) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (size_t i = 0; i < m.positions.size(); ++i) lo[i % 3] = std::min(lo[i % 3], double(m.positions[i])), hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
+  return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+}
+
+class GltfVariant : public ::testing::TestWithParam<Variant> {};
+
+render::DecodedImage first_texture(const Mesh& m) {
+  for (const Material& x : m.materials) {
+    std::string bytes;
+    if (!x.texture_file.empty()) {
+      std::ifstream in(x.texture_file, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    } else if (x.texture_image >= 0) {
+      bytes.assign(m.images[x.texture_image].bytes.begin(), m.images[x.texture_image].bytes.end());
+    } else {
+      continue;
+    }
+    render::DecodedImage image;
+    std::string error;
+    EXPECT_TRUE(render::decode_image(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), "", image, error)) << error;
+    return image;
+  }
+  ADD_FAILURE() << "no texture";
+  return {};
+}
+
+// The texture as the renderer decodes it: every texel with alpha > 0 identical.
+void expect_same_visible_texels(const Mesh& source, const Mesh& variant) {
+  const render::DecodedImage a = first_texture(source), b = first_texture(variant);
+  ASSERT_EQ(a.width, b.width);
+  ASSERT_EQ(a.height, b.height);
+  size_t visible = 0, differ = 0;
+  for (size_t i = 0; i + 3 < a.rgba.size(); i += 4)
+    if (a.rgba[i + 3] > 0) ++visible, differ += !std::equal(&a.rgba[i], &a.rgba[i] + 4, &b.rgba[i]);
+  EXPECT_GT(visible, 1000u);
+  EXPECT_EQ(differ, 0u);
+}
+
+// Every variant of every source: the same triangles with the same winding, each corner within
+// the quantization step the variant declares (exact variants: within float rounding of baked
+// transforms), and for exact variants the same quantized mesh and Table 1 figures.
+TEST_P(GltfVariant, LoadsToTheTrianglesOfItsSource) {
+  const Variant& v = GetParam();
+  ASSERT_GE(sources().size(), 8u) << "development corpus missing? run scripts/fetch-corpus.sh";
+  size_t checked = 0, identical_after_quantization = 0, faces = 0;
+  double worst_steps = 0;
+  for (const Source& s : sources()) {
+    const std::string file = variant_file(s, v);
+    if (file.empty()) GTEST_SKIP() << "glTF-Transform not installed (scripts/install-deps.sh installs it from npm)";
+    const Mesh a = load_mesh(s.glb, {.keep_attributes = false});
+    Mesh b;
+    ASSERT_NO_THROW(b = load_mesh(file, {.keep_attributes = false})) << file;
+    const double side = longest_side(a);
+    const double step = v.position_bits ? side / ((1 << v.position_bits) - 1) : side * 1e-6;
+    const Match m = match_triangles(triangles(a), triangles(b), step, std::max(4 * step, side / 256));
+    EXPECT_EQ(m.unmatched_variant, 0u) << file << ": triangles not in the source";
+    EXPECT_EQ(m.unmatched_source, 0u) << file << ": source triangles missing";
+    worst_steps = std::max(worst_steps, m.max_error / step);
+    const PreparedMesh pa = prepare_mesh(a), pb = prepare_mesh(b);
+    const bool identical = same_triangles(pa.quantized, pb.quantized, true);
+    identical_after_quantization += identical;
+    if (v.position_bits == 0) EXPECT_TRUE(identical) << file << ": a lossless variant quantizes differently";
+    if (v.position_bits == 0 && v.keeps_face_order) {
+      for (TokenizerKind k : all_tokenizers()) {
+        const TokenizedMesh ta = encode_mesh(k, tokenizer_input(k, pa)), tb = encode_mesh(k, tokenizer_input(k, pb));
+        EXPECT_EQ(ta.tokens.size(), tb.tokens.size()) << file << " " << tokenizer_name(k);
+        EXPECT_EQ(ta.subsequences, tb.subsequences) << file << " " << tokenizer_name(k);
+      }
+    }
+    faces += a.face_count();
+    ++checked;
+  }
+  std::cout << "variant " << v.name << ": " << checked << " meshes, " << faces << " triangles, worst corner "
+            << worst_steps << " steps, identical after 512-bin quantization " << identical_after_quantization << "/" << checked
+            << "\n";
+}
+
+// Albedo of textured sources: the same views within 1/255 mean (texture embedding, quantized
+// UVs with their KHR_texture_transform, spec-gloss diffuse, WebP).
+TEST_P(GltfVariant, RendersTheAlbedoOfItsSource) {
+  const Variant& v = GetParam();
+  const Source& s = sources().at(0);
+  ASSERT_NE(s.corpus_file.find("fir1.ac"), std::string::npos);
+  const std::string file = variant_file(s, v);
+  if (file.empty()) GTEST_SKIP() << "glTF-Transform not installed";
+  if (v.rewrites_hidden_texels) return expect_same_visible_texels(load_mesh(s.glb), load_mesh(file));
+  std::vector<std::string> warnings;
+  const render::ObjectScene a(render::to_render_frame(load_mesh(s.glb)), &warnings);
+  const render::ObjectScene b(render::to_render_frame(load_mesh(file)), &warnings);
+  EXPECT_TRUE(warnings.empty()) << ::testing::PrintToString(warnings);
+  render::ViewLayoutOptions layout;
+  layout.resolution = 96;
+  double sum = 0, textured = 0;
+  size_t samples = 0;
+  for (const render::Camera& c : render::make_view_cameras(render::parse_views("0,6,12,18,27,30"), "fir", layout)) {
+    const render::ViewImages x = a.render(c, {}), y = b.render(c, {});
+    for (size_t i = 0; i < x.albedo.size(); ++i) {
+      sum += std::abs(int(x.albedo[i]) - int(y.albedo[i]));
+      if (i % 4 != 3 && x.albedo[i - i % 4 + 3] == 255) textured += x.albedo[i] != x.albedo[i - i % 4];
+    }
+    samples += x.albedo.size();
+  }
+  EXPECT_GT(textured, 100) << "the source's albedo is textured (not one colour)";
+  EXPECT_LE(sum / samples, 1.0) << file << ": mean albedo difference in 1/255";
+  std::cout << "variant " << v.name << ": mean albedo difference " << sum / samples << " /255\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Conformance, GltfVariant, ::testing::ValuesIn(kVariants),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// --- hand-written files ---------------------------------------------------------------------------
+
+std::string base64(const std::string& bytes) {
+  const char* abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    uint32_t n = uint32_t(uint8_t(bytes[i])) << 16;
+    if (i + 1 < bytes.size()) n |= uint32_t(uint8_t(bytes[i + 1])) << 8;
+    if (i + 2 < bytes.size()) n |= uint8_t(bytes[i + 2]);
+    out += abc[n >> 18], out += abc[(n >> 12) & 63];
+    out += i + 1 < bytes.size() ? abc[(n >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? abc[n & 63] : '=';
+  }
+  return out;
+}
+
+// A glTF whose one buffer is built from typed arrays: add() returns the bufferView index.
+struct GltfBuilder {
+  json j = {{"asset", {{"version", "2.0"}}}, {"scene", 0}, {"bufferViews", json::array()}, {"accessors", json::array()}};
+  std::string bin;
+
+  template <typename T>
+  size_t view(const std::vector<T>& values) {
+    bin.resize((bin.size() + 3) / 4 * 4, '\0');
+    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", values.size() * sizeof(T)}});
+    bin.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+    return j["bufferViews"].size() - 1;
+  }
+  template <typename T>
+  size_t accessor(const std::vector<T>& values, int component_type, const char* type, int width, bool normalized = false) {
+    json a = {{"bufferView", view(values)}, {"componentType", component_type}, {"count", values.size() / width}, {"type", type}};
+    if (normalized) a["normalized"] = true;
+    j["accessors"].push_back(a);
+    return j["accessors"].size() - 1;
+  }
+  std::string write(const std::string& name) {
+    j["buffers"] = {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}};
+    const std::string path = testing::scratch("gltf-hand") + "/" + name;
+    std::ofstream(path) << j.dump();
+    return path;
+  }
+};
+
+// A unit quad in z = 0, two triangles; mesh 0 of the builder.
+GltfBuilder quad() {
+  GltfBuilder g;
+  const size_t pos = g.accessor(std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, 5126, "VEC3", 3);
+  const size_t idx = g.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, 5123, "SCALAR", 1);
+  g.j["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}}}, {"indices", idx}}}}}};
+  g.j["nodes"] = {{{"mesh", 0}}};
+  g.j["scenes"] = {{{"nodes", {0}}}};
+  return g;
+}
+
+std::vector<std::array<float, 3>> corners(const Mesh& m) {
+  std::vector<std::array<float, 3>> out;
+  for (uint32_t f : m.faces) out.push_back({m.positions[3 * f], m.positions[3 * f + 1], m.positions[3 * f + 2]});
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(GltfFeatures, SparseAccessorReplacesItsElements) {
+  GltfBuilder g = quad();
+  const size_t indices = g.view(std::vector<uint16_t>{2, 0}), values = g.view(std::vector<float>{2, 3, 0});
+  g.j["accessors"][0]["sparse"] = {{"count", 1}, {"indices", {{"bufferView", indices}, {"componentType", 5123}}},
+                                   {"values", {{"bufferView", values}}}};
+  const Mesh m = load_mesh(g.write("sparse.gltf"));
+  ASSERT_EQ(m.face_count(), 2u);
+  const auto c = corners(m);
+  EXPECT_NE(std::find(c.begin(), c.end(), std::array<float, 3>{2, 3, 0}), c.end()) << "vertex 2 replaced";
+  EXPECT_EQ(std::find(c.begin(), c.end(), std::array<float, 3>{1, 1, 0}), c.end()) << "its old position gone";
+}
+
+TEST(GltfFeatures, OneMeshUsedByTwoNodesAndByGpuInstancesLoadsEveryCopy) {
+  GltfBuilder g = quad();
+  g.j["nodes"] = {{{"mesh", 0}, {"translation", {10, 0, 0}}}, {{"mesh", 0}, {"scale", {1, 1, 2}}, {"translation", {0, 0, 5}}}};
+  g.j["scenes"] = {{{"nodes", {0, 1}}}};
+  Mesh m = load_mesh(g.write("two-nodes.gltf"));
+  EXPECT_EQ(m.face_count(), 4u);
+  EXPECT_EQ(corners(m).back(), (std::array<float, 3>{11, 1, 0}));
+  const size_t t = g.accessor(std::vector<float>{0, 0, 0, 0, 0, 7, 0, 0, 9}, 5126, "VEC3", 3);
+  g.j["nodes"] = {{{"mesh", 0}, {"translation", {1, 0, 0}}, {"extensions", {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", t}}}}}}}}};
+  g.j["scenes"] = {{{"nodes", {0}}}};
+  g.j["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+  g.j["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
+  m = load_mesh(g.write("gpu-instances.gltf"));
+  EXPECT_EQ(m.face_count(), 6u);
+  const auto c = corners(m);
+  EXPECT_EQ(c.front(), (std::array<float, 3>{1, 0, 0}));
+  EXPECT_EQ(c.back(), (std::array<float, 3>{2, 1, 9})) << "instance TRS applied in the node's space";
+}
+
+TEST(GltfFeatures, SkinnedMeshLoadsInItsJointsRestPose) {
+  GltfBuilder g = quad();
+  // Joint 0 at +3 x, bind matrix identity: every vertex moves by +3 x; the skinned node's own
+  // transform (100 in y) is ignored, as glTF says.
+  const size_t joints = g.accessor(std::vector<uint8_t>{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, 5121, "VEC4", 4);
+  const size_t weights = g.accessor(std::vector<float>{1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, 5126, "VEC4", 4);
+  g.j["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = joints;
+  g.j["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = weights;
+  g.j["nodes"] = {{{"mesh", 0}, {"skin", 0}, {"translation", {0, 100, 0}}}, {{"translation", {3, 0, 0}}}};
+  g.j["skins"] = {{{"joints", {1}}}};
+  g.j["scenes"] = {{{"nodes", {0, 1}}}};
+  const auto c = corners(load_mesh(g.write("skin.gltf")));
+  EXPECT_EQ(c.front(), (std::array<float, 3>{3, 0, 0}));
+  EXPECT_EQ(c.back(), (std::array<float, 3>{4, 1, 0}));
+}
+
+TEST(GltfFeatures, NormalizedIntegerColoursAndTransformedUvsReachTheMesh) {
+  GltfBuilder g = quad();
+  auto& attributes = g.j["meshes"][0]["primitives"][0]["attributes"];
+  attributes["COLOR_0"] = g.accessor(std::vector<uint8_t>{255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255}, 5121, "VEC4", 4, true);
+  attributes["TEXCOORD_0"] = g.accessor(std::vector<uint16_t>{0, 0, 65535, 0, 65535, 65535, 0, 65535}, 5123, "VEC2", 2, true);
+  const double pi = std::acos(-1.0);
+  const json transform = {{"offset", {0.5, 0.25}}, {"rotation", pi / 2}, {"scale", {2, 1}}};
+  json material;
+  material["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}, {"extensions", {{"KHR_texture_transform", transform}}}};
+  g.j["materials"] = json::array({material});
+  g.j["textures"] = {{{"source", 0}}};
+  g.j["images"] = {{{"uri", "none.png"}}};
+  g.j["meshes"][0]["primitives"][0]["material"] = 0;
+  g.j["extensionsUsed"] = {"KHR_texture_transform", "KHR_materials_emissive_strength"};
+  const Mesh m = load_mesh(g.write("colours-uvs.gltf"));
+  ASSERT_EQ(m.colors.size(), 4 * m.vertex_count());
+  for (size_t v = 0; v < m.vertex_count(); ++v) {
+    EXPECT_FLOAT_EQ(m.colors[4 * v], 1.0f);
+    EXPECT_FLOAT_EQ(m.colors[4 * v + 1], 0.0f);
+  }
+  // (u, v) = (1, 0): scaled (2, 0), rotated by 90 degrees as (c u + s v, -s u + c v) = (0, -2),
+  // offset (0.5, -1.75); assimp stores v flipped (1 - v).
+  ASSERT_EQ(m.uvs.size(), 2 * m.vertex_count());
+  bool found = false;
+  for (size_t v = 0; v < m.vertex_count(); ++v)
+    if (m.positions[3 * v] == 1 && m.positions[3 * v + 1] == 0) {
+      EXPECT_NEAR(m.uvs[2 * v], 0.5, 1e-6);
+      EXPECT_NEAR(m.uvs[2 * v + 1], 1 - -1.75, 1e-6);
+      found = true;
+    }
+  EXPECT_TRUE(found);
+  EXPECT_NE(std::find(m.notes.begin(), m.notes.end(), "KHR_materials_emissive_strength ignored (affects shading only)"), m.notes.end())
+      << ::testing::PrintToString(m.notes);
+}
+
+TEST(GltfFeatures, SpecularGlossinessDiffuseIsTheBaseColour) {
+  GltfBuilder g = quad();
+  json material;
+  material["extensions"]["KHR_materials_pbrSpecularGlossiness"]["diffuseFactor"] = {0.25, 0.5, 0.75, 1};
+  g.j["materials"] = json::array({material});
+  g.j["meshes"][0]["primitives"][0]["material"] = 0;
+  g.j["extensionsUsed"] = {"KHR_materials_pbrSpecularGlossiness"};
+  const Mesh m = load_mesh(g.write("spec-gloss.gltf"));
+  ASSERT_FALSE(m.face_material.empty());
+  const Material& used = m.materials.at(m.face_material[0]);
+  EXPECT_FLOAT_EQ(used.base_color[0], 0.25f);
+  EXPECT_FLOAT_EQ(used.base_color[2], 0.75f);
+}
+
+TEST(GltfFeatures, UnsupportedRequiredExtensionFailsByName) {
+  GltfBuilder g = quad();
+  g.j["extensionsUsed"] = g.j["extensionsRequired"] = {"EXT_made_up_geometry"};
+  try {
+    load_mesh(g.write("made-up.gltf"));
+    FAIL() << "loaded a file that requires an unknown extension";
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("uses EXT_made_up_geometry, not supported"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GltfFeatures, QuantizedPositionsWithTheirDequantizingNodeTransform) {
+  // KHR_mesh_quantization as gltfpack writes it: unnormalized uint16 positions, a node scale
+  // and offset that map them back.
+  GltfBuilder g;
+  // x, y, z and a padding component: vertex elements are 4-byte aligned, byteStride 8
+  const size_t pos = g.accessor(std::vector<uint16_t>{0, 0, 0, 0, 0, 1000, 0, 0, 1000, 0, 0, 0}, 5123, "VEC3", 4);
+  g.j["bufferViews"][0]["byteStride"] = 8;
+  g.j["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}}}}}}}};
+  g.j["nodes"] = {{{"mesh", 0}, {"scale", {0.001, 0.001, 0.001}}, {"translation", {-1, 0, 0}}}};
+  g.j["scenes"] = {{{"nodes", {0}}}};
+  g.j["extensionsUsed"] = g.j["extensionsRequired"] = {"KHR_mesh_quantization"};
+  const auto c = corners(load_mesh(g.write("quantized.gltf")));
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c.front(), (std::array<float, 3>{-1, 0, 0}));
+  EXPECT_NEAR(c.back()[0], 0.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace edgebench
