@@ -16,6 +16,7 @@ add_library(edgebench_prep
   src/journal.cpp
   src/output_folder.cpp
   src/verify.cpp
+  src/duplicates.cpp
 )
 target_include_directories(edgebench_prep PUBLIC include PRIVATE src)
 target_link_libraries(edgebench_prep PUBLIC edgebench_tokenizer edgebench_core

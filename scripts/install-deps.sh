@@ -26,10 +26,22 @@ missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
 
-SUDO=""
-[ "$(id -u)" -ne 0 ] && SUDO="sudo"
-echo "install-deps: installing ${missing[*]}" >&2
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  echo "install-deps: installing ${missing[*]}" >&2
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# glTF-Transform (npm registry, pinned) makes more of the glTF conformance variants in
+# tests/test_gltf_variants.cpp (quantize, meshopt, draco, instance, weld, reorder, webp). Optional:
+# without npm, or with EDGEBENCH_NO_NPM=1, those variants are skipped and say so.
+GT_DIR="$(cd "$(dirname "$0")/.." && pwd)/.cache/npm"
+if [ -z "${EDGEBENCH_NO_NPM:-}" ] && command -v npm >/dev/null && [ ! -x "$GT_DIR/node_modules/.bin/gltf-transform" ]; then
+  echo "install-deps: installing @gltf-transform/cli 4.5.1 from npm into .cache/npm" >&2
+  mkdir -p "$GT_DIR"
+  (cd "$GT_DIR" && npm install --no-audit --no-fund --silent @gltf-transform/cli@4.5.1 >/dev/null 2>&1) ||
+    echo "install-deps: npm install failed; the glTF-Transform variants will be skipped" >&2
+fi

@@ -11,9 +11,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "cli_runner.h"
 #include "edgebench/core/load.h"
@@ -61,6 +63,8 @@ const Variant kVariants[] = {
     {"gt_webp_lossless", "{gt} webp {in} {out} --lossless true", 0, true, true},
 };
 
+void PrintTo(const Variant& v, std::ostream* os) { *os << v.name; }  // ctest's test names
+
 std::string gltf_transform() {
   if (const char* env = std::getenv("EDGEBENCH_GLTF_TRANSFORM")) return env;
   const fs::path p = fs::path(EDGEBENCH_SOURCE_DIR) / ".cache/npm/node_modules/.bin/gltf-transform";
@@ -73,6 +77,16 @@ std::string replaced(std::string s, const std::string& key, const std::string& v
 }
 
 bool run_quietly(const std::string& cmd) { return std::system((cmd + " > /dev/null 2>&1").c_str()) == 0; }
+
+// The conformance corpus is made once and shared by the test processes ctest runs in
+// parallel: each file is written under a name of this process, then renamed into place.
+bool make_once(const fs::path& target, const std::function<bool(const std::string& tmp)>& make) {
+  if (fs::exists(target)) return true;
+  const fs::path tmp = target.parent_path() / (target.stem().string() + "." + std::to_string(::getpid()) + target.extension().string());
+  if (!make(tmp.string())) return false;
+  fs::rename(tmp, target);
+  return true;
+}
 
 // One source mesh of the conformance corpus: its GLB beside copies of its folder's images.
 struct Source {
@@ -88,12 +102,15 @@ const std::vector<Source>& sources() {
       if (f.find("fir1.ac") != std::string::npos) picked.push_back(f);  // textured (AC3D + PNG)
     for (size_t i = 0; i < files.size() && picked.size() < 16; i += 37) picked.push_back(files[i]);
     for (const std::string& file : picked) {
-      const fs::path dir = testing::scratch("gltf-variants/" + std::to_string(out.size()));
+      const fs::path dir = fs::path(EDGEBENCH_TEST_TMP) / "gltf-variants" / std::to_string(std::hash<std::string>()(file));
+      fs::create_directories(dir);
       for (const auto& e : fs::directory_iterator(fs::path(file).parent_path()))
         for (const char* ext : {".png", ".jpg", ".jpeg"})
-          if (e.path().extension() == ext) fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing);
+          if (e.path().extension() == ext)
+            make_once(dir / e.path().filename(), [&](const std::string& tmp) { return fs::copy_file(e.path(), tmp); });
       const std::string glb = (dir / "source.glb").string();
-      if (!run_quietly("assimp export '" + file + "' '" + glb + "' -fglb2")) continue;
+      if (!make_once(glb, [&](const std::string& tmp) { return run_quietly("assimp export '" + file + "' '" + tmp + "' -fglb2"); }))
+        continue;
       try {
         // Only sources whose textures resolve: the tools refuse (glTF-Transform) or blank
         // (gltfpack) an image they cannot find.
@@ -115,14 +132,14 @@ const std::vector<Source>& sources() {
 // The variant's file beside its source, made once; empty when its tool is not installed.
 std::string variant_file(const Source& s, const Variant& v) {
   const std::string out = (fs::path(s.glb).parent_path() / (std::string(v.name) + ".glb")).string();
-  if (fs::exists(out)) return out;
   std::string cmd = v.command;
   if (cmd.find("{gt}") != std::string::npos) {
     if (gltf_transform().empty()) return "";
     cmd = replaced(cmd, "{gt}", gltf_transform());
   }
-  cmd = replaced(replaced(cmd, "{in}", "'" + s.glb + "'"), "{out}", "'" + out + "'");
-  EXPECT_TRUE(run_quietly(cmd)) << cmd;
+  EXPECT_TRUE(make_once(out, [&](const std::string& tmp) {
+    return run_quietly(replaced(replaced(cmd, "{in}", "'" + s.glb + "'"), "{out}", "'" + tmp + "'"));
+  })) << cmd << " on " << s.glb;
   return out;
 }
 
@@ -244,7 +261,9 @@ TEST_P(GltfVariant, LoadsToTheTrianglesOfItsSource) {
     const PreparedMesh pa = prepare_mesh(a), pb = prepare_mesh(b);
     const bool identical = same_triangles(pa.quantized, pb.quantized, true);
     identical_after_quantization += identical;
-    if (v.position_bits == 0) EXPECT_TRUE(identical) << file << ": a lossless variant quantizes differently";
+    if (v.position_bits == 0) {
+      EXPECT_TRUE(identical) << file << ": a lossless variant quantizes differently";
+    }
     if (v.position_bits == 0 && v.keeps_face_order) {
       for (TokenizerKind k : all_tokenizers()) {
         const TokenizedMesh ta = encode_mesh(k, tokenizer_input(k, pa)), tb = encode_mesh(k, tokenizer_input(k, pb));
@@ -293,6 +312,49 @@ TEST_P(GltfVariant, RendersTheAlbedoOfItsSource) {
 INSTANTIATE_TEST_SUITE_P(Conformance, GltfVariant, ::testing::ValuesIn(kVariants),
                          [](const auto& info) { return std::string(info.param.name); });
 
+// prep over one folder holding every variant of every source and a file that needs an
+// extension edgebench cannot read: every input is a sample or a failure line, the failure
+// names the extension, and each source's copies are duplicates of the first one (exact or,
+// for re-quantized copies, by shape).
+TEST(GltfVariantsInPrep, EveryInputAccountedForAndCopiesDedupedToTheirSource) {
+  const fs::path dir = testing::scratch("gltf-variants-prep"), in = dir / "in", out = dir / "out";
+  fs::remove_all(dir);
+  fs::create_directories(in);
+  size_t files = 0;
+  for (size_t k = 0; k < sources().size(); ++k) {
+    const fs::path from = fs::path(sources()[k].glb).parent_path();
+    for (const Variant& v : kVariants) variant_file(sources()[k], v);
+    fs::create_directories(in / std::to_string(k));
+    for (const auto& e : fs::directory_iterator(from)) {
+      if (e.path().extension() == ".glb") ++files;
+      if (e.path().extension() == ".glb" || e.path().extension() == ".bin")  // gltfpack -cf's fallback buffer
+        fs::copy_file(e.path(), in / std::to_string(k) / e.path().filename());
+    }
+  }
+  std::ofstream(in / "zz-basisu.gltf") << R"({"asset":{"version":"2.0"},"extensionsUsed":["KHR_texture_basisu"],
+      "extensionsRequired":["KHR_texture_basisu"],"meshes":[],"nodes":[],"scenes":[{"nodes":[]}]})";
+  ++files;
+  const auto r = testing::run_cli("prep --quiet --points 64 --input " + in.string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json index = json::parse(std::ifstream(out / "index.json"));
+  std::ifstream log(out / "failures.jsonl");
+  std::vector<json> failures;
+  for (std::string line; std::getline(log, line);) failures.push_back(json::parse(line));
+  EXPECT_EQ(index.at("inputs").get<size_t>(), files);
+  EXPECT_EQ(index.at("samples").get<size_t>() + failures.size(), files);
+  EXPECT_EQ(index.at("samples").get<size_t>(), sources().size()) << "one sample per source";
+  for (const json& f : failures) {
+    const std::string uid = f.at("uid"), reason = f.at("reason");
+    if (f.at("stage") == "dedupe") {
+      const std::string group = uid.substr(0, uid.find('/') + 1);
+      EXPECT_NE(reason.find("duplicate of " + group), std::string::npos) << uid << ": " << reason;
+    } else {
+      EXPECT_EQ(uid, "zz-basisu.gltf") << reason;
+      EXPECT_NE(reason.find("uses KHR_texture_basisu, not supported"), std::string::npos) << reason;
+    }
+  }
+}
+
 // --- hand-written files ---------------------------------------------------------------------------
 
 std::string base64(const std::string& bytes) {
@@ -330,7 +392,8 @@ struct GltfBuilder {
   }
   std::string write(const std::string& name) {
     j["buffers"] = {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}};
-    const std::string path = testing::scratch("gltf-hand") + "/" + name;
+    static const std::string dir = testing::process_scratch("gltf-hand");
+    const std::string path = dir + "/" + name;
     std::ofstream(path) << j.dump();
     return path;
   }

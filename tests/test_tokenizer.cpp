@@ -1,6 +1,8 @@
 // Tokenizers on hand-made meshes: reference vectors, token counts, round trips, orientation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "edgebench/tokenizer/grammar.h"
 #include "edgebench/tokenizer/tokenizer.h"
 #include "test_meshes.h"
@@ -228,6 +230,32 @@ TEST(Decoder, AdversarialSequencesGiveErrorsNotCrashes) {
   }
   EXPECT_TRUE(decode_edgerunner(Tokens{}).ok());
   EXPECT_TRUE(decode_edgerunner(Tokens{token::kBos, token::kEos, token::kPad}).ok());
+}
+
+}  // namespace
+}  // namespace edgebench
+
+namespace edgebench {
+namespace {
+
+// Near-duplicate dedupe (issue 15): a copy whose vertices moved by a bin (another tool's
+// re-quantization) has the same shape; the same face count in another shape does not.
+TEST(ShapeSignature, SameShapeWithinABinDifferentShapeNot) {
+  const QuantizedMesh sphere = lattice_sphere(12, 24);
+  QuantizedMesh jittered = sphere;
+  std::mt19937 rng(7);
+  for (uint16_t& c : jittered.coords) c = uint16_t(std::clamp(int(c) + int(rng() % 3) - 1, 0, 511));
+  EXPECT_TRUE(same_shape(shape_signature(sphere), shape_signature(jittered)));
+  QuantizedMesh flattened = sphere, shifted = sphere;
+  for (size_t v = 0; v < sphere.vertex_count(); ++v) {
+    flattened.coords[3 * v + 2] = uint16_t(256 + (int(sphere.coords[3 * v + 2]) - 256) * 9 / 10);
+    shifted.coords[3 * v] = uint16_t(std::min(511, sphere.coords[3 * v] + 4));
+  }
+  EXPECT_FALSE(same_shape(shape_signature(sphere), shape_signature(flattened))) << "10% flatter";
+  EXPECT_FALSE(same_shape(shape_signature(sphere), shape_signature(shifted))) << "4 bins to the side";
+  const QuantizedMesh cube = cube_quantized();
+  EXPECT_FALSE(same_shape(shape_signature(cube), shape_signature(sphere)));
+  EXPECT_TRUE(same_shape(shape_signature(cube), shape_signature(cube)));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@ add_library(edgebench_tokenizer
   src/grammar.cpp
   src/tokenizer.cpp
   src/triangle_set.cpp
+  src/shape_signature.cpp
   src/token_file.cpp
 )
 target_include_directories(edgebench_tokenizer PUBLIC include PRIVATE src)

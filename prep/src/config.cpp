@@ -29,6 +29,7 @@ nlohmann::json to_json(const PrepConfig& c) {
           {"self_intersection_budget", c.self_intersection_budget},
           {"max_self_intersections", c.max_self_intersections},
           {"dedupe", c.dedupe},
+          {"near_duplicates", c.near_duplicates},
           {"write_mesh", c.write_mesh},
           {"shard_max_samples", c.shard_max_samples},
           {"shard_max_bytes", c.shard_max_bytes},
@@ -70,6 +71,7 @@ void apply_prep_config_json(PrepConfig& c, const std::string& text, const std::s
     take(j, "self_intersection_budget", c.self_intersection_budget);
     take(j, "max_self_intersections", c.max_self_intersections);
     take(j, "dedupe", c.dedupe);
+    take(j, "near_duplicates", c.near_duplicates);
     take(j, "write_mesh", c.write_mesh);
     take(j, "shard_max_samples", c.shard_max_samples);
     take(j, "shard_max_bytes", c.shard_max_bytes);

@@ -13,6 +13,7 @@ nlohmann::json record_json(const SampleRecord& r) {
   put_name_field(j, "uid", r.uid);
   put_name_field(j, "path", r.path);
   j.update({{"input", r.input}, {"variant", r.variant}, {"content_hash", r.content_hash}, {"faces", r.faces}});
+  if (!r.shape.empty()) j["shape"] = r.shape;
   return j;
 }
 
@@ -60,7 +61,7 @@ std::vector<JournalEntry> read_journal(const std::string& path, uint64_t* valid_
       e.final = j.at("final").get<bool>();
       for (const auto& r : j.at("records"))
         e.records.push_back({r.at("key"), name_field(r, "uid"), name_field(r, "path"), r.at("input"), r.at("variant"),
-                             r.at("content_hash"), r.at("faces")});
+                             r.at("content_hash"), r.at("faces"), r.value("shape", std::vector<double>())});
       e.line_bytes = line.size() + 1;
       entries.push_back(std::move(e));
     } catch (const std::exception&) {  // nlohmann's, or MeshError from a malformed name field

@@ -14,6 +14,7 @@ struct SampleRecord {
   int variant = 0;
   std::string content_hash;  // of the input's original mesh (what dedupe compares)
   size_t faces = 0;
+  std::vector<double> shape;  // variant 0: the original's shape_signature (empty in journals before 0.4)
 };
 
 struct JournalEntry {

@@ -12,6 +12,7 @@
 #include "edgebench/core/path_text.h"
 #include "edgebench/prep/pipeline.h"
 #include "edgebench/prep/shard.h"
+#include "duplicates.h"
 #include "output_folder.h"
 #include "prep_internal.h"
 
@@ -99,7 +100,9 @@ std::vector<std::pair<size_t, std::string>> read_failures(const fs::path& file,
 }
 
 PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json description, const fs::path& out) {
-  std::unordered_map<std::string, std::string> first_uid;  // content hash -> uid that kept it
+  std::unordered_map<std::string, std::string> first_uid;  // content hash -> uid of the run's first copy
+  const nlohmann::json config = description.value("config", nlohmann::json::object());
+  DuplicateIndex kept(config.value("near_duplicates", true));
   std::vector<std::pair<size_t, std::string>> failures;
   std::vector<JournalEntry> merged;
   PrepSummary summary;
@@ -110,10 +113,14 @@ PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json des
     for (const auto& e : entries)
       for (const auto& r : e.records) {
         if (r.variant != 0) continue;
-        const auto [it, first] = first_uid.emplace(r.content_hash, r.uid);
-        if (first) continue;
+        const DuplicateIndex::Kept* k = kept.find(r.content_hash, r.shape);
+        first_uid.emplace(r.content_hash, k ? k->uid : r.uid);
+        if (!k) {
+          kept.add(r.content_hash, r.shape, r.uid);
+          continue;
+        }
         dropped_inputs.insert(r.input);
-        failures.emplace_back(r.input, failure_json_line({r.input, r.uid, r.path, "dedupe", "duplicate of " + printable_name(it->second), -1, r.content_hash}));
+        failures.emplace_back(r.input, failure_json_line({r.input, r.uid, r.path, "dedupe", "duplicate of " + printable_name(k->uid), -1, k->content_hash}));
       }
     for (auto& f : read_failures(part / "failures.jsonl", first_uid))
       if (!dropped_inputs.count(f.first)) failures.push_back(std::move(f));

@@ -18,6 +18,7 @@
 #include "edgebench/core/output_lock.h"
 #include "edgebench/core/path_text.h"
 #include "edgebench/prep/shard.h"
+#include "duplicates.h"
 #include "journal.h"
 #include "output_folder.h"
 #include "prep_internal.h"
@@ -118,17 +119,18 @@ class OrderedWriter {
   OrderedWriter(const fs::path& out, const PrepConfig& config, const ResumeState& s)
       : out_(out), config_(config), failures_(out / "failures.jsonl", s.failure_bytes),
         journal_(out / "journal.jsonl", s.journal_bytes), entries_(s.entries), shards_(s.shards),
-        failure_lines_(s.failures), next_input_(s.next_input) {
+        failure_lines_(s.failures), next_input_(s.next_input), kept_(config.near_duplicates) {
     for (const auto& e : entries_)
       for (const auto& r : e.records)
-        if (r.variant == 0) first_uid_.emplace(r.content_hash, r.uid);
+        if (r.variant == 0) kept_.add(r.content_hash, r.shape, r.uid);
   }
 
   void consume(const ProcessedInput& p) {
     const std::string hash = hex64(p.content_hash);
     if (p.accepted && config_.dedupe) {
-      if (const auto it = first_uid_.find(hash); it != first_uid_.end()) {
-        log({p.index, p.item.uid, p.item.path, "dedupe", "duplicate of " + printable_name(it->second), -1, hash});
+      // The line carries the kept mesh's hash: a merge names the run's first copy by it.
+      if (const DuplicateIndex::Kept* k = kept_.find(hash, p.shape)) {
+        log({p.index, p.item.uid, p.item.path, "dedupe", "duplicate of " + printable_name(k->uid), -1, k->content_hash});
         return advance(p.index);
       }
     }
@@ -137,11 +139,12 @@ class OrderedWriter {
     for (const auto& s : p.samples) {
       if (!shard_) shard_ = std::make_unique<ShardWriter>((out_ / shard_name(shards_)).string());
       for (const auto& [name, bytes] : s.members) shard_->add(name, bytes);
-      records_.push_back({s.key, p.item.uid, p.item.path, p.index, s.variant, hash, s.faces});
+      records_.push_back({s.key, p.item.uid, p.item.path, p.index, s.variant, hash, s.faces,
+                          s.variant == 0 ? p.shape : std::vector<double>()});
       original_written |= s.variant == 0;
     }
     // Only a mesh that is in a shard can be what later copies are duplicates of.
-    if (p.accepted && config_.dedupe && original_written) first_uid_.emplace(hash, p.item.uid);
+    if (p.accepted && config_.dedupe && original_written) kept_.add(hash, p.shape, p.item.uid);
     advance(p.index);
     if (shard_ && (records_.size() >= config_.shard_max_samples || shard_->bytes() >= config_.shard_max_bytes))
       close_shard(false);
@@ -193,7 +196,7 @@ class OrderedWriter {
   size_t shards_, failure_lines_, next_input_;
   std::unique_ptr<ShardWriter> shard_;
   std::vector<SampleRecord> records_;
-  std::unordered_map<std::string, std::string> first_uid_;  // content hash -> uid that kept it
+  DuplicateIndex kept_;  // meshes in shards, what later copies are duplicates of
 };
 
 std::string run_description(const PrepOptions& o, size_t begin, size_t end, size_t total) {

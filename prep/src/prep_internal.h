@@ -33,6 +33,7 @@ struct ProcessedInput {
   InputItem item;
   bool accepted = false;    // the original passed every stage (variants may still fail)
   uint64_t content_hash = 0;
+  std::vector<double> shape;  // shape_signature of the original, for near-duplicate dedupe
   std::vector<Sample> samples;
   std::vector<Failure> failures;
 };

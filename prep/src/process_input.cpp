@@ -188,7 +188,10 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
         continue;
       }
       const uint64_t hash = content_hash(prepared.quantized);
-      if (variant == 0) out.content_hash = hash, out.accepted = true;
+      if (variant == 0) {
+        const ShapeSignature shape = shape_signature(prepared.quantized);
+        out.content_hash = hash, out.accepted = true, out.shape.assign(shape.begin(), shape.end());
+      }
       out.samples.push_back(make_sample(index, item, c, kind, prepared, mesh, a, hash, input_facts));
     } catch (const std::exception& e) {
       if (variant == 0) {

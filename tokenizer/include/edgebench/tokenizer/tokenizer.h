@@ -2,6 +2,7 @@
 // each one is, is said once: in tokenizer_table() (tokenizer.cpp). Commands, the Python module,
 // help texts and docs take their lists from it (tests/test_tokenizer_table.cpp checks the docs).
 #pragma once
+#include <array>
 #include <memory>
 #include <optional>
 #include <span>
@@ -242,5 +243,17 @@ bool same_triangles(const QuantizedMesh& a, const QuantizedMesh& b, bool oriente
 // Hash of the multiset of unoriented coordinate triangles: equal for meshes that
 // same_triangles(a, b, false) calls equal, whatever their vertex or face order.
 uint64_t content_hash(const QuantizedMesh& mesh);
+
+// A mesh's shape in 18 numbers on its quantization grid: face and vertex count, surface area,
+// the area-weighted centroid and central second moments (xx yy zz xy xz yz), the bounding box.
+// Cost: O(V + F).
+using ShapeSignature = std::array<double, 18>;
+ShapeSignature shape_signature(const QuantizedMesh& mesh);
+
+// True when two signatures describe the same shape up to `bins` of vertex movement: face counts
+// within 1% (at least 1), area within 3%, centroid, box and spread within `bins`. A copy that
+// another tool re-quantized (gltfpack, Draco) passes; so do shapes that are the same within
+// `bins` (one billboard with two textures, a cube from two formats).
+bool same_shape(const ShapeSignature& a, const ShapeSignature& b, double bins = 2);
 
 }  // namespace edgebench
