@@ -81,18 +81,19 @@ void place_shard(const fs::path& part, const JournalEntry& e, const fs::path& to
 
 // A part's failure lines by input index. A dedupe line names the sample that kept its mesh in
 // that part, which may itself be a duplicate of an earlier part's: it is written anew with the
-// first uid of the whole run (`first_uid`, filled in input order), as one full run writes it.
+// run's first copy (`first_copy`, filled in input order: its uid and hash), as one full run
+// writes it.
 std::vector<std::pair<size_t, std::string>> read_failures(const fs::path& file,
-                                                          const std::unordered_map<std::string, std::string>& first_uid) {
+                                                          const std::unordered_map<std::string, DuplicateIndex::Kept>& first_copy) {
   std::vector<std::pair<size_t, std::string>> lines;
   std::istringstream in(read_whole_file(file.string()));
   for (std::string line; std::getline(in, line);) {
     const auto j = nlohmann::json::parse(line);
     const size_t input = j.at("input").get<size_t>();
-    const auto kept = j.contains("content_hash") ? first_uid.find(j["content_hash"].get<std::string>()) : first_uid.end();
-    if (j.value("stage", "") == "dedupe" && kept != first_uid.end())
+    const auto kept = j.contains("content_hash") ? first_copy.find(j["content_hash"].get<std::string>()) : first_copy.end();
+    if (j.value("stage", "") == "dedupe" && kept != first_copy.end())
       lines.emplace_back(input, failure_json_line({input, name_field(j, "uid"), name_field(j, "path"), "dedupe",
-                                                   "duplicate of " + printable_name(kept->second), -1, kept->first}));
+                                                   "duplicate of " + printable_name(kept->second.uid), -1, kept->second.content_hash}));
     else
       lines.emplace_back(input, line + "\n");
   }
@@ -100,7 +101,7 @@ std::vector<std::pair<size_t, std::string>> read_failures(const fs::path& file,
 }
 
 PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json description, const fs::path& out) {
-  std::unordered_map<std::string, std::string> first_uid;  // content hash -> uid of the run's first copy
+  std::unordered_map<std::string, DuplicateIndex::Kept> first_copy;  // content hash -> the run's first copy
   const nlohmann::json config = description.value("config", nlohmann::json::object());
   DuplicateIndex kept(config.value("near_duplicates", true));
   std::vector<std::pair<size_t, std::string>> failures;
@@ -114,7 +115,7 @@ PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json des
       for (const auto& r : e.records) {
         if (r.variant != 0) continue;
         const DuplicateIndex::Kept* k = kept.find(r.content_hash, r.shape);
-        first_uid.emplace(r.content_hash, k ? k->uid : r.uid);
+        first_copy.emplace(r.content_hash, k ? *k : DuplicateIndex::Kept{r.uid, r.content_hash});
         if (!k) {
           kept.add(r.content_hash, r.shape, r.uid);
           continue;
@@ -122,7 +123,7 @@ PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json des
         dropped_inputs.insert(r.input);
         failures.emplace_back(r.input, failure_json_line({r.input, r.uid, r.path, "dedupe", "duplicate of " + printable_name(k->uid), -1, k->content_hash}));
       }
-    for (auto& f : read_failures(part / "failures.jsonl", first_uid))
+    for (auto& f : read_failures(part / "failures.jsonl", first_copy))
       if (!dropped_inputs.count(f.first)) failures.push_back(std::move(f));
     for (const auto& e : entries) {
       if (e.shard.empty()) continue;
