@@ -19,6 +19,7 @@
 
 #include "cli_runner.h"
 #include "edgebench/core/load.h"
+#include "edgebench/core/text_file.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/render/camera.h"
 #include "edgebench/render/render.h"
@@ -34,33 +35,37 @@ using nlohmann::json;
 // the tool applies to positions (0: none, the variant must be exact). keeps_face_order: the
 // tool writes the triangles in their order; the tokenizers' tie-breaks follow the input's face
 // order (SPEC 3, as the published code does), so only then are the token counts equal too.
-// rewrites_hidden_texels: the codec replaces the colour of fully transparent texels (WebP
-// lossless without "exact"), which bilinear filtering blends into visible pixels.
+// quantizes_weights: skin weights are stored in 8 (gltfpack, even with -noq) or 12 bits
+// (Draco), which moves skinned vertices by more than a position step; such variants of skinned
+// sources are not compared. rewrites_hidden_texels: the codec replaces the colour of fully
+// transparent texels (WebP lossless without "exact"), which bilinear filtering blends into
+// visible pixels.
 struct Variant {
   const char* name;
   const char* command;
   int position_bits;
   bool keeps_face_order;
+  bool quantizes_weights = false;
   bool rewrites_hidden_texels = false;
 };
 
 const Variant kVariants[] = {
-    {"gltfpack_noq", "gltfpack -noq -i {in} -o {out}", 0, false},
-    {"gltfpack_quantized", "gltfpack -i {in} -o {out}", 14, false},
-    {"gltfpack_vp16_normalized", "gltfpack -vp 16 -vpn -i {in} -o {out}", 16, false},
-    {"gltfpack_c", "gltfpack -c -i {in} -o {out}", 14, false},
-    {"gltfpack_cc", "gltfpack -cc -i {in} -o {out}", 14, false},
-    {"gltfpack_cf_fallback", "gltfpack -cf -i {in} -o {out}", 14, false},
-    {"gltfpack_kn", "gltfpack -kn -i {in} -o {out}", 14, false},
-    {"gltfpack_km", "gltfpack -km -i {in} -o {out}", 14, false},
-    {"gltfpack_mi", "gltfpack -mi -i {in} -o {out}", 14, false},
-    {"gt_quantize", "{gt} quantize {in} {out}", 14, true},
-    {"gt_meshopt", "{gt} meshopt {in} {out}", 14, false},
-    {"gt_draco", "{gt} draco {in} {out}", 14, false},
+    {"gltfpack_noq", "gltfpack -noq -i {in} -o {out}", 0, false, true},
+    {"gltfpack_quantized", "gltfpack -i {in} -o {out}", 14, false, true},
+    {"gltfpack_vp16_normalized", "gltfpack -vp 16 -vpn -i {in} -o {out}", 16, false, true},
+    {"gltfpack_c", "gltfpack -c -i {in} -o {out}", 14, false, true},
+    {"gltfpack_cc", "gltfpack -cc -i {in} -o {out}", 14, false, true},
+    {"gltfpack_cf_fallback", "gltfpack -cf -i {in} -o {out}", 14, false, true},
+    {"gltfpack_kn", "gltfpack -kn -i {in} -o {out}", 14, false, true},
+    {"gltfpack_km", "gltfpack -km -i {in} -o {out}", 14, false, true},
+    {"gltfpack_mi", "gltfpack -mi -i {in} -o {out}", 14, false, true},
+    {"gt_quantize", "{gt} quantize {in} {out}", 14, true, true},
+    {"gt_meshopt", "{gt} meshopt {in} {out}", 14, false, true},
+    {"gt_draco", "{gt} draco {in} {out}", 14, false, true},
     {"gt_instance", "{gt} instance {in} {out} --min 2", 0, true},
     {"gt_weld", "{gt} weld {in} {out}", 0, true},
     {"gt_reorder", "{gt} reorder {in} {out}", 0, false},
-    {"gt_webp_lossless", "{gt} webp {in} {out} --lossless true", 0, true, true},
+    {"gt_webp_lossless", "{gt} webp {in} {out} --lossless true", 0, true, false, true},
 };
 
 void PrintTo(const Variant& v, std::ostream* os) { *os << v.name; }  // ctest's test names
@@ -91,16 +96,26 @@ bool make_once(const fs::path& target, const std::function<bool(const std::strin
 // One source mesh of the conformance corpus: its GLB beside copies of its folder's images.
 struct Source {
   std::string corpus_file, glb;
+  bool textured = false;  // a base colour texture that resolves
+  bool skinned = false;   // the GLB has a skin
 };
+
+// EDGEBENCH_GLTF_SOURCES=DIR builds the corpus from another folder (docs/GLTF.md: the second
+// and third corpora).
+std::string source_folder() {
+  const char* env = std::getenv("EDGEBENCH_GLTF_SOURCES");
+  return env && *env ? env : EDGEBENCH_CORPUS;
+}
 
 const std::vector<Source>& sources() {
   static const std::vector<Source> s = [] {
     std::vector<Source> out;
-    const auto files = list_mesh_files(EDGEBENCH_CORPUS);
+    const auto files = list_mesh_files(source_folder());
     std::vector<std::string> picked;
     for (const auto& f : files)
       if (f.find("fir1.ac") != std::string::npos) picked.push_back(f);  // textured (AC3D + PNG)
-    for (size_t i = 0; i < files.size() && picked.size() < 16; i += 37) picked.push_back(files[i]);
+    const size_t stride = std::max<size_t>(1, files.size() / 80);
+    for (size_t i = 0; i < files.size(); i += stride) picked.push_back(files[i]);
     for (const std::string& file : picked) {
       const fs::path dir = fs::path(EDGEBENCH_TEST_TMP) / "gltf-variants" / std::to_string(std::hash<std::string>()(file));
       fs::create_directories(dir);
@@ -119,17 +134,20 @@ const std::vector<Source>& sources() {
           return x.base_color_texture.empty() || !x.texture_file.empty() || x.texture_image >= 0;
         });
         if (m.face_count() > 4000 || !textures_found) continue;
+        const bool textured = std::any_of(m.materials.begin(), m.materials.end(), [](const Material& x) { return !x.base_color_texture.empty(); });
+        out.push_back({file, glb, textured, read_whole_file(glb).find("\"skins\"") != std::string::npos});
+        if (out.size() == 14) break;
       } catch (const MeshError&) {
         continue;
       }
-      out.push_back({file, glb});
     }
     return out;
   }();
   return s;
 }
 
-// The variant's file beside its source, made once; empty when its tool is not installed.
+// The variant's file beside its source, made once; empty when its tool is not installed or
+// refuses the source (glTF-Transform does for some of the assimp test models).
 std::string variant_file(const Source& s, const Variant& v) {
   const std::string out = (fs::path(s.glb).parent_path() / (std::string(v.name) + ".glb")).string();
   std::string cmd = v.command;
@@ -137,20 +155,25 @@ std::string variant_file(const Source& s, const Variant& v) {
     if (gltf_transform().empty()) return "";
     cmd = replaced(cmd, "{gt}", gltf_transform());
   }
-  EXPECT_TRUE(make_once(out, [&](const std::string& tmp) {
+  const bool made = make_once(out, [&](const std::string& tmp) {
     return run_quietly(replaced(replaced(cmd, "{in}", "'" + s.glb + "'"), "{out}", "'" + tmp + "'"));
-  })) << cmd << " on " << s.glb;
-  return out;
+  });
+  return made ? out : "";
 }
 
 using Triangle = std::array<std::array<double, 3>, 3>;
 
+// The triangles with area: tools drop ones whose corners coincide (gltfpack does), and so does
+// clean_mesh before anything uses them.
 std::vector<Triangle> triangles(const Mesh& m) {
-  std::vector<Triangle> t(m.face_count());
-  for (size_t f = 0; f < t.size(); ++f)
+  std::vector<Triangle> out;
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    Triangle t;
     for (int k = 0; k < 3; ++k)
-      for (int c = 0; c < 3; ++c) t[f][k][c] = m.positions[3 * m.faces[3 * f + k] + c];
-  return t;
+      for (int c = 0; c < 3; ++c) t[k][c] = m.positions[3 * m.faces[3 * f + k] + c];
+    if (t[0] != t[1] && t[1] != t[2] && t[2] != t[0]) out.push_back(t);
+  }
+  return out;
 }
 
 struct Match {
@@ -243,20 +266,29 @@ void expect_same_visible_texels(const Mesh& source, const Mesh& variant) {
 // transforms), and for exact variants the same quantized mesh and Table 1 figures.
 TEST_P(GltfVariant, LoadsToTheTrianglesOfItsSource) {
   const Variant& v = GetParam();
-  ASSERT_GE(sources().size(), 8u) << "development corpus missing? run scripts/fetch-corpus.sh";
-  size_t checked = 0, identical_after_quantization = 0, faces = 0;
+  ASSERT_GE(sources().size(), 8u) << "no corpus at " << source_folder() << "? run scripts/fetch-corpus.sh";
+  if (std::string(v.command).find("{gt}") != std::string::npos && gltf_transform().empty())
+    GTEST_SKIP() << "glTF-Transform not installed (scripts/install-deps.sh installs it from npm)";
+  size_t checked = 0, identical_after_quantization = 0, faces = 0, refused = 0, skinned = 0;
   double worst_steps = 0;
   for (const Source& s : sources()) {
+    if (s.skinned && v.quantizes_weights) {
+      ++skinned;
+      continue;
+    }
     const std::string file = variant_file(s, v);
-    if (file.empty()) GTEST_SKIP() << "glTF-Transform not installed (scripts/install-deps.sh installs it from npm)";
+    if (file.empty()) {
+      ++refused;
+      continue;
+    }
     const Mesh a = load_mesh(s.glb, {.keep_attributes = false});
     Mesh b;
     ASSERT_NO_THROW(b = load_mesh(file, {.keep_attributes = false})) << file;
     const double side = longest_side(a);
     const double step = v.position_bits ? side / ((1 << v.position_bits) - 1) : side * 1e-6;
     const Match m = match_triangles(triangles(a), triangles(b), step, std::max(4 * step, side / 256));
-    EXPECT_EQ(m.unmatched_variant, 0u) << file << ": triangles not in the source";
-    EXPECT_EQ(m.unmatched_source, 0u) << file << ": source triangles missing";
+    EXPECT_EQ(m.unmatched_variant, 0u) << file << " (" << s.corpus_file << "): triangles not in the source";
+    EXPECT_EQ(m.unmatched_source, 0u) << file << " (" << s.corpus_file << "): source triangles missing";
     worst_steps = std::max(worst_steps, m.max_error / step);
     const PreparedMesh pa = prepare_mesh(a), pb = prepare_mesh(b);
     const bool identical = same_triangles(pa.quantized, pb.quantized, true);
@@ -276,17 +308,22 @@ TEST_P(GltfVariant, LoadsToTheTrianglesOfItsSource) {
   }
   std::cout << "variant " << v.name << ": " << checked << " meshes, " << faces << " triangles, worst corner "
             << worst_steps << " steps, identical after 512-bin quantization " << identical_after_quantization << "/" << checked
-            << "\n";
+            << (refused ? ", " + std::to_string(refused) + " sources the tool refused" : "")
+            << (skinned ? ", " + std::to_string(skinned) + " skinned sources not compared" : "") << "\n";
+  EXPECT_GE(checked, sources().size() * 3 / 4) << "most sources compared";
 }
 
 // Albedo of textured sources: the same views within 1/255 mean (texture embedding, quantized
 // UVs with their KHR_texture_transform, spec-gloss diffuse, WebP).
 TEST_P(GltfVariant, RendersTheAlbedoOfItsSource) {
   const Variant& v = GetParam();
-  const Source& s = sources().at(0);
-  ASSERT_NE(s.corpus_file.find("fir1.ac"), std::string::npos);
+  const auto found = std::find_if(sources().begin(), sources().end(), [](const Source& x) { return x.textured; });
+  if (found == sources().end() && source_folder() != EDGEBENCH_CORPUS) GTEST_SKIP() << "no textured source in " << source_folder();
+  ASSERT_NE(found, sources().end()) << "no textured source (the development corpus has fir1.ac)";
+  const Source& s = *found;
+  if (std::string(v.command).find("{gt}") != std::string::npos && gltf_transform().empty()) GTEST_SKIP() << "glTF-Transform not installed";
   const std::string file = variant_file(s, v);
-  if (file.empty()) GTEST_SKIP() << "glTF-Transform not installed";
+  ASSERT_FALSE(file.empty()) << v.command << " refused " << s.glb;
   if (v.rewrites_hidden_texels) return expect_same_visible_texels(load_mesh(s.glb), load_mesh(file));
   std::vector<std::string> warnings;
   const render::ObjectScene a(render::to_render_frame(load_mesh(s.glb)), &warnings);
@@ -296,7 +333,7 @@ TEST_P(GltfVariant, RendersTheAlbedoOfItsSource) {
   layout.resolution = 96;
   double sum = 0, textured = 0;
   size_t samples = 0;
-  for (const render::Camera& c : render::make_view_cameras(render::parse_views("0,6,12,18,27,30"), "fir", layout)) {
+  for (const render::Camera& c : render::make_view_cameras(render::parse_views("0,6,12,18,27,30"), s.glb, layout)) {
     const render::ViewImages x = a.render(c, {}), y = b.render(c, {});
     for (size_t i = 0; i < x.albedo.size(); ++i) {
       sum += std::abs(int(x.albedo[i]) - int(y.albedo[i]));
@@ -323,7 +360,7 @@ TEST(GltfVariantsInPrep, EveryInputAccountedForAndCopiesDedupedToTheirSource) {
   size_t files = 0;
   for (size_t k = 0; k < sources().size(); ++k) {
     const fs::path from = fs::path(sources()[k].glb).parent_path();
-    for (const Variant& v : kVariants) variant_file(sources()[k], v);
+    for (const Variant& v : kVariants) variant_file(sources()[k], v);  // a refused variant is simply absent
     fs::create_directories(in / std::to_string(k));
     for (const auto& e : fs::directory_iterator(from)) {
       if (e.path().extension() == ".glb") ++files;
@@ -446,6 +483,23 @@ TEST(GltfFeatures, OneMeshUsedByTwoNodesAndByGpuInstancesLoadsEveryCopy) {
   const auto c = corners(m);
   EXPECT_EQ(c.front(), (std::array<float, 3>{1, 0, 0}));
   EXPECT_EQ(c.back(), (std::array<float, 3>{2, 1, 9})) << "instance TRS applied in the node's space";
+}
+
+// A mirroring node (negative determinant) keeps the front side: glTF flips the winding, so the
+// quad's normal stays +z after x is negated (assimp alone would give -z).
+TEST(GltfFeatures, MirroredNodeKeepsTheWinding) {
+  GltfBuilder g = quad();
+  g.j["nodes"] = {{{"mesh", 0}, {"scale", {-1, 1, 1}}}};
+  const Mesh m = load_mesh(g.write("mirrored.gltf"));
+  ASSERT_EQ(m.face_count(), 2u);
+  for (size_t f = 0; f < 2; ++f) {
+    const float* a = &m.positions[3 * m.faces[3 * f]];
+    const float* b = &m.positions[3 * m.faces[3 * f + 1]];
+    const float* c = &m.positions[3 * m.faces[3 * f + 2]];
+    const float nz = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    EXPECT_GT(nz, 0) << "face " << f;
+    EXPECT_LE(a[0], 0.0f);
+  }
 }
 
 TEST(GltfFeatures, SkinnedMeshLoadsInItsJointsRestPose) {

@@ -234,7 +234,9 @@ void expand_instances(GltfDocument& doc) {
 }
 
 // One skinned primitive's POSITION (and NORMAL) posed: v' = sum_k w_k J[j_k] v, J = joint
-// world matrix x inverse bind matrix; JOINTS_n/WEIGHTS_n dropped so assimp sees a plain mesh.
+// world matrix x inverse bind matrix, the weights divided by their sum (glTF requires sum 1;
+// exporters that keep four of more influences do not renormalize, and viewers such as three.js
+// do); JOINTS_n/WEIGHTS_n dropped so assimp sees a plain mesh.
 void pose_primitive(GltfDocument& doc, json& p, const std::vector<Eigen::Matrix4d>& joints) {
   json& a = p["attributes"];
   std::vector<std::pair<std::vector<float>, std::vector<float>>> influences;
@@ -246,10 +248,12 @@ void pose_primitive(GltfDocument& doc, json& p, const std::vector<Eigen::Matrix4
     std::vector<float> v = read_accessor(doc, json_number<size_t>(a[name], std::string(name) + " accessor"));
     for (size_t i = 0; 3 * i + 2 < v.size(); ++i) {
       Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+      double total = 0;
       for (const auto& [j, w] : influences)
         for (size_t k = 4 * i; k < 4 * i + 4 && k < j.size() && k < w.size(); ++k)
-          if (w[k] != 0.0f && size_t(j[k]) < joints.size()) m += double(w[k]) * joints[size_t(j[k])];
-      if (m.isZero()) continue;  // no influence: left where it is
+          if (w[k] > 0.0f && size_t(j[k]) < joints.size()) m += double(w[k]) * joints[size_t(j[k])], total += w[k];
+      if (total <= 0) continue;  // no influence: left where it is
+      m /= total;
       const Eigen::Vector3d x(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
       const Eigen::Vector3d y = is_normal ? Eigen::Vector3d((m.topLeftCorner<3, 3>().inverse().transpose() * x).normalized())
                                           : Eigen::Vector3d(m.topLeftCorner<3, 3>() * x + m.topRightCorner<3, 1>());

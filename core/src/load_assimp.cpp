@@ -87,6 +87,9 @@ struct Flattener {
     if (!m->HasPositions()) return;
     const auto base = static_cast<uint32_t>(out.vertex_count());
     aiMatrix3x3 normal_transform(transform);
+    // A mirroring transform (negative determinant) turns counter-clockwise triangles clockwise;
+    // glTF says to flip them back, and mirrored instances in other formats mean the same.
+    const bool mirrored = normal_transform.Determinant() < 0;
     normal_transform.Inverse().Transpose();
     for (unsigned i = 0; i < m->mNumVertices; ++i) {
       aiVector3D p = transform * m->mVertices[i];
@@ -96,7 +99,7 @@ struct Flattener {
     for (unsigned i = 0; i < m->mNumFaces; ++i) {
       const aiFace& f = m->mFaces[i];
       if (f.mNumIndices != 3) continue;  // points and lines; polygons were triangulated
-      for (int k = 0; k < 3; ++k) {
+      for (int k : {0, mirrored ? 2 : 1, mirrored ? 1 : 2}) {
         if (f.mIndices[k] >= m->mNumVertices) throw MeshError("face index out of range in mesh '" + std::string(m->mName.C_Str()) + "'");
         out.faces.push_back(base + f.mIndices[k]);
       }
