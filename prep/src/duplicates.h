@@ -4,7 +4,7 @@
 // mesh already in the run). The first mesh added wins; lookups are in input order, so the
 // answer does not depend on threads.
 #pragma once
-#include <map>
+#include <array>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -22,14 +22,19 @@ class DuplicateIndex {
 
   // The kept sample `content_hash`/`shape` duplicates, or null. `shape` may be empty (records
   // of runs before shapes were recorded): then only the hash counts. Cost: a hash lookup, and
-  // with near duplicates a scan of the kept meshes with about as many faces.
+  // with near duplicates 27 x (6% of the faces + 1) more, each comparing the kept meshes of
+  // that face count whose centroid is in that 8-bin cell.
   const Kept* find(const std::string& content_hash, const std::vector<double>& shape) const;
   void add(const std::string& content_hash, const std::vector<double>& shape, const std::string& uid);
 
  private:
+  using Key = std::array<long, 4>;  // faces, centroid cell x, y, z
+  struct KeyHash {
+    size_t operator()(const Key& k) const;
+  };
   bool near_;
   std::unordered_map<std::string, Kept> by_hash_;
-  std::multimap<double, std::pair<ShapeSignature, Kept>> by_faces_;
+  std::unordered_map<Key, std::vector<std::pair<ShapeSignature, Kept>>, KeyHash> by_shape_;
 };
 
 }  // namespace edgebench::prep

@@ -7,6 +7,11 @@
 #include "edgebench/tokenizer/tokenizer.h"
 
 namespace edgebench {
+namespace {
+
+constexpr int kPairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};  // xx yy zz xy xz yz
+
+}  // namespace
 
 ShapeSignature shape_signature(const QuantizedMesh& m) {
   ShapeSignature s{};
@@ -28,7 +33,6 @@ ShapeSignature shape_signature(const QuantizedMesh& m) {
     // + (sum x)(sum y)) / 12.
     double sum[3];
     for (int c = 0; c < 3; ++c) sum[c] = p[0][c] + p[1][c] + p[2][c], first[c] += a * sum[c] / 3;
-    static const int kPairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
     for (int q = 0; q < 6; ++q) {
       const int x = kPairs[q][0], y = kPairs[q][1];
       second[q] += a * (p[0][x] * p[0][y] + p[1][x] * p[1][y] + p[2][x] * p[2][y] + sum[x] * sum[y]) / 12;
@@ -38,14 +42,15 @@ ShapeSignature shape_signature(const QuantizedMesh& m) {
   const double w = area > 0 ? 1 / area : 0;
   double mean[3];
   for (int c = 0; c < 3; ++c) mean[c] = s[3 + c] = first[c] * w;
-  static const int kPairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
   for (int q = 0; q < 6; ++q) s[6 + q] = second[q] * w - mean[kPairs[q][0]] * mean[kPairs[q][1]];  // central
   for (int c = 0; c < 3; ++c) s[12 + c] = lo[c], s[15 + c] = hi[c];
   return s;
 }
 
 bool same_shape(const ShapeSignature& a, const ShapeSignature& b, double bins) {
-  auto near_count = [](double x, double y) { return std::abs(x - y) <= std::max(1.0, 0.01 * std::max(x, y)); };
+  // Faces that quantization collapses differ between copies (thin triangles: 6 of 322 in one
+  // glTF-Transform copy of a development-corpus mesh).
+  auto near_count = [](double x, double y) { return std::abs(x - y) <= std::max(2.0, 0.03 * std::max(x, y)); };
   // Vertex counts are not compared: a re-encoded copy may split vertices the source shares
   // (Draco does), which the weld before quantization does not always join again.
   if (!near_count(a[0], b[0])) return false;

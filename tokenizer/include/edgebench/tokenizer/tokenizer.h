@@ -251,7 +251,7 @@ using ShapeSignature = std::array<double, 18>;
 ShapeSignature shape_signature(const QuantizedMesh& mesh);
 
 // True when two signatures describe the same shape up to `bins` of vertex movement: face counts
-// within 1% (at least 1), area within 3%, centroid, box and spread within `bins`. A copy that
+// within 3% (at least 2), area within 3%, centroid, box and spread within `bins`. A copy that
 // another tool re-quantized (gltfpack, Draco) passes; so do shapes that are the same within
 // `bins` (one billboard with two textures, a cube from two formats).
 bool same_shape(const ShapeSignature& a, const ShapeSignature& b, double bins = 2);
