@@ -43,6 +43,16 @@ cube = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n"
 (out / "obj-cube").write_bytes(bytes([0]) + cube)
 (out / "off-quad").write_bytes(bytes([2]) + b"OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n")
 PY
+      # GLB as the web ships it (docs/GLTF.md): quantized, meshopt-compressed, instanced.
+      local k=0
+      for f in $(find "$CORPUS" -name '*.obj' | sort | head -4); do
+        k=$((k + 1))
+        assimp export "$f" "$work/$k.glb" -fglb2 >/dev/null 2>&1 || continue
+        for opt in -noq "" -c -cc -mi; do
+          gltfpack -i "$work/$k.glb" -o "$work/$k$opt.out.glb" $opt >/dev/null 2>&1 || continue
+          { printf '\x04'; cat "$work/$k$opt.out.glb"; } > "$dir/glb-$k$opt"
+        done
+      done
       ;;
     fuzz_detokenize|fuzz_token_file)
       local i=0

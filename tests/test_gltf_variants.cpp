@@ -427,10 +427,13 @@ struct GltfBuilder {
     j["accessors"].push_back(a);
     return j["accessors"].size() - 1;
   }
+  static const std::string& dir() {
+    static const std::string d = testing::process_scratch("gltf-hand");
+    return d;
+  }
   std::string write(const std::string& name) {
     j["buffers"] = {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}};
-    static const std::string dir = testing::process_scratch("gltf-hand");
-    const std::string path = dir + "/" + name;
+    const std::string path = dir() + "/" + name;
     std::ofstream(path) << j.dump();
     return path;
   }
@@ -551,6 +554,77 @@ TEST(GltfFeatures, NormalizedIntegerColoursAndTransformedUvsReachTheMesh) {
   EXPECT_TRUE(found);
   EXPECT_NE(std::find(m.notes.begin(), m.notes.end(), "KHR_materials_emissive_strength ignored (affects shading only)"), m.notes.end())
       << ::testing::PrintToString(m.notes);
+}
+
+// Albedo views of a file, 64 px, the views that see a quad in the render frame's XZ plane.
+std::vector<uint8_t> albedo_views(const std::string& path) {
+  std::vector<std::string> warnings;
+  const render::ObjectScene scene(render::to_render_frame(load_mesh(path)), &warnings);
+  EXPECT_TRUE(warnings.empty()) << path << ": " << ::testing::PrintToString(warnings);
+  render::ViewLayoutOptions layout;
+  layout.resolution = 64;
+  std::vector<uint8_t> out;
+  for (const render::Camera& c : render::make_view_cameras(render::parse_views("12-23"), "quad", layout)) {
+    const render::ViewImages v = scene.render(c, {});
+    out.insert(out.end(), v.albedo.begin(), v.albedo.end());
+  }
+  return out;
+}
+
+double mean_difference(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double sum = 0;
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) sum += std::abs(int(a[i]) - int(b[i]));
+  return sum / double(std::max<size_t>(a.size(), 1));
+}
+
+// The same textured quad written plainly and with what the web tools write instead: UVs under
+// a rotated, scaled, offset KHR_texture_transform; a spec-gloss material; normalized 8-bit
+// vertex colours. The renderer sees the same albedo (within 1/255 mean).
+TEST(GltfFeatures, TransformedUvsSpecGlossAndIntegerColoursRenderLikePlainOnes) {
+  std::vector<uint8_t> texels(8 * 8 * 4);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      uint8_t* t = &texels[4 * (8 * y + x)];
+      t[0] = uint8_t(32 * x), t[1] = uint8_t(32 * y), t[2] = uint8_t((x + y) % 2 ? 255 : 0), t[3] = 255;
+    }
+  render::write_png(GltfBuilder::dir() + "/checker.png", 8, 8, texels);
+  const double pi = std::acos(-1.0);
+  const json transform = {{"offset", {0.25, 0.5}}, {"rotation", pi / 6}, {"scale", {0.5, 0.75}}};
+  const std::vector<float> uv = {0, 0, 1, 0, 1, 1, 0, 1};
+  std::vector<float> baked = uv;  // scale, rotate as (c u + s v, -s u + c v), offset
+  for (size_t i = 0; i < uv.size(); i += 2) {
+    const double u = uv[i] * 0.5, v = uv[i + 1] * 0.75, c = std::cos(pi / 6), s = std::sin(pi / 6);
+    baked[i] = float(c * u + s * v + 0.25), baked[i + 1] = float(-s * u + c * v + 0.5);
+  }
+  auto textured_quad = [&](const std::vector<float>& uvs, const json& material, bool byte_colours) {
+    GltfBuilder g = quad();
+    auto& attributes = g.j["meshes"][0]["primitives"][0]["attributes"];
+    attributes["TEXCOORD_0"] = g.accessor(uvs, 5126, "VEC2", 2);
+    if (byte_colours) attributes["COLOR_0"] = g.accessor(std::vector<uint8_t>{255, 128, 64, 255, 255, 128, 64, 255, 255, 128, 64, 255, 255, 128, 64, 255}, 5121, "VEC4", 4, true);
+    else attributes["COLOR_0"] = g.accessor(std::vector<float>{1, 128 / 255.f, 64 / 255.f, 1, 1, 128 / 255.f, 64 / 255.f, 1, 1, 128 / 255.f, 64 / 255.f, 1, 1, 128 / 255.f, 64 / 255.f, 1}, 5126, "VEC4", 4);
+    g.j["meshes"][0]["primitives"][0]["material"] = 0;
+    g.j["materials"] = json::array({material});
+    g.j["textures"] = {{{"source", 0}}};
+    g.j["images"] = {{{"uri", "checker.png"}}};
+    g.j["extensionsUsed"] = {"KHR_texture_transform", "KHR_materials_pbrSpecularGlossiness"};
+    return g;
+  };
+  json plain_material, transformed_material, spec_gloss;
+  plain_material["pbrMetallicRoughness"] = {{"baseColorFactor", {0.9, 0.8, 0.7, 1}}, {"baseColorTexture", {{"index", 0}}}};
+  transformed_material["pbrMetallicRoughness"] = {{"baseColorFactor", {0.9, 0.8, 0.7, 1}},
+                                                 {"baseColorTexture", {{"index", 0}, {"extensions", {{"KHR_texture_transform", transform}}}}}};
+  spec_gloss["extensions"]["KHR_materials_pbrSpecularGlossiness"] = {{"diffuseFactor", {0.9, 0.8, 0.7, 1}}, {"diffuseTexture", {{"index", 0}}}};
+  const auto plain = albedo_views(textured_quad(baked, plain_material, false).write("plain.gltf"));
+  size_t covered = 0;
+  for (size_t i = 3; i < plain.size(); i += 4) covered += plain[i] == 255;
+  ASSERT_GT(covered, 2000u) << "the quad is in view";
+  EXPECT_LE(mean_difference(plain, albedo_views(textured_quad(uv, transformed_material, false).write("transformed.gltf"))), 1.0);
+  EXPECT_LE(mean_difference(albedo_views(textured_quad(uv, plain_material, false).write("untransformed.gltf")),
+                            albedo_views(textured_quad(uv, spec_gloss, false).write("spec-gloss-textured.gltf"))), 1.0);
+  EXPECT_LE(mean_difference(plain, albedo_views(textured_quad(baked, plain_material, true).write("byte-colours.gltf"))), 1.0);
+  EXPECT_GT(mean_difference(plain, albedo_views(textured_quad(uv, plain_material, false).write("untransformed2.gltf"))), 3.0)
+      << "the transform changes the picture (the comparisons above can fail)";
 }
 
 TEST(GltfFeatures, SpecularGlossinessDiffuseIsTheBaseColour) {
