@@ -40,11 +40,39 @@ bool is_draco(const json& primitive) {
   return primitive.contains("extensions") && primitive["extensions"].contains("KHR_draco_mesh_compression");
 }
 
+// A spec-gloss material whose diffuse colour (RGB: the albedo) or texture is not also its
+// metal-rough base colour. Exporters that write both (assimp does, for every material, with the
+// opacity in the base colour's alpha only) need no conversion: assimp reads the base colour.
+bool diffuse_differs_from_base_color(const json& gltf) {
+  static const json white = json::array({1.0, 1.0, 1.0, 1.0}), none;
+  auto at = [](const json& j, const char* key) -> const json& {
+    const auto it = j.is_object() ? j.find(key) : j.end();
+    return j.is_object() && it != j.end() ? *it : none;
+  };
+  auto same_rgb = [](const json& a, const json& b) {  // absent: white
+    const json& x = a.is_null() ? white : a;
+    const json& y = b.is_null() ? white : b;
+    if (!x.is_array() || !y.is_array() || x.size() != 4 || y.size() != 4) return x == y;
+    return x[0] == y[0] && x[1] == y[1] && x[2] == y[2];
+  };
+  for (const auto& m : items(gltf, "materials")) {
+    const json& sg = at(at(m, "extensions"), "KHR_materials_pbrSpecularGlossiness");
+    if (sg.is_null()) continue;
+    const json& pbr = at(m, "pbrMetallicRoughness");
+    if (!same_rgb(at(sg, "diffuseFactor"), at(pbr, "baseColorFactor")) ||
+        at(at(sg, "diffuseTexture"), "index") != at(at(pbr, "baseColorTexture"), "index"))
+      return true;
+  }
+  return false;
+}
+
 // True when assimp would misread the file: a converted extension, a skin, or an attribute that
 // is not plain float (core glTF allows normalized integer UVs and colours too).
 bool needs_conversion(const json& gltf) {
-  for (const auto& name : items(gltf, "extensionsUsed"))
-    if (name.is_string() && kConverted.count(name.get<std::string>())) return true;
+  for (const auto& name : items(gltf, "extensionsUsed")) {
+    if (!name.is_string() || !kConverted.count(name.get<std::string>())) continue;
+    if (name.get<std::string>() != "KHR_materials_pbrSpecularGlossiness" || diffuse_differs_from_base_color(gltf)) return true;
+  }
   for (const auto& node : items(gltf, "nodes"))
     if (node.is_object() && node.contains("skin")) return true;
   for (const auto& image : items(gltf, "images"))

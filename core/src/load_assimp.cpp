@@ -267,8 +267,13 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   if (!fs::is_regular_file(path, ec)) throw MeshError(path + ": no such file");
   if (!is_supported_mesh_file(path)) throw MeshError(path + ": unsupported format");
   check_declared_counts(path, lower_extension(path));
-  const std::optional<GltfFile> gltf = check_gltf_structure(path, lower_extension(path));
-  std::optional<PlainGltf> plain = gltf ? plain_gltf(path, *gltf) : std::nullopt;
+  std::vector<std::string> notes;
+  std::optional<PlainGltf> plain;
+  if (const std::optional<GltfFile> gltf = check_gltf_structure(path, lower_extension(path))) {
+    notes = gltf_notes(gltf->json);
+    plain = plain_gltf(path, *gltf);
+    if (plain) notes.insert(notes.end(), plain->notes.begin(), plain->notes.end());
+  }  // the JSON is freed before assimp parses the file again
 
   Assimp::Importer importer;
   auto* io = new ConfinedIOSystem(path);  // owned by the importer
@@ -299,8 +304,7 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   Flattener{scene, options, mesh}.visit(scene->mRootNode, aiMatrix4x4());
   if (mesh.face_count() == 0) throw MeshError(path + ": no triangles in the file");
   validate_mesh(mesh);
-  if (gltf) mesh.notes = gltf_notes(gltf->json);
-  if (plain) mesh.notes.insert(mesh.notes.end(), plain->notes.begin(), plain->notes.end());
+  mesh.notes = std::move(notes);
   if (options.keep_attributes) {
     const fs::path folder = fs::absolute(path).parent_path();
     for (unsigned i = 0; i < scene->mNumMaterials; ++i)
