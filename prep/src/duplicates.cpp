@@ -6,7 +6,7 @@
 namespace edgebench::prep {
 namespace {
 
-// Kept shapes are found by face count and centroid cell: a match lies within 1% of the faces
+// Kept shapes are found by face count and centroid cell: a match lies within 3% of the faces
 // and 2 bins of the centroid (same_shape), so in a cell next to its own when cells are wider.
 constexpr double kFaceShare = 0.03, kMinFaceSlack = 2;
 constexpr double kCellBins = 8;

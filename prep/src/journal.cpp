@@ -8,12 +8,14 @@
 namespace edgebench::prep {
 namespace {
 
-nlohmann::json record_json(const SampleRecord& r) {
+// `with_shape`: the journal keeps the shape for dedupe on resume and merge; samples.jsonl,
+// which users read, does not need it.
+nlohmann::json record_json(const SampleRecord& r, bool with_shape) {
   nlohmann::json j = {{"key", r.key}};
   put_name_field(j, "uid", r.uid);
   put_name_field(j, "path", r.path);
   j.update({{"input", r.input}, {"variant", r.variant}, {"content_hash", r.content_hash}, {"faces", r.faces}});
-  if (!r.shape.empty()) j["shape"] = r.shape;
+  if (with_shape && !r.shape.empty()) j["shape"] = r.shape;
   return j;
 }
 
@@ -25,7 +27,7 @@ std::string journal_line(const JournalEntry& e) {
   nlohmann::json j = {{"shard", e.shard}, {"samples", e.samples}, {"bytes", e.bytes}, {"xxh3", e.xxh3}, {"next_input", e.next_input},
                       {"failure_bytes", e.failure_bytes}, {"failures", e.failures}, {"final", e.final}};
   j["records"] = nlohmann::json::array();
-  for (const auto& r : e.records) j["records"].push_back(record_json(r));
+  for (const auto& r : e.records) j["records"].push_back(record_json(r, true));
   return dump(j) + "\n";
 }
 
@@ -36,7 +38,7 @@ nlohmann::json shard_listing(const JournalEntry& e) {
 }
 
 std::string sample_record_line(const SampleRecord& r, const std::string& shard) {
-  nlohmann::json j = record_json(r);
+  nlohmann::json j = record_json(r, false);
   j["shard"] = shard;
   return dump(j) + "\n";
 }
