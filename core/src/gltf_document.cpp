@@ -22,6 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr uint64_t kMaxDecodedBytes = uint64_t(1) << 30;  // one view after meshopt decoding
+constexpr uint64_t kMaxDataless = uint64_t(1) << 24;      // elements of an accessor without a bufferView
 
 std::string decode_base64(const std::string& text, size_t from) {
   static const auto table = [] {
@@ -269,7 +270,7 @@ std::vector<float> read_accessor(const GltfDocument& doc, size_t index) {
   const int components = accessor_components(a.at("type").get<std::string>());
   const int type = json_number<int>(a.at("componentType"), what + " componentType");
   const bool normalized = a.value("normalized", false);
-  if (!a.contains("bufferView") && count > kMaxDecodedBytes / 4 / components) throw MeshError(what + " count out of range");
+  if (!a.contains("bufferView") && count > kMaxDataless) throw MeshError(what + " count out of range (no bufferView, " + std::to_string(count) + " elements)");
   std::vector<float> out;
   if (a.contains("bufferView")) {
     const ViewBytes view = view_bytes(doc, a["bufferView"]);
