@@ -652,6 +652,27 @@ TEST(GltfFeatures, UnsupportedRequiredExtensionFailsByName) {
   }
 }
 
+// Meshopt views that break the extension's rules (a stride that is not a multiple of 4, a
+// TRIANGLES count that is not whole triangles, bytes that do not decode) fail the input with
+// a reason; libmeshoptimizer's own asserts never see them.
+TEST(GltfFeatures, MalformedMeshoptViewsAreRefusedWithAReason) {
+  for (const json& bad : {json{{"byteStride", 6}, {"count", 1}, {"mode", "ATTRIBUTES"}},
+                          json{{"byteStride", 2}, {"count", 4}, {"mode", "TRIANGLES"}},
+                          json{{"byteStride", 12}, {"count", 3}, {"mode", "ATTRIBUTES"}}}) {
+    GltfBuilder g = quad();
+    json ext = bad;
+    ext["buffer"] = 0, ext["byteOffset"] = 0, ext["byteLength"] = 16;
+    g.j["bufferViews"][0]["extensions"]["EXT_meshopt_compression"] = ext;
+    g.j["extensionsUsed"] = g.j["extensionsRequired"] = {"EXT_meshopt_compression"};
+    try {
+      load_mesh(g.write("bad-meshopt.gltf"));
+      ADD_FAILURE() << bad.dump() << " was read";
+    } catch (const MeshError& e) {
+      EXPECT_NE(std::string(e.what()).find("EXT_meshopt_compression"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(GltfFeatures, QuantizedPositionsWithTheirDequantizingNodeTransform) {
   // KHR_mesh_quantization as gltfpack writes it: unnormalized uint16 positions, a node scale
   // and offset that map them back.

@@ -190,11 +190,14 @@ void decode_meshopt_view(GltfDocument& doc, size_t v, const nlohmann::json& m) {
   if (stride == 0 || stride > 256 || count > kMaxDecodedBytes / stride) throw MeshError(what + ": count x byteStride out of range");
   std::string out(count * stride, '\0');
   const std::string mode = m.value("mode", std::string("ATTRIBUTES")), filter = m.value("filter", std::string("NONE"));
+  // The decoders assert what the extension requires (stride a multiple of 4 for attributes,
+  // whole triangles): checked here, so a hostile file is refused instead of aborting.
   int rc = -1;
-  if (mode == "ATTRIBUTES") rc = meshopt_decodeVertexBuffer(out.data(), count, stride, src, size);
-  else if (mode == "TRIANGLES" && (stride == 2 || stride == 4)) rc = meshopt_decodeIndexBuffer(out.data(), count, stride, src, size);
+  if (mode == "ATTRIBUTES" && stride % 4 == 0) rc = meshopt_decodeVertexBuffer(out.data(), count, stride, src, size);
+  else if (mode == "TRIANGLES" && (stride == 2 || stride == 4) && count % 3 == 0)
+    rc = meshopt_decodeIndexBuffer(out.data(), count, stride, src, size);
   else if (mode == "INDICES" && (stride == 2 || stride == 4)) rc = meshopt_decodeIndexSequence(out.data(), count, stride, src, size);
-  else throw MeshError(what + ": mode " + mode + " with byteStride " + std::to_string(stride) + " is not defined");
+  else throw MeshError(what + ": mode " + mode + " with byteStride " + std::to_string(stride) + " and count " + std::to_string(count) + " is not defined");
   if (rc != 0) throw MeshError(what + " does not decode (meshoptimizer error " + std::to_string(rc) + ")");
   if (filter == "OCTAHEDRAL" && (stride == 4 || stride == 8)) meshopt_decodeFilterOct(out.data(), count, stride);
   else if (filter == "QUATERNION" && stride == 8) meshopt_decodeFilterQuat(out.data(), count, stride);
