@@ -21,6 +21,7 @@
 #include "edgebench/core/load.h"
 #include "edgebench/core/text_file.h"
 #include "edgebench/core/quantize.h"
+#include "edgebench/core/similarity.h"
 #include "edgebench/render/camera.h"
 #include "edgebench/render/render.h"
 #include "edgebench/tokenizer/tokenizer.h"
@@ -222,8 +223,8 @@ Match match_triangles(const std::vector<Triangle>& a, const std::vector<Triangle
 }
 
 double longest_side(const Mesh& m) {
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (size_t i = 0; i < m.positions.size(); ++i) lo[i % 3] = std::min(lo[i % 3], double(m.positions[i])), hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
+  double lo[3], hi[3];
+  bounding_box(m, lo, hi);
   return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
 }
 

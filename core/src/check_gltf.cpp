@@ -14,6 +14,7 @@
 #include "edgebench/core/json_number.h"
 #include "edgebench/core/mesh.h"
 #include "edgebench/core/text_file.h"
+#include "gltf_document.h"
 #include "load_checks.h"
 
 namespace edgebench {
@@ -80,9 +81,7 @@ void check_buffers(const nlohmann::json& gltf, const fs::path& folder, uint64_t 
   if (!gltf.contains("buffers")) return;
   size_t i = 0;
   for (const auto& b : gltf.at("buffers")) {
-    const bool fallback = b.contains("extensions") && (b["extensions"].contains("EXT_meshopt_compression") ||
-                                                       b["extensions"].contains("KHR_meshopt_compression"));
-    if (fallback && !b.contains("uri")) {  // a meshopt fallback buffer need not hold data
+    if (is_meshopt_fallback(b) && !b.contains("uri")) {  // need not hold data
       ++i;
       continue;
     }

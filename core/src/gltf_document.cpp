@@ -71,12 +71,6 @@ std::string read_buffer_file(const std::string& uri, const std::string& path) {
   return read_whole_file(file.string());
 }
 
-bool is_fallback(const nlohmann::json& buffer) {
-  for (const char* name : {"EXT_meshopt_compression", "KHR_meshopt_compression"})
-    if (buffer.contains("extensions") && buffer["extensions"].contains(name)) return true;
-  return false;
-}
-
 // [offset, offset + bytes) of buffer `index`, or MeshError naming `what`.
 const char* buffer_range(const GltfDocument& doc, const nlohmann::json& index, uint64_t offset, uint64_t bytes,
                          const std::string& what) {
@@ -212,6 +206,12 @@ void decode_meshopt_view(GltfDocument& doc, size_t v, const nlohmann::json& m) {
 
 }  // namespace
 
+bool is_meshopt_fallback(const nlohmann::json& buffer) {
+  for (const char* name : {"EXT_meshopt_compression", "KHR_meshopt_compression"})
+    if (buffer.is_object() && buffer.contains("extensions") && buffer["extensions"].contains(name)) return true;
+  return false;
+}
+
 GltfDocument read_gltf_buffers(nlohmann::json json, const std::string& path, std::string bin) {
   GltfDocument doc;
   doc.json = std::move(json);
@@ -223,7 +223,7 @@ GltfDocument read_gltf_buffers(nlohmann::json json, const std::string& path, std
     // A meshopt fallback buffer is read only by views that are decoded instead: its data
     // (gltfpack -cf writes it as a separate file) may be absent.
     std::error_code ec;
-    if (is_fallback(b) && (uri.empty() || (uri.rfind("data:", 0) != 0 && !fs::exists(fs::path(path).parent_path() / percent_decoded(uri), ec))))
+    if (is_meshopt_fallback(b) && (uri.empty() || (uri.rfind("data:", 0) != 0 && !fs::exists(fs::path(path).parent_path() / percent_decoded(uri), ec))))
       data.clear();
     else if (uri.empty() && i == 0) data = std::move(bin);
     else if (uri.empty()) throw MeshError("buffer " + std::to_string(i) + " has no data (no uri, not the GLB's BIN chunk)");
@@ -235,7 +235,7 @@ GltfDocument read_gltf_buffers(nlohmann::json json, const std::string& path, std
       data = read_buffer_file(uri, path);
     }
     const uint64_t declared = json_number<uint64_t>(b.value("byteLength", nlohmann::json(0)), "buffer byteLength");
-    if (!is_fallback(b) && data.size() < declared)
+    if (!is_meshopt_fallback(b) && data.size() < declared)
       throw MeshError("buffer " + std::to_string(i) + " declares " + std::to_string(declared) + " bytes but its data has " + std::to_string(data.size()));
     doc.buffers.push_back(std::move(data));
     ++i;

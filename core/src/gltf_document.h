@@ -15,6 +15,10 @@ struct GltfDocument {
   std::vector<std::string> notes;    // what was converted or ignored, for the sample's metadata
 };
 
+// A buffer that EXT_meshopt_compression (or KHR_) marks as the fallback of compressed views:
+// it need not hold data.
+bool is_meshopt_fallback(const nlohmann::json& buffer);
+
 // Reads the buffers `json` names: the GLB's BIN chunk (`bin`), data: URIs, or files beside
 // `path` (inside its folder only). Throws MeshError for a missing or escaping buffer file.
 GltfDocument read_gltf_buffers(nlohmann::json json, const std::string& path, std::string bin);
