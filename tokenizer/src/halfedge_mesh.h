@@ -53,7 +53,6 @@ struct TraversalScratch {
   std::vector<FaceKey> keyed;
   std::vector<int32_t> component;  // edge-connected component of each face (FaceOrder::MetoCentroid)
   uint32_t components = 0;
-  std::vector<uint32_t> same_direction_pairs;  // per component, between unvisited faces
   std::vector<uint8_t> face_visited, vertex_visited, flipped;
   std::vector<int32_t> stack;
 };

@@ -3,7 +3,7 @@
 // Phases: build_twins -> order_faces -> Walk::run (sub-sequence by sub-sequence).
 #include <algorithm>
 #include <limits>
-#include <optional>
+#include <stdexcept>
 #include <utility>
 
 #include "halfedge_mesh.h"
@@ -194,7 +194,6 @@ class Walk {
     s.face_visited.assign(mesh.face_count(), 0);
     s.vertex_visited.assign(mesh.vertex_count(), 0);
     he_ = HalfEdges{mesh.faces.data(), s.flipped.data()};
-    if (track_same_direction_pairs_) count_same_direction_pairs();
   }
 
   // Every face, sub-sequences started in s.order. Returns the number of sub-sequences.
@@ -207,10 +206,6 @@ class Walk {
   size_t step_limit() const { return step_limit_; }
 
  private:
-  // h and its twin (which must exist) run the same way, as meto pairs them anyway; before any flip.
-  bool same_direction_twin(uint32_t h) const {
-    return mesh_.faces[next_of(h)] != mesh_.faces[prev_of(uint32_t(twin_[h]))];
-  }
   void emit_vertex(uint32_t v) {
     const uint16_t* c = &mesh_.coords[3 * size_t(v)];
     out_.insert(out_.end(), {token::kCoord0 + c[0], token::kCoord0 + c[1], token::kCoord0 + c[2]});
@@ -223,19 +218,7 @@ class Walk {
     s_.vertex_visited[he_.start(c)] = s_.vertex_visited[he_.end(c)] = 1;
     ++subsequences_;
   }
-  void visit_face(uint32_t f) {
-    if (track_same_direction_pairs_)
-      for (uint32_t h = 3 * f; h < 3 * f + 3; ++h)
-        s_.same_direction_pairs[uint32_t(s_.component[f])] -= twin_[h] >= 0 && !done(twin_[h]) && same_direction_twin(h);
-    s_.face_visited[f] = 1;
-  }
-  // s.same_direction_pairs[k] = twin pairs of component k that run the same way (both faces
-  // unvisited: all of them, before the walk).
-  void count_same_direction_pairs() {
-    s_.same_direction_pairs.assign(s_.components, 0);
-    for (uint32_t h = 0; h < 3 * mesh_.face_count(); ++h)
-      if (twin_[h] > int32_t(h) && same_direction_twin(h)) ++s_.same_direction_pairs[uint32_t(s_.component[face_of(h)])];
-  }
+  void visit_face(uint32_t f) { s_.face_visited[f] = 1; }
   // Entering c's face across its twin: the face is flipped when it runs the same way as the twin.
   void enter_face(uint32_t c) {
     const uint32_t o = uint32_t(twin_[c]);
@@ -243,7 +226,6 @@ class Walk {
     emit_vertex(he_.opposite(c));
   }
   bool right_loop_shorter(uint32_t right, uint32_t left) const;
-  std::optional<bool> right_loop_shorter_consistent(uint32_t right, uint32_t left) const;
   // The sub-sequence from start half-edge c, deferred S branches included.
   void traverse_from(uint32_t c);
 
@@ -254,81 +236,58 @@ class Walk {
   const int32_t* twin_;
   size_t step_limit_;
   HalfEdges he_{};
-  // meto's loop measure has a faster form where no same-direction pair is left (see below).
-  bool track_same_direction_pairs_ = policy_.shorter_loop_first;
   size_t subsequences_ = 0;
 };
 
 // Walks one border loop of the unvisited region, one border edge per advance(), as meto
 // measures loops. Every half-edge it visits lies in an unvisited face, and only visited faces
-// are ever flipped, so it steps with the plain next/previous. meto can loop forever on some
-// inconsistently oriented regions; past a bound that no terminating walk reaches we call the
-// loop unbounded.
+// are ever flipped, so it steps with the plain next/previous.
 class LoopWalker {
  public:
   LoopWalker(const Walk& walk, uint32_t start, bool forward) : w_(walk), start_(start), cur_(start), forward_(forward) {}
-  bool running() const { return state_ == State::Running; }
-  bool closed() const { return state_ == State::Closed; }
-  bool unbounded() const { return state_ == State::Unbounded; }
+  bool closed() const { return closed_; }
   bool at(uint32_t h) const { return cur_ == h; }
-  size_t length() const { return length_; }
   void advance() {
-    ++length_;
     cur_ = step(cur_);
     while (w_.crossable(cur_)) {
       cur_ = step(uint32_t(w_.twin(cur_)));
-      if (++steps_ > w_.step_limit()) return void(state_ = State::Unbounded);
+      if (++steps_ > w_.step_limit()) throw std::logic_error("meto loop walk did not close: twins are not symmetric");
     }
-    if (++steps_ > w_.step_limit()) return void(state_ = State::Unbounded);
-    if (cur_ == start_) state_ = State::Closed;
+    closed_ = cur_ == start_;
   }
 
  private:
-  enum class State { Running, Closed, Unbounded };
   uint32_t step(uint32_t h) const { return forward_ ? next_of(h) : prev_of(h); }
   const Walk& w_;
   uint32_t start_, cur_;
   bool forward_;
-  size_t length_ = 0, steps_ = 0;
-  State state_ = State::Running;
+  bool closed_ = false;
+  size_t steps_ = 0;
 };
 
-// meto's S rule: whether the loop ahead on the N side is shorter than the one on the P side
-// (an unbounded loop is longer than any other). Both are walked in step, so the cost is twice
-// the shorter loop, not the sum of both.
+// meto's S rule: whether the border loop through `right`, walked forward, is shorter than the
+// one through `left`, walked backward (equal: not shorter). meto walks both loops whole; three
+// walks in step give the same answer, because every loop is a cycle, whatever the winding:
+// - A forward walk moves from half-edge y (in an unvisited face) to next(twin(y)) when y's twin
+//   lies in an unvisited face, else to next(y). Twins are symmetric (build_twins pairs two
+//   half-edges with each other), so two half-edges never move to the same one: next(twin(y)) =
+//   next(z) would make z = twin(y) a half-edge whose twin y is unvisited, which z is not. A
+//   one-to-one map of the finite half-edges of unvisited faces cycles back to where it began:
+//   every loop closes within 3F steps (more is a bug: the walker throws).
+// - Walking backward retraces the same moves in reverse, so the backward loop through left is
+//   its forward cycle the other way round, with the same length.
+// So right's cycle walked both ways meets left after the shorter way between them, if they
+// share a cycle (equal lengths); otherwise the first walk to close is on the shorter cycle.
+// Cost: three times the shorter of the way between the starts and the shorter loop; meto's is
+// the sum of both loops.
 bool Walk::right_loop_shorter(uint32_t right, uint32_t left) const {
-  if (const auto answer = right_loop_shorter_consistent(right, left)) return *answer;
-  LoopWalker r(*this, right, true), l(*this, left, false);
-  while (r.running() && l.running()) {
-    r.advance();
-    l.advance();
-  }
-  if (r.closed()) return !l.closed() || r.length() < l.length();
-  if (!r.running() || l.closed()) return false;  // r unbounded, or longer than l
-  while (r.running()) r.advance();  // l is unbounded: r is shorter if it closes at all
-  return r.closed();
-}
-
-// The same answer while every twin pair between unvisited faces of this component (the walks
-// never leave it) runs in opposite directions:
-// there the backward step undoes the forward one, so each loop is a cycle walked either way
-// round, and a walk that meets the other start shows both starts on one loop (equal lengths:
-// not shorter). Each start is walked both ways, so the cost is four times the shorter way
-// between them (one loop) or the shorter loop (two), where meto walks both loops whole. Empty,
-// to fall back on meto's own measure, while a same-direction pair remains or at the step bound.
-std::optional<bool> Walk::right_loop_shorter_consistent(uint32_t right, uint32_t left) const {
-  if (!track_same_direction_pairs_ || s_.same_direction_pairs[uint32_t(s_.component[face_of(right)])] > 0)
-    return std::nullopt;
-  LoopWalker r(*this, right, true), r_back(*this, right, false), l(*this, left, false), l_fwd(*this, left, true);
+  LoopWalker r(*this, right, true), r_back(*this, right, false), l(*this, left, false);
   for (;;) {
     r.advance();
     r_back.advance();
     l.advance();
-    l_fwd.advance();
-    if (r.unbounded() || r_back.unbounded() || l.unbounded() || l_fwd.unbounded()) return std::nullopt;
-    if (r.at(left) || r_back.at(left) || l.at(right) || l_fwd.at(right)) return false;
-    const bool r_closed = r.closed() || r_back.closed(), l_closed = l.closed() || l_fwd.closed();
-    if (r_closed || l_closed) return r_closed && !l_closed;
+    if (r.at(left) || r_back.at(left)) return false;
+    if (r.closed() || l.closed()) return !l.closed();
   }
 }
 
