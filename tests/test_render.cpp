@@ -898,12 +898,13 @@ TEST(RenderTexture, AHugeDeclaredTextureIsRefused) {
 }
 
 
-// Tiles no triangle's projected box reaches are not traced. The same objects with a triangle
-// behind the camera (which turns the skipping off: its projection is unbounded, and it widens
-// the traced area to the whole image) give the same images, byte for byte: the skipped rays
-// would all have missed. A sphere and two far-apart slivers leave most tiles of the object's
-// box empty.
-TEST(RenderTiles, SkippedTilesChangeNoPixel) {
+// Ray packets whose pixels no triangle's projection reaches are not traced. The same objects
+// with a triangle behind the camera (which turns the skipping off: its projection is unbounded,
+// and it widens the traced area to the whole image) give the same images, byte for byte: the
+// skipped rays would all have missed, and the traced packets are the same. A sphere and two
+// far-apart slivers leave most pixels of the object's box empty; the sample counts give
+// packets of 16, 5, 4 and 1 pixels.
+TEST(RenderTiles, SkippedPacketsChangeNoPixel) {
   Mesh m = sphere(0.2f, 12, 16);
   const uint32_t n = uint32_t(m.vertex_count());
   m.positions.insert(m.positions.end(), {-0.5f, 0, -0.5f, -0.49f, 0, -0.5f, 0.5f, 0, 0.5f, 0.5f, 0, -0.5f, 0.5f, 0.01f, -0.49f, -0.5f, 0, 0.5f});
@@ -914,8 +915,11 @@ TEST(RenderTiles, SkippedTilesChangeNoPixel) {
   behind.faces.insert(behind.faces.end(), {b, b + 1, b + 2});
   const ObjectScene skipping(std::move(m), nullptr), full(std::move(behind), nullptr);
   for (const Camera& c : {camera_at(0, -2.6, 0, 96), camera_at(0.3, -2.5, 0.6, 96)}) {
-    for (int spp : {1, 4}) {
-      const ViewImages a = skipping.render(c, {spp, false, 3}), f = full.render(c, {spp, false, 3});
+    for (int spp : {1, 3, 4, 16}) {
+      RenderTimes skipped, traced;
+      const ViewImages a = skipping.render(c, {spp, false, 3}, &skipped), f = full.render(c, {spp, false, 3}, &traced);
+      EXPECT_EQ(traced.rays, int64_t(c.width) * c.height * (spp + 1));
+      EXPECT_LT(skipped.rays, traced.rays / 4) << "most packets are out of the objects' reach";
       EXPECT_EQ(a.color, f.color);
       EXPECT_EQ(a.albedo, f.albedo);
       EXPECT_EQ(a.normal_depth, f.normal_depth);

@@ -128,7 +128,8 @@ struct ExrWriter {
     const size_t n = e->packed_bytes, half = (n + 1) / 2;
     self->predicted.resize(n);
     uint8_t* out = self->predicted.data();
-    for (size_t i = 0; i < n; ++i) out[(i & 1) ? half + i / 2 : i / 2] = in[i];
+    for (size_t j = 0; j < half; ++j) out[j] = in[2 * j];  // two plain loops: they vectorize
+    for (size_t j = 0; j < n / 2; ++j) out[half + j] = in[2 * j + 1];
     for (size_t i = n; i-- > 1;) out[i] = uint8_t(out[i] - out[i - 1] + 128);
     self->compressed.clear();
     try {

@@ -234,6 +234,7 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   }
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.trace_s = times.trace_ns * 1e-9, summary.shade_s = times.shade_ns * 1e-9, summary.encode_s = times.encode_ns * 1e-9;
+  summary.rays = times.rays;
   return summary;
 }
 

@@ -89,20 +89,27 @@ Vec camera_to_world(const Camera& c, double a, double b, double d) {
 // hit distance t is then the planar depth.
 Vec ray_direction(const Camera& c, double u, double v) { return camera_to_world(c, (u - c.cx) / c.fx, (v - c.cy) / c.fy, 1); }
 
-// What every tile of one view shares.
+// What every tile of one view shares. Rays are traced in fixed packets, so that a hit never
+// depends on which other rays are traced (Embree breaks ties between triangles sharing an
+// edge by the packet's traversal order): the jittered samples of `group` consecutive pixels of
+// a tile row (16 rays where spp divides 16), and the centre rays of a tile row. A packet none of
+// whose pixels a triangle can reach (`coverage`) is not traced: its rays would all miss.
 struct ViewSetup {
   const Camera& cam;
   const RenderOptions& options;
   PixelRect rect;
   int tiles_x, stratified, rays;  // rays per pixel: spp jittered + 1 through the centre (normal, depth)
+  int group;                      // pixels whose samples share packets
+  const uint8_t* coverage;        // per pixel of rect, row-major: a triangle may reach it
   float origin[3];
   Vec lights[2];                  // unit, world frame
 
-  ViewSetup(const Camera& c, const RenderOptions& o, PixelRect r) : cam(c), options(o), rect(r) {
+  ViewSetup(const Camera& c, const RenderOptions& o, PixelRect r, const uint8_t* cover) : cam(c), options(o), rect(r), coverage(cover) {
     tiles_x = (rect.x1 - rect.x0 + kTile - 1) / kTile;
     const int grid = int(std::lround(std::sqrt(double(o.spp))));
     stratified = grid * grid == o.spp ? grid : 0;
     rays = o.spp + 1;
+    group = std::max(1, 16 / o.spp);
     for (int k = 0; k < 3; ++k) origin[k] = float(c.origin[k]);
     for (int i = 0; i < 2; ++i) {
       const float* l = kLights[i];
@@ -117,26 +124,51 @@ struct Tile {
   int x0, y0, x1, y1;
   std::vector<Vec> dirs;  // per pixel (row-major within kTile x kTile), per ray
   std::vector<Hit> hits;
+  uint8_t samples_traced[kTile * kTile];  // per pixel: its group's sample packets are traced
+  uint8_t centres_traced[kTile];          // per row: its centre packet is traced
   size_t at(int x, int y, int ray, int rays) const { return size_t((y - y0) * kTile + (x - x0)) * rays + ray; }
+  size_t pixel(int x, int y) const { return size_t((y - y0) * kTile + (x - x0)); }
 };
 
-// Ray directions of a tile: spp jittered samples (stratified on a k x k grid when spp = k^2,
-// else uniform in the pixel), then the pixel centre. The jitter of a pixel is seeded by
-// (seed, pixel), so images do not depend on how pixels are split among threads. The grid cell
-// is counted, not divided out: an integer division per sample was a fifth of this loop.
+// Which packets of the tile are traced (ViewSetup). Returns whether any is.
+bool choose_packets(const ViewSetup& v, Tile& t) {
+  const int width = v.rect.x1 - v.rect.x0;
+  bool any = false;
+  for (int y = t.y0; y < t.y1; ++y) {
+    const uint8_t* row = v.coverage + size_t(y - v.rect.y0) * width - v.rect.x0;
+    bool row_traced = false;
+    for (int x = t.x0; x < t.x1; x += v.group) {
+      const int end = std::min(x + v.group, t.x1);
+      const bool traced = std::find(row + x, row + end, uint8_t(1)) != row + end;
+      for (int i = x; i < end; ++i) t.samples_traced[t.pixel(i, y)] = traced;
+      row_traced |= traced;
+    }
+    t.centres_traced[y - t.y0] = row_traced;
+    any |= row_traced;
+  }
+  return any;
+}
+
+// Ray directions of the tile's traced packets: spp jittered samples (stratified on a k x k
+// grid when spp = k^2, else uniform in the pixel), then the pixel centre. The jitter of a pixel
+// is seeded by (seed, pixel), so images do not depend on how pixels are split among threads.
+// The grid cell is counted, not divided out: an integer division per sample was a fifth of
+// this loop.
 void make_rays(const ViewSetup& v, Tile& t) {
   const int spp = v.options.spp, grid = v.stratified;
   const double cell = grid > 0 ? 1.0 / grid : 1.0;
   for (int y = t.y0; y < t.y1; ++y)
     for (int x = t.x0; x < t.x1; ++x) {
-      Random r(v.options.seed ^ (uint64_t(y) * uint64_t(v.cam.width) + uint64_t(x)) * 0x9E3779B97F4A7C15ull);
+      if (!t.centres_traced[y - t.y0]) break;
       Vec* dirs = &t.dirs[t.at(x, y, 0, v.rays)];
+      dirs[spp] = ray_direction(v.cam, x + 0.5, y + 0.5);
+      if (!t.samples_traced[t.pixel(x, y)]) continue;
+      Random r(v.options.seed ^ (uint64_t(y) * uint64_t(v.cam.width) + uint64_t(x)) * 0x9E3779B97F4A7C15ull);
       for (int s = 0, cx = 0, cy = 0; s < spp; ++s) {
         const double dx = r.uniform(), dy = r.uniform();
         dirs[s] = grid > 0 ? ray_direction(v.cam, x + (cx + dx) * cell, y + (cy + dy) * cell) : ray_direction(v.cam, x + dx, y + dy);
         if (grid > 0 && ++cx == grid) cx = 0, ++cy;
       }
-      dirs[spp] = ray_direction(v.cam, x + 0.5, y + 0.5);
     }
 }
 
@@ -147,6 +179,7 @@ struct ObjectScene::Impl {
   EmbreeScene bvh;
   TextureSet textures;
   std::vector<Vec> face_normals;  // unit, counter-clockwise; zero for degenerate faces
+  std::vector<Vec> flat_albedo;   // per face: its one colour, or x < 0 when texture or vertex colours vary it
   double bmin[3], bmax[3];
 
   Impl(Mesh m, std::vector<std::string>* warnings) : mesh(std::move(m)), bvh(mesh), textures(mesh, warnings) {
@@ -160,6 +193,19 @@ struct ObjectScene::Impl {
       const float len = length(n);
       face_normals[f] = len > 0 ? Vec{n.x / len, n.y / len, n.z / len} : Vec{0, 0, 0};
     }
+    flat_albedo.resize(mesh.face_count());
+    for (size_t f = 0; f < mesh.face_count(); ++f) flat_albedo[f] = flat_color(f);
+  }
+
+  // The albedo of face f where it does not vary over the face (base_color's result at any
+  // hit), else {-1, -1, -1}.
+  Vec flat_color(size_t f) const {
+    const size_t material = f < mesh.face_material.size() ? mesh.face_material[f] : mesh.materials.size();
+    if (!mesh.colors.empty() || (material < mesh.materials.size() && textures.has_texture(material) && !mesh.uvs.empty()))
+      return {-1, -1, -1};
+    float rgb[3];
+    base_color(Hit{unsigned(f)}, rgb);
+    return {rgb[0], rgb[1], rgb[2]};
   }
 
   Vec corner(size_t f, int k) const {
@@ -199,8 +245,8 @@ struct ObjectScene::Impl {
     return d;
   }
 
-  std::vector<uint8_t> touched_tiles(const Camera& c, const PixelRect& rect, int tiles_x, int tiles_y) const;
-  void trace(const ViewSetup& v, Tile& t) const;
+  std::vector<uint8_t> coverage(const Camera& c, const PixelRect& rect) const;
+  size_t trace(const ViewSetup& v, Tile& t) const;
   void resolve(const ViewSetup& v, const Tile& t, ViewImages& img) const;
 
   // Two-sided shading of one sample; `normal` is the face normal turned toward the camera.
@@ -210,8 +256,11 @@ struct ObjectScene::Impl {
     const bool back = dot(n, dir) > 0;
     if (back) n = {-n.x, -n.y, -n.z};
     // The preview shows geometry and orientation: flat grey fronts, tinted backs, no texture.
+    const Vec& flat = flat_albedo[h.face];
     if (o.preview)
       for (int c = 0; c < 3; ++c) albedo[c] = back ? kBackTint[c] : 0.8f;
+    else if (flat.x >= 0)
+      albedo[0] = flat.x, albedo[1] = flat.y, albedo[2] = flat.z;
     else
       base_color(h, albedo);
     float light = kAmbient;
@@ -230,47 +279,86 @@ const double* ObjectScene::bbox_max() const { return impl_->bmax; }
 
 
 
-// Which tiles of `rect` some triangle's projected bounding box (plus a pixel) overlaps: a ray
-// through any other tile misses every triangle, so it need not be traced and the images are
-// the same bytes. All tiles when a vertex is not in front of the camera (its projection is
-// unbounded). Cost: one projection per vertex and one box per face, per view.
-std::vector<uint8_t> ObjectScene::Impl::touched_tiles(const Camera& c, const PixelRect& rect, int tiles_x, int tiles_y) const {
-  std::vector<uint8_t> touched(size_t(tiles_x) * size_t(tiles_y), 0);
+// Which pixels of `rect` a triangle may reach: those within 1.5 pixels (in x and y) of a
+// face's projection, half a pixel for the samples' spread and one of slack for rounding
+// (Embree intersects in float). A ray through any other pixel misses every triangle, so its
+// packet need not be traced and the images are the same bytes. All pixels when a vertex is not
+// in front of the camera (its projection is unbounded). Cost: one projection per vertex and
+// three edge tests per pixel of each face's grown bounding box, per view.
+std::vector<uint8_t> ObjectScene::Impl::coverage(const Camera& c, const PixelRect& rect) const {
+  constexpr double kReach = 1.5;
+  const int width = rect.x1 - rect.x0, height = rect.y1 - rect.y0;
+  std::vector<uint8_t> mask(size_t(width) * size_t(height), 0);
   std::vector<double> uv(2 * mesh.vertex_count());
   for (size_t i = 0; i < mesh.vertex_count(); ++i) {
     const double p[3] = {mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]};
-    if (!project(c, p, uv[2 * i], uv[2 * i + 1])) return std::vector<uint8_t>(touched.size(), 1);
+    if (!project(c, p, uv[2 * i], uv[2 * i + 1])) return std::vector<uint8_t>(mask.size(), 1);
   }
   for (size_t f = 0; f < mesh.face_count(); ++f) {
-    double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
+    const double* q[3];
+    for (int k = 0; k < 3; ++k) q[k] = &uv[2 * size_t(mesh.faces[3 * f + k])];
+    const double u0 = std::min({q[0][0], q[1][0], q[2][0]}), u1 = std::max({q[0][0], q[1][0], q[2][0]});
+    const double v0 = std::min({q[0][1], q[1][1], q[2][1]}), v1 = std::max({q[0][1], q[1][1], q[2][1]});
+    const int x0 = int(std::clamp(std::floor(u0 - kReach), double(rect.x0), double(rect.x1)));
+    const int x1 = int(std::clamp(std::ceil(u1 + kReach), double(rect.x0), double(rect.x1)));
+    const int y0 = int(std::clamp(std::floor(v0 - kReach), double(rect.y0), double(rect.y1)));
+    const int y1 = int(std::clamp(std::ceil(v1 + kReach), double(rect.y0), double(rect.y1)));
+    // Edge k: e(x, y) = a x + b y + c, >= 0 inside; a point within kReach of the pixel centre
+    // in x and y moves e by at most kReach (|a| + |b|).
+    const double area = (q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[1][1] - q[0][1]) * (q[2][0] - q[0][0]);
+    const double side = area > 0 ? 1 : area < 0 ? -1 : 0;  // 0: edge-on, the whole box is kept
+    double a[3], b[3], e0[3], slack[3];
     for (int k = 0; k < 3; ++k) {
-      const double* w = &uv[2 * size_t(mesh.faces[3 * f + k])];
-      u0 = std::min(u0, w[0]), u1 = std::max(u1, w[0]), v0 = std::min(v0, w[1]), v1 = std::max(v1, w[1]);
+      const double* p = q[k];
+      const double* n = q[(k + 1) % 3];
+      a[k] = side * (p[1] - n[1]), b[k] = side * (n[0] - p[0]);
+      e0[k] = side * (p[0] * n[1] - p[1] * n[0]);
+      slack[k] = kReach * (std::abs(a[k]) + std::abs(b[k]));
     }
-    const double tx0 = std::floor((u0 - 1 - rect.x0) / kTile), tx1 = std::floor((u1 + 1 - rect.x0) / kTile);
-    const double ty0 = std::floor((v0 - 1 - rect.y0) / kTile), ty1 = std::floor((v1 + 1 - rect.y0) / kTile);
-    if (tx1 < 0 || ty1 < 0 || tx0 >= tiles_x || ty0 >= tiles_y) continue;
-    for (int ty = int(std::max(ty0, 0.0)); ty <= int(std::min(ty1, double(tiles_y - 1))); ++ty)
-      for (int tx = int(std::max(tx0, 0.0)); tx <= int(std::min(tx1, double(tiles_x - 1))); ++tx) touched[size_t(ty) * tiles_x + tx] = 1;
+    for (int y = y0; y < y1; ++y) {
+      uint8_t* row = &mask[size_t(y - rect.y0) * width - rect.x0];
+      for (int x = x0; x < x1; ++x) {
+        bool reached = true;
+        for (int k = 0; k < 3; ++k) reached &= a[k] * (x + 0.5) + b[k] * (y + 0.5) + e0[k] >= -slack[k];
+        row[x] |= uint8_t(reached);
+      }
+    }
   }
-  return touched;
+  return mask;
 }
 
-// Packets of 16: ray s of the 16 pixels of a tile row (coherent rays; 16 lanes, AVX-512 wide).
-void ObjectScene::Impl::trace(const ViewSetup& v, Tile& t) const {
-  for (int y = t.y0; y < t.y1; ++y)
-    for (int x = t.x0; x < t.x1; x += 16)
-      for (int s = 0; s < v.rays; ++s) {
-        const int count = std::min(16, t.x1 - x);
-        float dir[16][3], u[16], w[16], hit_t[16];
-        unsigned face[16];
-        for (int i = 0; i < count; ++i) {
-          const Vec& d = t.dirs[t.at(x + i, y, s, v.rays)];
-          dir[i][0] = d.x, dir[i][1] = d.y, dir[i][2] = d.z;
-        }
-        bvh.intersect16(v.origin, dir, count, face, u, w, hit_t);
-        for (int i = 0; i < count; ++i) t.hits[t.at(x + i, y, s, v.rays)] = {face[i], u[i], w[i], hit_t[i]};
-      }
+// Sample packets, then the row's centre packet (ViewSetup): 16 rays each where the group fills
+// them. At 16 spp a sample packet is one pixel's samples, the most coherent rays there are
+// (16 lanes, AVX-512 wide). Returns the number of rays traced.
+size_t ObjectScene::Impl::trace(const ViewSetup& v, Tile& t) const {
+  float dir[16][3], u[16], w[16], hit_t[16];
+  unsigned face[16];
+  size_t ray[16];
+  int count = 0;
+  size_t traced = 0;
+  auto flush = [&] {
+    traced += size_t(count);
+    for (int i = 0; i < count; ++i) dir[i][0] = t.dirs[ray[i]].x, dir[i][1] = t.dirs[ray[i]].y, dir[i][2] = t.dirs[ray[i]].z;
+    bvh.intersect16(v.origin, dir, count, face, u, w, hit_t);
+    for (int i = 0; i < count; ++i) t.hits[ray[i]] = {face[i], u[i], w[i], hit_t[i]};
+    count = 0;
+  };
+  auto add = [&](size_t r) {
+    ray[count++] = r;
+    if (count == 16) flush();
+  };
+  for (int y = t.y0; y < t.y1; ++y) {
+    if (!t.centres_traced[y - t.y0]) continue;
+    for (int x = t.x0; x < t.x1; x += v.group) {
+      if (!t.samples_traced[t.pixel(x, y)]) continue;
+      for (int i = x; i < std::min(x + v.group, t.x1); ++i)
+        for (int s = 0; s < v.options.spp; ++s) add(t.at(i, y, s, v.rays));
+      if (count > 0) flush();
+    }
+    for (int x = t.x0; x < t.x1; ++x) add(t.at(x, y, v.options.spp, v.rays));
+    if (count > 0) flush();
+  }
+  return traced;
 }
 
 // Colour and albedo: the mean of the covered samples (straight alpha); normal and depth: the
@@ -296,6 +384,7 @@ void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& i
   const int spp = v.options.spp;
   for (int y = t.y0; y < t.y1; ++y)
     for (int x = t.x0; x < t.x1; ++x) {
+      if (!t.samples_traced[t.pixel(x, y)]) continue;  // no triangle near: background
       const size_t base = t.at(x, y, 0, v.rays), p = size_t(y) * v.cam.width + x;
       float color[3] = {0, 0, 0}, albedo[3] = {0, 0, 0};
       int covered = 0;
@@ -329,24 +418,25 @@ ViewImages ObjectScene::render(const Camera& cam, const RenderOptions& o, Render
   img.color.assign(4 * pixels, 0), img.albedo.assign(4 * pixels, 0), img.normal_depth.assign(4 * pixels, 0.0f);
   const PixelRect rect = projected_bbox(cam, impl_->bmin, impl_->bmax);
   if (rect.x1 <= rect.x0 || rect.y1 <= rect.y0) return img;
-  const ViewSetup v(cam, o, rect);
+  const std::vector<uint8_t> coverage = impl_->coverage(cam, rect);
+  const ViewSetup v(cam, o, rect, coverage.data());
   const int tiles_y = (rect.y1 - rect.y0 + kTile - 1) / kTile, tiles = v.tiles_x * tiles_y;
-  const std::vector<uint8_t> touched = impl_->touched_tiles(cam, rect, v.tiles_x, tiles_y);
   tbb::parallel_for(0, tiles, [&](int index) {
-    if (!touched[size_t(index)]) return;  // every ray would miss: the tile stays background
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
     thread_local Tile t;  // its buffers grow once per thread, not once per tile
     t.x0 = rect.x0 + (index % v.tiles_x) * kTile, t.y0 = rect.y0 + (index / v.tiles_x) * kTile;
     t.x1 = std::min(t.x0 + kTile, rect.x1), t.y1 = std::min(t.y0 + kTile, rect.y1);
+    if (!choose_packets(v, t)) return;  // every ray would miss: the tile stays background
     t.dirs.resize(size_t(kTile) * kTile * v.rays);  // every entry a tile uses is written by make_rays and trace
     t.hits.resize(t.dirs.size());
     make_rays(v, t);
-    impl_->trace(v, t);
+    const size_t rays = impl_->trace(v, t);
     const auto t1 = Clock::now();
     impl_->resolve(v, t, img);
     if (times) {
       times->trace_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+      times->rays += int64_t(rays);
       times->shade_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t1).count();
     }
   });

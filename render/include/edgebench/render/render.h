@@ -36,6 +36,7 @@ struct ViewImages {
 // Time spent per phase in nanoseconds, summed over threads (so it can exceed wall time).
 struct RenderTimes {
   std::atomic<int64_t> trace_ns{0}, shade_ns{0}, encode_ns{0};
+  std::atomic<int64_t> rays{0};  // traced (packets no triangle can reach are not)
 };
 
 // One object ready to render: its BVH and textures. Thread-safe: render views concurrently.
