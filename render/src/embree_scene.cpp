@@ -49,56 +49,40 @@ EmbreeScene::EmbreeScene(const Mesh& mesh) {
 
 EmbreeScene::~EmbreeScene() { rtcReleaseScene(scene_); }
 
-bool EmbreeScene::intersect(const float org[3], const float dir[3], unsigned& face, float& u, float& v, float& t) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  rh.ray.org_x = org[0], rh.ray.org_y = org[1], rh.ray.org_z = org[2];
-  rh.ray.dir_x = dir[0], rh.ray.dir_y = dir[1], rh.ray.dir_z = dir[2];
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = std::numeric_limits<float>::infinity();
-  rh.ray.time = 0.0f;
-  rh.ray.mask = ~0u;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(scene_, &context, &rh);
-  // Embree 3 reports some rays through an edge or vertex exactly (pixel centres on the image
-  // diagonals of the top and bottom views) as hits at t = 0, also in robust mode, single or
-  // packet: no surface in front of the camera lies there, so it is a miss (the pixel then takes
-  // its depth from a covered sample, render_view.cpp).
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || !(rh.ray.tfar > 0)) return false;
-  face = rh.hit.primID, u = rh.hit.u, v = rh.hit.v, t = rh.ray.tfar;
-  return true;
-}
-
-void EmbreeScene::intersect16(const float org[3], const float (*dir)[3], int count, unsigned face[16], float u[16], float v[16],
-                             float t[16]) const {
+// The fields Embree reads but never writes are set once per thread.
+void EmbreeScene::intersect16(const float org[3], Packet& p, int count) const {
+  thread_local struct Rays {
+    alignas(64) RTCRayHit16 rh;
+    Rays() {
+      for (int i = 0; i < 16; ++i) {
+        rh.ray.tnear[i] = 0.0f, rh.ray.time[i] = 0.0f;
+        rh.ray.mask[i] = ~0u, rh.ray.id[i] = unsigned(i), rh.ray.flags[i] = 0;
+      }
+    }
+  } rays;
+  RTCRayHit16& rh = rays.rh;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) int valid[16];
-  alignas(64) RTCRayHit16 rh;
   for (int i = 0; i < 16; ++i) {
+    const int lane = i < count ? i : 0;
     valid[i] = i < count ? -1 : 0;
-    const float* d = dir[i < count ? i : 0];
     rh.ray.org_x[i] = org[0], rh.ray.org_y[i] = org[1], rh.ray.org_z[i] = org[2];
-    rh.ray.dir_x[i] = d[0], rh.ray.dir_y[i] = d[1], rh.ray.dir_z[i] = d[2];
-    rh.ray.tnear[i] = 0.0f;
+    rh.ray.dir_x[i] = p.dir_x[lane], rh.ray.dir_y[i] = p.dir_y[lane], rh.ray.dir_z[i] = p.dir_z[lane];
     rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
-    rh.ray.time[i] = 0.0f;
-    rh.ray.mask[i] = ~0u;
-    rh.ray.id[i] = unsigned(i);
-    rh.ray.flags[i] = 0;
     rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
   }
   rtcIntersect16(valid, scene_, &context, &rh);
   for (int i = 0; i < count; ++i) {
     const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-    face[i] = rh.hit.primID[i], u[i] = rh.hit.u[i], v[i] = rh.hit.v[i], t[i] = hit ? rh.ray.tfar[i] : -1.0f;
-    if (!(t[i] > 0)) t[i] = -1.0f;  // see intersect()
+    p.face[i] = rh.hit.primID[i], p.u[i] = rh.hit.u[i], p.v[i] = rh.hit.v[i], p.t[i] = hit ? rh.ray.tfar[i] : -1.0f;
+    // Embree 3 reports some rays through an edge or vertex exactly (pixel centres on the image
+    // diagonals of the top and bottom views) as hits at t = 0, also in robust mode, single or
+    // packet: no surface in front of the camera lies there, so it is a miss (the pixel then
+    // takes its depth from a covered sample, render_view.cpp).
+    if (!(p.t[i] > 0)) p.t[i] = -1.0f;
   }
 }
 

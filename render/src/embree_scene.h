@@ -15,14 +15,16 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  // Nearest hit along org + t dir, t in (0, inf). Returns false on a miss; otherwise the face
-  // and the barycentrics (u, v) of its 2nd and 3rd corners and t.
-  bool intersect(const float org[3], const float dir[3], unsigned& face, float& u, float& v, float& t) const;
-
-  // Sixteen rays from one origin as a packet (coherent camera rays: packets of 8 trace about
-  // twice as fast as single rays, 16 another ~10% on AVX-512).
-  // Lanes i < count are traced; t[i] < 0 marks a miss.
-  void intersect16(const float org[3], const float (*dir)[3], int count, unsigned face[16], float u[16], float v[16], float t[16]) const;
+  // Sixteen rays from one origin, lanes 0..count-1 (coherent camera rays: packets of 8 trace
+  // about twice as fast as single rays, 16 another ~10% on AVX-512). The caller fills the
+  // directions; intersect16 the nearest hits along org + t dir, t in (0, inf): t[i] < 0 marks a
+  // miss, else the face, the barycentrics (u, v) of its 2nd and 3rd corners and t.
+  struct Packet {
+    alignas(64) float dir_x[16], dir_y[16], dir_z[16];
+    unsigned face[16];
+    float u[16], v[16], t[16];
+  };
+  void intersect16(const float org[3], Packet& p, int count) const;
 
  private:
   RTCScene scene_ = nullptr;

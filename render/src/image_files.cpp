@@ -128,9 +128,12 @@ struct ExrWriter {
     const size_t n = e->packed_bytes, half = (n + 1) / 2;
     self->predicted.resize(n);
     uint8_t* out = self->predicted.data();
-    for (size_t j = 0; j < half; ++j) out[j] = in[2 * j];  // two plain loops: they vectorize
-    for (size_t j = 0; j < n / 2; ++j) out[half + j] = in[2 * j + 1];
-    for (size_t i = n; i-- > 1;) out[i] = uint8_t(out[i] - out[i - 1] + 128);
+    // Split and difference in one pass, as plain loops over the input (they vectorize): out[j]
+    // = split[j] - split[j - 1] + 128 with split = in[0], in[2], ..., in[1], in[3], ...
+    if (n > 0) out[0] = in[0];
+    for (size_t j = 1; j < half; ++j) out[j] = uint8_t(in[2 * j] - in[2 * j - 2] + 128);
+    if (n > 1) out[half] = uint8_t(in[1] - in[2 * (half - 1)] + 128);
+    for (size_t k = 1; k < n / 2; ++k) out[half + k] = uint8_t(in[2 * k + 1] - in[2 * k - 1] + 128);
     self->compressed.clear();
     try {
       append_zlib(out, n, self->compressed);

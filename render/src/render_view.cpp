@@ -183,6 +183,9 @@ struct ObjectScene::Impl {
   double bmin[3], bmax[3];
 
   Impl(Mesh m, std::vector<std::string>* warnings) : mesh(std::move(m)), bvh(mesh), textures(mesh, warnings) {
+    // The loader gives white to meshes without vertex colours: multiplying by an interpolated
+    // 1 would only add rounding (and a third of the shading time).
+    if (std::all_of(mesh.colors.begin(), mesh.colors.end(), [](float c) { return c == 1.0f; })) mesh.colors.clear();
     for (int i = 0; i < 3; ++i) bmin[i] = std::numeric_limits<double>::infinity(), bmax[i] = -bmin[i];
     for (size_t v = 0; v < mesh.vertex_count(); ++v)
       for (int i = 0; i < 3; ++i) bmin[i] = std::min(bmin[i], double(mesh.positions[3 * v + i])), bmax[i] = std::max(bmax[i], double(mesh.positions[3 * v + i]));
@@ -331,19 +334,19 @@ std::vector<uint8_t> ObjectScene::Impl::coverage(const Camera& c, const PixelRec
 // them. At 16 spp a sample packet is one pixel's samples, the most coherent rays there are
 // (16 lanes, AVX-512 wide). Returns the number of rays traced.
 size_t ObjectScene::Impl::trace(const ViewSetup& v, Tile& t) const {
-  float dir[16][3], u[16], w[16], hit_t[16];
-  unsigned face[16];
+  EmbreeScene::Packet p;
   size_t ray[16];
   int count = 0;
   size_t traced = 0;
   auto flush = [&] {
     traced += size_t(count);
-    for (int i = 0; i < count; ++i) dir[i][0] = t.dirs[ray[i]].x, dir[i][1] = t.dirs[ray[i]].y, dir[i][2] = t.dirs[ray[i]].z;
-    bvh.intersect16(v.origin, dir, count, face, u, w, hit_t);
-    for (int i = 0; i < count; ++i) t.hits[ray[i]] = {face[i], u[i], w[i], hit_t[i]};
+    bvh.intersect16(v.origin, p, count);
+    for (int i = 0; i < count; ++i) t.hits[ray[i]] = {p.face[i], p.u[i], p.v[i], p.t[i]};
     count = 0;
   };
   auto add = [&](size_t r) {
+    const Vec& d = t.dirs[r];
+    p.dir_x[count] = d.x, p.dir_y[count] = d.y, p.dir_z[count] = d.z;
     ray[count++] = r;
     if (count == 16) flush();
   };
