@@ -57,13 +57,14 @@ void add_prep(CLI::App& app) {
   cmd->add_flag("--quiet", a->options.quiet, "no progress output");
   cmd->callback([a] {
     PrepOptions o = a->options;
-    if (!a->config.empty()) o.config = load_prep_config(a->config);
-    if (a->seed) o.config.seed = *a->seed;
-    if (a->augment) o.config.augment = *a->augment;
-    if (a->tokenizer) o.config.tokenizer = *a->tokenizer;
-    if (a->max_faces) o.config.max_faces = *a->max_faces;
-    if (a->points) o.config.points = *a->points;
-    if (a->follow_symlinks) o.config.follow_symlinks = true;
+    std::set<std::string>& given = o.config_given;
+    if (!a->config.empty()) o.config = load_prep_config(a->config, &given);
+    if (a->seed) o.config.seed = *a->seed, given.insert("seed");
+    if (a->augment) o.config.augment = *a->augment, given.insert("augment");
+    if (a->tokenizer) o.config.tokenizer = *a->tokenizer, given.insert("tokenizer");
+    if (a->max_faces) o.config.max_faces = *a->max_faces, given.insert("max_faces");
+    if (a->points) o.config.points = *a->points, given.insert("points");
+    if (a->follow_symlinks) o.config.follow_symlinks = true, given.insert("follow_symlinks");
     o.part = resolve_part(a->part_index, a->part_count);
     if (!a->in_process) o.isolation.worker_command = load_worker_command();
     const PrepSummary summary = run_prep(o);

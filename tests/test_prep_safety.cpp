@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "cli_runner.h"
@@ -444,31 +445,72 @@ TEST(PrepSafety, VerifyFindsStrayDamagedAndMissingPieces) {
   expect_problem("a lost failure line", "inputs are neither a sample nor a failure-log line");
 }
 
-// A run started by edgebench 0.1 (no shard checksums in its journal, no follow_symlinks in
-// run.json) and killed after two shards resumes, verifies and equals one run of this version.
-TEST(PrepSafety, ARunOfTheEarlierVersionResumesAndVerifies) {
-  const std::string out = scratch("safety_old");
-  ASSERT_EQ(run_cli(prep(out)).code, 0);
-  std::string run = read_file(out + "/run.json");
-  const size_t key = run.find("\"follow_symlinks\": false,");
-  ASSERT_NE(key, std::string::npos) << run;
-  run.erase(key, run.find('\n', key) + 1 - key);
-  std::ofstream(out + "/run.json", std::ios::trunc) << run;
+// Makes OUT look like a run an earlier version started and a kill ended after two shards:
+// `keys` removed from run.json's config, the journal cut to its first two lines (without
+// shard checksums when `drop_checksums`, as 0.1 wrote them), later shards and index.json gone.
+void as_killed_earlier_run(const std::string& out, const std::vector<std::string>& keys, bool drop_checksums) {
+  auto run = nlohmann::json::parse(read_file(out + "/run.json"));
+  for (const std::string& key : keys) {
+    ASSERT_TRUE(run["config"].contains(key)) << key;
+    run["config"].erase(key);
+  }
+  std::ofstream(out + "/run.json", std::ios::trunc) << run.dump(2);
   std::istringstream journal(read_file(out + "/journal.jsonl"));
   std::string kept, line;
-  for (int n = 0; n < 2 && std::getline(journal, line); ++n) {  // the first two shards, as 0.1 wrote them
+  for (int n = 0; n < 2 && std::getline(journal, line); ++n) {
     auto j = nlohmann::json::parse(line);
-    j.erase("xxh3");
+    if (drop_checksums) j.erase("xxh3");
     kept += j.dump() + "\n";
   }
   std::ofstream(out + "/journal.jsonl", std::ios::trunc) << kept;
   fs::remove(out + "/index.json");
   for (int n = 3; fs::exists(out + "/" + "shard-00000" + std::to_string(n) + ".tar"); ++n)  // a kill leaves at most
     fs::remove(out + "/" + "shard-00000" + std::to_string(n) + ".tar");                     // shard 2 unjournalled
+}
+
+// A run started by edgebench 0.1 (no shard checksums in its journal, no follow_symlinks in
+// run.json) and killed after two shards resumes, verifies and equals one run of this version.
+TEST(PrepSafety, ARunOfTheEarlierVersionResumesAndVerifies) {
+  const std::string out = scratch("safety_old");
+  ASSERT_EQ(run_cli(prep(out)).code, 0);
+  as_killed_earlier_run(out, {"follow_symlinks"}, true);
   const auto r = run_cli(prep(out, "--resume"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(verify(out).empty()) << joined(verify(out));
   EXPECT_TRUE(training_set(out) == reference_set());
+}
+
+// A re-submitted job after an upgrade: the folder was started by a version without the orient
+// and near_duplicates keys (it kept every winding and deduped exact copies only). Resumed with
+// the same command, it goes on as it began, and equals one run with those settings; a config
+// that asks for another value of such a key is refused by name instead of mixing the two.
+TEST(PrepSafety, AFolderOfAnEarlierVersionGoesOnAsItBeganAfterAnUpgrade) {
+  const std::string dir = scratch("safety_upgrade");
+  const std::string before = dir + "/before.json", outward = dir + "/outward.json";
+  std::ofstream(before) << R"({"shard_max_samples": 7, "points": 256, "orient": "keep", "near_duplicates": false})";
+  std::ofstream(outward) << R"({"shard_max_samples": 7, "points": 256, "orient": "outward"})";
+  auto run_with = [&](const std::string& out, const std::string& config, const std::string& extra = "") {
+    return run_cli("prep --quiet --threads 2 --input " + small_input().manifest + " --out " + out + " --config " + config + " " + extra);
+  };
+  const std::string whole = dir + "/whole", resumed = dir + "/resumed", refused = dir + "/refused";
+  ASSERT_EQ(run_with(whole, before).code, 0);
+  ASSERT_FALSE(training_set(whole) == reference_set()) << "these inputs must tell the settings apart";
+  for (const std::string& out : {resumed, refused}) {
+    ASSERT_EQ(run_with(out, before).code, 0);
+    as_killed_earlier_run(out, {"orient", "near_duplicates"}, false);
+  }
+  const auto r = run_cli(prep(resumed, "--resume"));  // today's defaults: orient outward, near_duplicates on
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "started by an earlier version; it goes on as it began: near_duplicates = false, orient = \"keep\""))
+      << r.output;
+  EXPECT_TRUE(verify(resumed).empty()) << joined(verify(resumed));
+  EXPECT_TRUE(training_set(resumed) == training_set(whole));
+  const auto files = snapshot(refused);
+  const auto no = run_with(refused, outward, "--resume");
+  EXPECT_EQ(no.code, 1) << no.output;
+  EXPECT_TRUE(has(no.output, "which ran without config key 'orient' (as orient = \"keep\"); it cannot resume with orient = \"outward\""))
+      << no.output;
+  EXPECT_EQ(snapshot(refused), files);
 }
 
 // Random sequences of what happens on a cluster: fresh runs into old folders, kill -9, two

@@ -48,13 +48,15 @@ void take(const nlohmann::json& j, const char* key, T& field) {
 
 }  // namespace
 
-void apply_prep_config_json(PrepConfig& c, const std::string& text, const std::string& source) {
+void apply_prep_config_json(PrepConfig& c, const std::string& text, const std::string& source, std::set<std::string>* given) {
   try {
     const nlohmann::json j = nlohmann::json::parse(text);
     if (!j.is_object()) throw MeshError(source + ": a config must be a JSON object");
     const nlohmann::json known = to_json(c);
     for (const auto& [key, value] : j.items())
       if (!known.contains(key)) throw MeshError(source + ": unknown config key '" + key + "'");
+    if (given)
+      for (const auto& [key, value] : j.items()) given->insert(key);
     take(j, "bound", c.prepare.bound);
     take(j, "bins", c.prepare.bins);
     take(j, "min_faces", c.min_faces);
@@ -97,10 +99,10 @@ std::string prep_config_toml_as_json(const std::string& text, const std::string&
   }
 }
 
-PrepConfig load_prep_config(const std::string& path) {
+PrepConfig load_prep_config(const std::string& path, std::set<std::string>* given) {
   PrepConfig c;
   const std::string text = read_whole_file(path);
-  apply_prep_config_json(c, lower_extension(path) == ".toml" ? prep_config_toml_as_json(text, path) : text, path);
+  apply_prep_config_json(c, lower_extension(path) == ".toml" ? prep_config_toml_as_json(text, path) : text, path, given);
   return c;
 }
 

@@ -176,7 +176,7 @@ PrepSummary merge_prep_outputs(const std::vector<std::string>& parts, const std:
   if (!out.has_filename()) out = out.parent_path();  // "m/" -> "m"
   check_merge_target(out);
   std::vector<nlohmann::json> runs;
-  for (const std::string& part : parts) runs.push_back(read_verified_run(part));
+  for (const std::string& part : parts) runs.push_back(with_every_config_key(read_verified_run(part)));
   nlohmann::json description = runs[0];
   for (size_t i = 0; i < parts.size(); ++i) {
     nlohmann::json r = runs[i];

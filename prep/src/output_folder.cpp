@@ -11,6 +11,7 @@
 #include "edgebench/core/text_file.h"
 #include "edgebench/core/output_lock.h"
 #include "edgebench/core/path_text.h"
+#include "edgebench/prep/config.h"
 
 namespace edgebench::prep {
 namespace fs = std::filesystem;
@@ -82,7 +83,27 @@ std::string difference(const nlohmann::json& a, const nlohmann::json& b, const s
   return a == b ? "" : at + ": " + a.dump() + " in the folder, " + b.dump() + " now";
 }
 
+// What a run without the key did, for config keys added since edgebench 0.1 whose default
+// changed that: a folder an earlier version started resumes as it began. The other added keys
+// (follow_symlinks, self_intersection_budget, max_self_intersections) keep the earlier
+// behaviour at their defaults.
+const nlohmann::json& behaviour_before_key() {
+  static const nlohmann::json before = {{"orient", "keep"}, {"near_duplicates", false}};
+  return before;
+}
+
 }  // namespace
+
+nlohmann::json with_every_config_key(nlohmann::json run) {
+  if (!run.is_object() || !run.contains("config") || !run["config"].is_object()) return run;
+  nlohmann::json& config = run["config"];
+  for (const auto& [key, value] : behaviour_before_key().items())
+    if (!config.contains(key)) config[key] = value;
+  const nlohmann::json defaults = nlohmann::json::parse(prep_config_json(PrepConfig{}));  // a named object: items() refers to it
+  for (const auto& [key, value] : defaults.items())
+    if (!config.contains(key)) config[key] = value;
+  return run;
+}
 
 std::string run_difference(const std::string& before, const std::string& now) {
   try {

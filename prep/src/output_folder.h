@@ -3,6 +3,7 @@
 #pragma once
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,11 @@ void claim_fresh_folder(const std::filesystem::path& out, bool force);
 // for the first differing field, or an empty string when they describe the same run. The
 // input path matches when both name the same file or folder (in, in/, ./in, /abs/in).
 std::string run_difference(const std::string& before, const std::string& now);
+
+// run.json (parsed) with every config key: those the version that wrote it did not know, as
+// that version behaved (an earlier default where today's changed the behaviour, today's default
+// otherwise). Anything but an object with a "config" object comes back as it is.
+nlohmann::json with_every_config_key(nlohmann::json run);
 
 // Failures of a finished prep or merge output, for the summary and the exit code.
 struct FailureCounts {

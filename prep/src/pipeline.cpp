@@ -208,34 +208,54 @@ std::string run_description(const PrepOptions& o, size_t begin, size_t end, size
              .dump(2);
 }
 
-std::string with_new_config_keys(const std::string& run_json);
+struct Claim {
+  std::string description;  // run.json of the run that owns OUT from now on
+  PrepConfig config;        // what this run does
+};
 
-// The run.json text of the run that owns OUT from now on (held under its lock): an earlier
-// run's own, if `--resume` continues one with the same input, part and config; otherwise
-// `description`, written into an empty folder (or one `--force` may clear).
-std::string claim_output(const PrepOptions& o, const std::string& description) {
+// Config keys the folder's run.json lacks (an earlier version wrote it) take the behaviour of
+// that version (`filled`), unless the user gave another value: then resuming would mix two
+// behaviours in one training set, and it is refused. Prints what it takes.
+void take_earlier_behaviour(const PrepOptions& o, const nlohmann::json& folder, const nlohmann::json& filled,
+                            nlohmann::json& now) {
+  std::string taken;
+  for (const auto& [key, value] : filled.at("config").items()) {
+    nlohmann::json& mine = now["config"][key];
+    if (folder.at("config").contains(key) || mine == value) continue;
+    if (o.config_given.count(key))
+      throw MeshError(o.out + ": was started by an earlier version, which ran without config key '" + key + "' (as " + key +
+                      " = " + value.dump() + "); it cannot resume with " + key + " = " + mine.dump() +
+                      ": leave the key out to go on as it began, or start a new folder");
+    mine = value;
+    taken += (taken.empty() ? "" : ", ") + key + " = " + value.dump();
+  }
+  if (!taken.empty())  // also with --quiet: it says what the rest of the run does
+    std::fprintf(stderr, "prep: --resume: %s was started by an earlier version; it goes on as it began: %s\n",
+                 o.out.c_str(), taken.c_str());
+}
+
+// Who owns OUT from now on (held under its lock): an earlier run, if `--resume` continues one
+// with the same input, part and config; otherwise `description`, written into an empty folder
+// (or one `--force` may clear).
+Claim claim_output(const PrepOptions& o, const std::string& description) {
   const fs::path out(o.out), config_file = out / "run.json";
   if (!fs::exists(config_file) && !fs::exists(out / "journal.jsonl")) {
     claim_fresh_folder(out, o.force);
     write_file_atomically(config_file.string(), description);
-    return description;
+    return {description, o.config};
   }
   if (!o.resume) throw MeshError(o.out + ": holds an earlier prep run (use --resume, or another folder)");
   const std::string before = read_whole_file(config_file.string());
-  if (const std::string why = run_difference(with_new_config_keys(before), description); !why.empty())
+  const nlohmann::json folder = nlohmann::json::parse(before, nullptr, false), filled = with_every_config_key(folder);
+  nlohmann::json now = nlohmann::json::parse(description);
+  Claim claim{before, o.config};  // "in" and "in/" are one input: keep the folder's own words
+  if (filled.is_object() && filled.contains("config") && filled["config"].is_object()) {
+    take_earlier_behaviour(o, folder, filled, now);
+    apply_prep_config_json(claim.config, now["config"].dump(), out.string() + "/run.json");
+  }
+  if (const std::string why = run_difference(filled.is_discarded() ? before : filled.dump(2), now.dump(2)); !why.empty())
     throw MeshError(o.out + ": was made from another input, part or config; cannot resume it with these (" + why + ")");
-  return before;  // "in" and "in/" are one input: keep the folder's own words
-}
-
-// run.json of an earlier version lacks config keys added since; their defaults keep the old
-// behaviour, so such a run resumes as if it had them.
-std::string with_new_config_keys(const std::string& run_json) {
-  nlohmann::json run = nlohmann::json::parse(run_json, nullptr, false);
-  if (!run.is_object() || !run.contains("config") || !run["config"].is_object()) return run_json;
-  const nlohmann::json defaults = nlohmann::json::parse(prep_config_json(PrepConfig{}));  // a named object: items() refers to it
-  for (const auto& [key, value] : defaults.items())
-    if (!run["config"].contains(key)) run["config"][key] = value;
-  return run.dump(2);
+  return claim;
 }
 
 }  // namespace
@@ -277,17 +297,18 @@ PrepSummary run_prep(const PrepOptions& o) {
   const size_t begin = range.first, end = range.second;  // plain names: lambdas below capture them
   const fs::path out(o.out);
   const OutputLock lock(o.out, o.resume ? "prep --resume" : "prep");
-  const std::string description = claim_output(o, run_description(o, begin, end, inputs.size()));
+  const Claim claim = claim_output(o, run_description(o, begin, end, inputs.size()));
+  const std::string& description = claim.description;
   const ResumeState state = recover(out, begin);
 
   PrepSummary summary;
   summary.inputs = end - begin;
   summary.resumed_inputs = state.next_input - begin;
-  OrderedWriter writer(out, o.config, state);
+  OrderedWriter writer(out, claim.config, state);
   Progress progress("prep", "meshes", end - begin, state.next_input - begin, o.quiet);
   if (!state.finished) {
     size_t next = state.next_input;
-    const PrepConfig& config = o.config;
+    const PrepConfig& config = claim.config;
     const std::string config_json = prep_config_json(config);
     auto process = [&](size_t i) {
       if (!inputs[i].refusal.empty()) return failed_input(i, inputs[i], "load", inputs[i].refusal);

@@ -2,6 +2,7 @@
 // subset; the effective config is written into index.json.
 #pragma once
 #include <cstdint>
+#include <set>
 #include <string>
 
 #include "edgebench/core/quantize.h"
@@ -34,12 +35,14 @@ struct PrepConfig {
   uint64_t seed = 0;
 };
 
-// Applies the keys of a JSON object (same names as the fields; "bound" and "bins" for prepare).
-// Throws MeshError naming `source` for invalid JSON, an unknown key or a bad value.
-void apply_prep_config_json(PrepConfig& config, const std::string& json_text, const std::string& source);
+// Applies the keys of a JSON object (same names as the fields; "bound" and "bins" for prepare),
+// adding their names to `given` if not null. Throws MeshError naming `source` for invalid JSON,
+// an unknown key or a bad value.
+void apply_prep_config_json(PrepConfig& config, const std::string& json_text, const std::string& source,
+                            std::set<std::string>* given = nullptr);
 // A `.toml` file is TOML (top-level keys, the same names), anything else JSON. Throws MeshError
-// naming the file (and line:column for TOML syntax errors).
-PrepConfig load_prep_config(const std::string& path);
+// naming the file (and line:column for TOML syntax errors). The keys it sets go into `given`.
+PrepConfig load_prep_config(const std::string& path, std::set<std::string>* given = nullptr);
 // The JSON text of a TOML document (what load_prep_config feeds apply_prep_config_json).
 std::string prep_config_toml_as_json(const std::string& toml_text, const std::string& source);
 std::string prep_config_json(const PrepConfig& config);  // every key, pretty-printed

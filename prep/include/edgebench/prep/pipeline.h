@@ -4,6 +4,7 @@
 // 32 x threads inputs are in flight, so memory does not grow with the dataset. Outputs are a pure function of (inputs, config, seed, part): byte-identical
 // with any thread count and after a killed run is resumed.
 #pragma once
+#include <set>
 #include <string>
 
 #include "edgebench/core/load_isolated.h"
@@ -16,6 +17,9 @@ struct PrepOptions {
   std::string input;   // folder or manifest
   std::string out;     // output folder
   PrepConfig config;
+  // Config keys the user set (config file, flags). On --resume of a folder an earlier version
+  // started, a key that version did not know keeps its earlier behaviour unless given here.
+  std::set<std::string> config_given;
   int threads = 0;     // 0 = all cores
   Part part;
   bool resume = false;
