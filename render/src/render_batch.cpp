@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -92,13 +93,13 @@ bool touches_border(const ViewImages& v) {
   return false;
 }
 
-// Renders one object into `folder`.partial and renames it into place.
+// Renders one object, whose mesh `loading` delivers, into `folder`.partial and renames it into place.
 ObjectResult render_object(const InputItem& item, const fs::path& folder, const std::vector<std::pair<int, Camera>>& fixed,
-                           const RenderBatchOptions& o, const MeshLoader& loader, RenderTimes& times) {
+                           const RenderBatchOptions& o, std::future<Mesh> loading, RenderTimes& times) {
   ObjectResult r;
   std::string stage = "load";
   try {
-    Mesh mesh = to_render_frame(loader.load(item.path));
+    Mesh mesh = to_render_frame(loading.get());
     stage = "scene";
     std::vector<std::string> warnings;
     const ObjectScene scene(std::move(mesh), &warnings);
@@ -156,6 +157,22 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
   return r;
 }
 
+enum class Plan { Refused, DuplicateUid, Kept, Render };
+
+// What becomes of each input, in input order: the first input of a uid takes its folder.
+std::vector<Plan> plan_inputs(const std::vector<InputItem>& inputs, const RenderBatchOptions& o, const fs::path& out) {
+  std::vector<Plan> plan(inputs.size());
+  std::set<std::string> folders;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const std::string name = object_folder_name(inputs[i].uid);
+    if (!inputs[i].refusal.empty()) plan[i] = Plan::Refused;
+    else if (!folders.insert(name).second) plan[i] = Plan::DuplicateUid;
+    else if (o.resume && fs::is_directory(out / name) && o.contact_sheet.empty()) plan[i] = Plan::Kept;
+    else plan[i] = Plan::Render;
+  }
+  return plan;
+}
+
 }  // namespace
 
 std::string object_folder_name(const std::string& uid) {
@@ -174,6 +191,8 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   if (o.render.spp < 1 || o.render.spp > 1024) throw std::runtime_error("--spp must be 1..1024");
   if (o.sheet_resolution < 8 || o.sheet_resolution > 4096) throw std::runtime_error("--sheet-res must be 8..4096");
   const auto start = std::chrono::steady_clock::now();
+  const MeshLoader loader(o.isolation);
+  loader.start_helpers(2);  // their start-up overlaps ours (one loads the next object, below)
   const std::vector<InputItem> inputs = list_inputs(o.input, {o.follow_symlinks});
   const auto fixed = cameras_from_files(o.camera_files, o.layout.resolution);
   make_view_cameras(o.views, "", o.layout);  // checks the layout options before any work
@@ -187,25 +206,34 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   RenderTimes times;
   json objects = json::array();
   std::string failures;
-  std::set<std::string> folders;
   std::vector<ViewImages> sheet;
   std::vector<std::string> sheet_labels;  // the object folders: what a reader looks for in OUT
-  const MeshLoader loader(o.isolation);
   Progress progress("render", "objects", inputs.size(), 0, o.quiet);
+  const std::vector<Plan> plan = plan_inputs(inputs, o, out);
+  // The next object to render loads (in a helper) while the one before it renders.
+  auto load_next = [&](size_t from) {
+    const auto it = std::find(plan.begin() + std::ptrdiff_t(from), plan.end(), Plan::Render);
+    if (it == plan.end()) return std::future<Mesh>();
+    const std::string path = inputs[size_t(it - plan.begin())].path;
+    return std::async(std::launch::async, [&loader, path] { return loader.load(path); });
+  };
+  std::future<Mesh> next = load_next(0);
   for (size_t i = 0; i < inputs.size(); ++i) {
     const InputItem& item = inputs[i];
     const std::string name = object_folder_name(item.uid);
     ObjectResult r;
-    if (!item.refusal.empty()) {
+    if (plan[i] == Plan::Refused) {
       r.failure_stage = "load", r.failure_reason = item.refusal;
-    } else if (!folders.insert(name).second) {
+    } else if (plan[i] == Plan::DuplicateUid) {
       r.failure_stage = "input", r.failure_reason = "duplicate uid '" + printable_name(item.uid) + "' (its folder is taken)";
-    } else if (o.resume && fs::is_directory(out / name) && o.contact_sheet.empty()) {
+    } else if (plan[i] == Plan::Kept) {
       ++summary.skipped;
       r.entry = {{"folder", name}, {"resumed", true}};
       put_input_names(r.entry, item);
     } else {
-      r = render_object(item, out / name, fixed, o, loader, times);
+      std::future<Mesh> loading = std::move(next);
+      next = load_next(i + 1);
+      r = render_object(item, out / name, fixed, o, std::move(loading), times);
     }
     if (!r.failure_stage.empty()) {
       json line = {{"stage", r.failure_stage}, {"reason", printable_name(r.failure_reason)}};

@@ -157,9 +157,9 @@ bool choose_packets(const ViewSetup& v, Tile& t) {
 void make_rays(const ViewSetup& v, Tile& t) {
   const int spp = v.options.spp, grid = v.stratified;
   const double cell = grid > 0 ? 1.0 / grid : 1.0;
-  for (int y = t.y0; y < t.y1; ++y)
+  for (int y = t.y0; y < t.y1; ++y) {
+    if (!t.centres_traced[y - t.y0]) continue;
     for (int x = t.x0; x < t.x1; ++x) {
-      if (!t.centres_traced[y - t.y0]) break;
       Vec* dirs = &t.dirs[t.at(x, y, 0, v.rays)];
       dirs[spp] = ray_direction(v.cam, x + 0.5, y + 0.5);
       if (!t.samples_traced[t.pixel(x, y)]) continue;
@@ -170,6 +170,7 @@ void make_rays(const ViewSetup& v, Tile& t) {
         if (grid > 0 && ++cx == grid) cx = 0, ++cy;
       }
     }
+  }
 }
 
 }  // namespace
