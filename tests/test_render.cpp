@@ -442,6 +442,27 @@ TEST(RenderBatch, BadInputsAreLoggedAndTheBatchGoesOn) {
   for (const auto& e : fs::directory_iterator(out)) EXPECT_EQ(e.path().string().find(".partial"), std::string::npos);
 }
 
+// Three materials naming one missing texture warn once, with the count, on stderr and in
+// index.json; another missing texture is its own line.
+TEST(RenderBatch, ARepeatedWarningIsOneLineWithItsCount) {
+  const fs::path in = tmp_dir("warn-in"), out = tmp_dir("warn-out");
+  std::ofstream(in / "m.mtl") << "newmtl a\nmap_Kd gone.png\nnewmtl b\nmap_Kd gone.png\nnewmtl c\nmap_Kd gone.png\n"
+                                 "newmtl d\nmap_Kd other.png\n";
+  std::ofstream(in / "m.obj") << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvt 0 0\n"
+                                 "usemtl a\nf 1/1 3/1 2/1\nusemtl b\nf 1/1 2/1 4/1\nusemtl c\nf 1/1 4/1 3/1\nusemtl d\nf 2/1 3/1 4/1\n";
+  const auto r = run_cli("render --input " + (in / "m.obj").string() + " --out " + out.string() + " --views 0 --res 32 --quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto warnings = nlohmann::json::parse(read_file(out / "index.json"))["objects"][0]["warnings"];
+  ASSERT_EQ(warnings.size(), 2u) << warnings.dump();
+  EXPECT_NE(warnings[0].get<std::string>().find("'gone.png'"), std::string::npos) << warnings.dump();
+  EXPECT_NE(warnings[0].get<std::string>().find("(3 times)"), std::string::npos) << warnings.dump();
+  EXPECT_NE(warnings[1].get<std::string>().find("'other.png'"), std::string::npos) << warnings.dump();
+  EXPECT_EQ(warnings[1].get<std::string>().find("times)"), std::string::npos) << warnings.dump();
+  size_t lines = 0;
+  for (size_t at = r.output.find("gone.png"); at != std::string::npos; at = r.output.find("gone.png", at + 1)) ++lines;
+  EXPECT_EQ(lines, 1u) << r.output;
+}
+
 TEST(RenderBatch, OutputsAreIdenticalForOneAndTwoThreads) {
   const fs::path in = tmp_dir("det-in");
   write_png((in / "tex.png").string(), 64, 64, quadrant_texture());

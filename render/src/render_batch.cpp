@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <future>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -93,13 +92,31 @@ bool touches_border(const ViewImages& v) {
   return false;
 }
 
-// Renders one object, whose mesh `loading` delivers, into `folder`.partial and renames it into place.
+// Each distinct warning once, in first-seen order, with how often it came when more than once
+// (seven materials naming one missing texture are one line).
+std::vector<std::string> once_each(const std::vector<std::string>& warnings) {
+  std::vector<std::string> out;
+  std::vector<size_t> times;
+  for (const std::string& w : warnings) {
+    const auto at = std::find(out.begin(), out.end(), w);
+    if (at != out.end()) {
+      ++times[size_t(at - out.begin())];
+      continue;
+    }
+    out.push_back(w), times.push_back(1);
+  }
+  for (size_t i = 0; i < out.size(); ++i)
+    if (times[i] > 1) out[i] += " (" + std::to_string(times[i]) + " times)";
+  return out;
+}
+
+// Renders one object into `folder`.partial and renames it into place.
 ObjectResult render_object(const InputItem& item, const fs::path& folder, const std::vector<std::pair<int, Camera>>& fixed,
-                           const RenderBatchOptions& o, std::future<Mesh> loading, RenderTimes& times) {
+                           const RenderBatchOptions& o, const MeshLoader& loader, RenderTimes& times) {
   ObjectResult r;
   std::string stage = "load";
   try {
-    Mesh mesh = to_render_frame(loading.get());
+    Mesh mesh = to_render_frame(loader.load(item.path));
     stage = "scene";
     std::vector<std::string> warnings;
     const ObjectScene scene(std::move(mesh), &warnings);
@@ -130,6 +147,7 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
                     cropped.load(), cameras.size(), kDefaultDistance);
       warnings.push_back(text);
     }
+    warnings = once_each(warnings);
     for (std::string& w : warnings) {
       w = printable_name(w);
       std::fprintf(stderr, "render: warning: %s: %s\n", printable_name(item.path).c_str(), w.c_str());
@@ -157,22 +175,6 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
   return r;
 }
 
-enum class Plan { Refused, DuplicateUid, Kept, Render };
-
-// What becomes of each input, in input order: the first input of a uid takes its folder.
-std::vector<Plan> plan_inputs(const std::vector<InputItem>& inputs, const RenderBatchOptions& o, const fs::path& out) {
-  std::vector<Plan> plan(inputs.size());
-  std::set<std::string> folders;
-  for (size_t i = 0; i < inputs.size(); ++i) {
-    const std::string name = object_folder_name(inputs[i].uid);
-    if (!inputs[i].refusal.empty()) plan[i] = Plan::Refused;
-    else if (!folders.insert(name).second) plan[i] = Plan::DuplicateUid;
-    else if (o.resume && fs::is_directory(out / name) && o.contact_sheet.empty()) plan[i] = Plan::Kept;
-    else plan[i] = Plan::Render;
-  }
-  return plan;
-}
-
 }  // namespace
 
 std::string object_folder_name(const std::string& uid) {
@@ -192,7 +194,7 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   if (o.sheet_resolution < 8 || o.sheet_resolution > 4096) throw std::runtime_error("--sheet-res must be 8..4096");
   const auto start = std::chrono::steady_clock::now();
   const MeshLoader loader(o.isolation);
-  loader.start_helpers(2);  // their start-up overlaps ours (one loads the next object, below)
+  loader.start_helpers(1);  // objects load one after another; its start-up overlaps ours
   const std::vector<InputItem> inputs = list_inputs(o.input, {o.follow_symlinks});
   const auto fixed = cameras_from_files(o.camera_files, o.layout.resolution);
   make_view_cameras(o.views, "", o.layout);  // checks the layout options before any work
@@ -206,34 +208,24 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   RenderTimes times;
   json objects = json::array();
   std::string failures;
+  std::set<std::string> folders;
   std::vector<ViewImages> sheet;
   std::vector<std::string> sheet_labels;  // the object folders: what a reader looks for in OUT
   Progress progress("render", "objects", inputs.size(), 0, o.quiet);
-  const std::vector<Plan> plan = plan_inputs(inputs, o, out);
-  // The next object to render loads (in a helper) while the one before it renders.
-  auto load_next = [&](size_t from) {
-    const auto it = std::find(plan.begin() + std::ptrdiff_t(from), plan.end(), Plan::Render);
-    if (it == plan.end()) return std::future<Mesh>();
-    const std::string path = inputs[size_t(it - plan.begin())].path;
-    return std::async(std::launch::async, [&loader, path] { return loader.load(path); });
-  };
-  std::future<Mesh> next = load_next(0);
   for (size_t i = 0; i < inputs.size(); ++i) {
     const InputItem& item = inputs[i];
     const std::string name = object_folder_name(item.uid);
     ObjectResult r;
-    if (plan[i] == Plan::Refused) {
+    if (!item.refusal.empty()) {
       r.failure_stage = "load", r.failure_reason = item.refusal;
-    } else if (plan[i] == Plan::DuplicateUid) {
+    } else if (!folders.insert(name).second) {
       r.failure_stage = "input", r.failure_reason = "duplicate uid '" + printable_name(item.uid) + "' (its folder is taken)";
-    } else if (plan[i] == Plan::Kept) {
+    } else if (o.resume && fs::is_directory(out / name) && o.contact_sheet.empty()) {
       ++summary.skipped;
       r.entry = {{"folder", name}, {"resumed", true}};
       put_input_names(r.entry, item);
     } else {
-      std::future<Mesh> loading = std::move(next);
-      next = load_next(i + 1);
-      r = render_object(item, out / name, fixed, o, std::move(loading), times);
+      r = render_object(item, out / name, fixed, o, loader, times);
     }
     if (!r.failure_stage.empty()) {
       json line = {{"stage", r.failure_stage}, {"reason", printable_name(r.failure_reason)}};
