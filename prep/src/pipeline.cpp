@@ -215,9 +215,9 @@ struct Claim {
 
 // Config keys the folder's run.json lacks (an earlier version wrote it) take the behaviour of
 // that version (`filled`), unless the user gave another value: then resuming would mix two
-// behaviours in one training set, and it is refused. Prints what it takes.
-void take_earlier_behaviour(const PrepOptions& o, const nlohmann::json& folder, const nlohmann::json& filled,
-                            nlohmann::json& now) {
+// behaviours in one training set, and it is refused. Returns what it took ("key = value, ...").
+std::string take_earlier_behaviour(const PrepOptions& o, const nlohmann::json& folder, const nlohmann::json& filled,
+                                   nlohmann::json& now) {
   std::string taken;
   for (const auto& [key, value] : filled.at("config").items()) {
     nlohmann::json& mine = now["config"][key];
@@ -229,9 +229,7 @@ void take_earlier_behaviour(const PrepOptions& o, const nlohmann::json& folder, 
     mine = value;
     taken += (taken.empty() ? "" : ", ") + key + " = " + value.dump();
   }
-  if (!taken.empty())  // also with --quiet: it says what the rest of the run does
-    std::fprintf(stderr, "prep: --resume: %s was started by an earlier version; it goes on as it began: %s\n",
-                 o.out.c_str(), taken.c_str());
+  return taken;
 }
 
 // Who owns OUT from now on (held under its lock): an earlier run, if `--resume` continues one
@@ -249,12 +247,16 @@ Claim claim_output(const PrepOptions& o, const std::string& description) {
   const nlohmann::json folder = nlohmann::json::parse(before, nullptr, false), filled = with_every_config_key(folder);
   nlohmann::json now = nlohmann::json::parse(description);
   Claim claim{before, o.config};  // "in" and "in/" are one input: keep the folder's own words
+  std::string taken;
   if (filled.is_object() && filled.contains("config") && filled["config"].is_object()) {
-    take_earlier_behaviour(o, folder, filled, now);
+    taken = take_earlier_behaviour(o, folder, filled, now);
     apply_prep_config_json(claim.config, now["config"].dump(), out.string() + "/run.json");
   }
   if (const std::string why = run_difference(filled.is_discarded() ? before : filled.dump(2), now.dump(2)); !why.empty())
     throw MeshError(o.out + ": was made from another input, part or config; cannot resume it with these (" + why + ")");
+  if (!taken.empty())  // also with --quiet: it says what the rest of the run does
+    std::fprintf(stderr, "prep: --resume: %s was started by an earlier version; it goes on as it began: %s\n", o.out.c_str(),
+                 taken.c_str());
   return claim;
 }
 
