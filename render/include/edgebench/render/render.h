@@ -1,8 +1,9 @@
 // Conditioning views of one object with Embree: shaded colour, albedo, normal + depth (SPEC 6).
 //
-// Cost of a view: (spp + 1) rays per pixel inside the object's projected bounding box (the
-// rest is background without a ray), one shading evaluation per hit, O(width * height)
-// memory for the images. The BVH is built once per object (O(F log F)).
+// Cost of a view: (spp + 1) rays per pixel that a triangle's projection (grown 1.5 pixels)
+// reaches, in packets of 16 (the rest is background without a ray), one shading evaluation per
+// hit, three edge tests per pixel of each face's projected box, O(width * height) memory for
+// the images. The BVH is built once per object (O(F log F)).
 #pragma once
 #include <atomic>
 #include <cstdint>
