@@ -65,9 +65,8 @@ const Input& small_input(size_t n = 60) {
   return input;
 }
 
-std::string prep(const std::string& out, const std::string& extra = "") {
-  return "prep --quiet --threads 2 --input " + small_input().manifest + " --out " + out + " --config " + small_input().config +
-         " " + extra;
+std::string prep(const std::string& out, const std::string& extra = "", const std::string& config = small_input().config) {
+  return "prep --quiet --threads 2 --input " + small_input().manifest + " --out " + out + " --config " + config + " " + extra;
 }
 
 // What a training set is: every member of the shards index.json lists, and the failure log.
@@ -489,14 +488,11 @@ TEST(PrepSafety, AFolderOfAnEarlierVersionGoesOnAsItBeganAfterAnUpgrade) {
   const std::string before = dir + "/before.json", outward = dir + "/outward.json";
   std::ofstream(before) << R"({"shard_max_samples": 7, "points": 256, "orient": "keep", "near_duplicates": false})";
   std::ofstream(outward) << R"({"shard_max_samples": 7, "points": 256, "orient": "outward"})";
-  auto run_with = [&](const std::string& out, const std::string& config, const std::string& extra = "") {
-    return run_cli("prep --quiet --threads 2 --input " + small_input().manifest + " --out " + out + " --config " + config + " " + extra);
-  };
   const std::string whole = dir + "/whole", resumed = dir + "/resumed", refused = dir + "/refused";
-  ASSERT_EQ(run_with(whole, before).code, 0);
+  ASSERT_EQ(run_cli(prep(whole, "", before)).code, 0);
   ASSERT_FALSE(training_set(whole) == reference_set()) << "these inputs must tell the settings apart";
   for (const std::string& out : {resumed, refused}) {
-    ASSERT_EQ(run_with(out, before).code, 0);
+    ASSERT_EQ(run_cli(prep(out, "", before)).code, 0);
     as_killed_earlier_run(out, {"orient", "near_duplicates"}, false);
   }
   const auto r = run_cli(prep(resumed, "--resume"));  // today's defaults: orient outward, near_duplicates on
@@ -506,7 +502,7 @@ TEST(PrepSafety, AFolderOfAnEarlierVersionGoesOnAsItBeganAfterAnUpgrade) {
   EXPECT_TRUE(verify(resumed).empty()) << joined(verify(resumed));
   EXPECT_TRUE(training_set(resumed) == training_set(whole));
   const auto files = snapshot(refused);
-  const auto no = run_with(refused, outward, "--resume");
+  const auto no = run_cli(prep(refused, "--resume", outward));
   EXPECT_EQ(no.code, 1) << no.output;
   EXPECT_TRUE(has(no.output, "which ran without config key 'orient' (as orient = \"keep\"); it cannot resume with orient = \"outward\""))
       << no.output;

@@ -250,7 +250,7 @@ Claim claim_output(const PrepOptions& o, const std::string& description) {
   std::string taken;
   if (filled.is_object() && filled.contains("config") && filled["config"].is_object()) {
     taken = take_earlier_behaviour(o, folder, filled, now);
-    apply_prep_config_json(claim.config, now["config"].dump(), out.string() + "/run.json");
+    if (!taken.empty()) apply_prep_config_json(claim.config, now["config"].dump(), out.string() + "/run.json");
   }
   if (const std::string why = run_difference(filled.is_discarded() ? before : filled.dump(2), now.dump(2)); !why.empty())
     throw MeshError(o.out + ": was made from another input, part or config; cannot resume it with these (" + why + ")");

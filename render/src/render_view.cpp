@@ -126,8 +126,8 @@ struct Tile {
   std::vector<Hit> hits;
   uint8_t samples_traced[kTile * kTile];  // per pixel: its group's sample packets are traced
   uint8_t centres_traced[kTile];          // per row: its centre packet is traced
-  size_t at(int x, int y, int ray, int rays) const { return size_t((y - y0) * kTile + (x - x0)) * rays + ray; }
   size_t pixel(int x, int y) const { return size_t((y - y0) * kTile + (x - x0)); }
+  size_t at(int x, int y, int ray, int rays) const { return pixel(x, y) * rays + ray; }
 };
 
 // Which packets of the tile are traced (ViewSetup). Returns whether any is.
@@ -204,13 +204,16 @@ struct ObjectScene::Impl {
   // The albedo of face f where it does not vary over the face (base_color's result at any
   // hit), else {-1, -1, -1}.
   Vec flat_color(size_t f) const {
-    const size_t material = f < mesh.face_material.size() ? mesh.face_material[f] : mesh.materials.size();
+    const size_t material = material_of(f);
     if (!mesh.colors.empty() || (material < mesh.materials.size() && textures.has_texture(material) && !mesh.uvs.empty()))
       return {-1, -1, -1};
     float rgb[3];
     base_color(Hit{unsigned(f)}, rgb);
     return {rgb[0], rgb[1], rgb[2]};
   }
+
+  // Face f's material index; materials.size() when it has none.
+  size_t material_of(size_t f) const { return f < mesh.face_material.size() ? mesh.face_material[f] : mesh.materials.size(); }
 
   Vec corner(size_t f, int k) const {
     const float* p = &mesh.positions[3 * size_t(mesh.faces[3 * f + k])];
@@ -222,7 +225,7 @@ struct ObjectScene::Impl {
     const float w[3] = {1 - h.u - h.v, h.u, h.v};
     const uint32_t* tri = &mesh.faces[3 * size_t(h.face)];
     float rgb[3] = {0.8f, 0.8f, 0.8f};
-    const size_t material = h.face < mesh.face_material.size() ? mesh.face_material[h.face] : mesh.materials.size();
+    const size_t material = material_of(h.face);
     if (material < mesh.materials.size()) {
       for (int c = 0; c < 3; ++c) rgb[c] = mesh.materials[material].base_color[c];
       if (textures.has_texture(material) && !mesh.uvs.empty()) {
