@@ -15,6 +15,7 @@ add_library(edgebench_render
   src/embree_scene.cpp
   src/image_files.cpp
   src/textures.cpp
+  src/raster_visibility.cpp
   src/render_view.cpp
   src/label_text.cpp
   src/write_view.cpp
@@ -32,3 +33,6 @@ target_link_libraries(edgebench_image_oiio PRIVATE PkgConfig::OIIO)
 set_target_properties(edgebench_image_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
   CXX_VISIBILITY_PRESET hidden)
 add_dependencies(edgebench_render edgebench_image_oiio)
+
+# The rasterizer's variants (AVX-512, AVX2, baseline) must round alike: no fused multiply-add.
+set_source_files_properties(src/raster_visibility.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

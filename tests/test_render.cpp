@@ -652,6 +652,57 @@ TEST(RenderCorpus, NoViewIsCroppedAndEveryCoveredPixelHasADepth) {
   EXPECT_EQ(holes, 0u) << "covered pixels without a depth";
 }
 
+// The rasterized visibility (raster_visibility.h) against Embree's rays on every mesh of the
+// development corpus (or EDGEBENCH_RENDER_CORPUS), four views each at 128 px, 4 and 16 spp:
+// the same pixels covered, the same colours (within 8-bit rounding) and the same depths,
+// except where a sample falls within rounding of an edge (one sample of a silhouette pixel, a
+// sliver's face) or two faces lie at one depth.
+TEST(RenderCorpus, RasterizedViewsEqualTracedViews) {
+  const char* other = std::getenv("EDGEBENCH_RENDER_CORPUS");
+  const auto files = list_mesh_files(other ? other : EDGEBENCH_CORPUS);
+  ViewLayoutOptions layout;
+  layout.resolution = 128;
+  IsolationOptions isolation;
+  isolation.worker_command = {(fs::path(EDGEBENCH_CLI).parent_path() / "edgebench-load-worker").string()};
+  const MeshLoader loader(isolation);
+  size_t objects = 0, covered = 0, alpha_differs = 0, color_differs = 0, depth_differs = 0, depths = 0;
+  size_t depth_apart = 0;  // another face's depth
+  for (const std::string& file : files) {
+    Mesh m;
+    try {
+      m = to_render_frame(loader.load(file));
+    } catch (const MeshError&) {
+      continue;
+    }
+    const ObjectScene scene(std::move(m), nullptr);
+    ++objects;
+    for (const Camera& c : make_view_cameras(parse_views("0,7,21,30"), file, layout))
+      for (int spp : {4, 16}) {
+        const ViewImages r = scene.render(c, {spp, false, 0, false}), t = scene.render(c, {spp, false, 0, true});
+        for (size_t p = 0; p < size_t(c.width) * c.height; ++p) {
+          covered += t.color[4 * p + 3] > 0;
+          alpha_differs += r.color[4 * p + 3] != t.color[4 * p + 3];
+          bool differs = false;
+          for (int k = 0; k < 3; ++k) differs |= std::abs(int(r.color[4 * p + k]) - int(t.color[4 * p + k])) > 1;
+          color_differs += differs;
+          const float a = r.normal_depth[4 * p + 3], b = t.normal_depth[4 * p + 3];
+          if (a > 0 && b > 0) {
+            ++depths;
+            const double rel = std::abs(double(a) - double(b)) / double(b);
+            depth_differs += rel > 1e-6, depth_apart += rel > 1e-5;
+          }
+        }
+      }
+  }
+  std::printf("%zu objects, %zu covered pixels: alpha differs at %zu, colour at %zu; of %zu depths %zu differ by more than 1e-6 "
+              "(relative), %zu by more than 1e-5\n", objects, covered, alpha_differs, color_differs, depths, depth_differs, depth_apart);
+  EXPECT_GT(objects, other ? 0u : 550u);
+  EXPECT_LT(alpha_differs, covered / 20000);
+  EXPECT_LT(color_differs, covered / 20000);
+  EXPECT_LT(depth_differs, depths / 2000) << "Embree's float depth is a few ulps off; the rasterized one is the plane's, rounded once";
+  EXPECT_LT(depth_apart, depths / 20000);
+}
+
 }  // namespace
 }  // namespace edgebench::render
 
@@ -919,7 +970,8 @@ TEST(RenderTexture, AHugeDeclaredTextureIsRefused) {
 }
 
 
-// Ray packets whose pixels no triangle's projection reaches are not traced. The same objects
+// Ray packets whose pixels no triangle's projection reaches are not traced (Embree's rays here:
+// trace_only). The same objects
 // with a triangle behind the camera (which turns the skipping off: its projection is unbounded,
 // and it widens the traced area to the whole image) give the same images, byte for byte: the
 // skipped rays would all have missed, and the traced packets are the same. A sphere and two
@@ -938,7 +990,7 @@ TEST(RenderTiles, SkippedPacketsChangeNoPixel) {
   for (const Camera& c : {camera_at(0, -2.6, 0, 96), camera_at(0.3, -2.5, 0.6, 96)}) {
     for (int spp : {1, 3, 4, 16}) {
       RenderTimes skipped, traced;
-      const ViewImages a = skipping.render(c, {spp, false, 3}, &skipped), f = full.render(c, {spp, false, 3}, &traced);
+      const ViewImages a = skipping.render(c, {spp, false, 3, true}, &skipped), f = full.render(c, {spp, false, 3, true}, &traced);
       EXPECT_EQ(traced.rays, int64_t(c.width) * c.height * (spp + 1));
       EXPECT_LT(skipped.rays, traced.rays / 4) << "most packets are out of the objects' reach";
       EXPECT_EQ(a.color, f.color);

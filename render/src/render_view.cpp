@@ -10,6 +10,7 @@
 #include "edgebench/core/random.h"
 #include "edgebench/render/render.h"
 #include "embree_scene.h"
+#include "raster_visibility.h"
 #include "textures.h"
 
 namespace edgebench::render {
@@ -89,11 +90,14 @@ Vec camera_to_world(const Camera& c, double a, double b, double d) {
 // hit distance t is then the planar depth.
 Vec ray_direction(const Camera& c, double u, double v) { return camera_to_world(c, (u - c.cx) / c.fx, (v - c.cy) / c.fy, 1); }
 
-// What every tile of one view shares. Rays are traced in fixed packets, so that a hit never
-// depends on which other rays are traced (Embree breaks ties between triangles sharing an
-// edge by the packet's traversal order): the jittered samples of `group` consecutive pixels of
-// a tile row (16 rays where spp divides 16), and the centre rays of a tile row. A packet none of
-// whose pixels a triangle can reach (`coverage`) is not traced: its rays would all miss.
+// What every tile of one view shares. The nearest face under each sample is found by
+// rasterizing the faces' projections (`screen`, raster_visibility.h) where every vertex is in
+// front of the camera, else by Embree rays. Rays are traced in fixed packets, so that a hit
+// never depends on which other rays are traced (Embree breaks ties between triangles sharing
+// an edge by the packet's traversal order): the jittered samples of `group` consecutive pixels
+// of a tile row (16 rays where spp divides 16), and the centre rays of a tile row. A packet none
+// of whose pixels a triangle can reach (`coverage`) is not traced (nor rasterized): its rays
+// would all miss.
 struct ViewSetup {
   const Camera& cam;
   const RenderOptions& options;
@@ -101,10 +105,13 @@ struct ViewSetup {
   int tiles_x, stratified, rays;  // rays per pixel: spp jittered + 1 through the centre (normal, depth)
   int group;                      // pixels whose samples share packets
   const uint8_t* coverage;        // per pixel of rect, row-major: a triangle may reach it
+  const ScreenMesh* screen;       // null: trace with Embree
+  const uint8_t* back;            // per face: the camera sees its back (is on the side its normal points away from)
   float origin[3];
   Vec lights[2];                  // unit, world frame
 
-  ViewSetup(const Camera& c, const RenderOptions& o, PixelRect r, const uint8_t* cover) : cam(c), options(o), rect(r), coverage(cover) {
+  ViewSetup(const Camera& c, const RenderOptions& o, PixelRect r, const uint8_t* cover, const ScreenMesh* s, const uint8_t* b)
+      : cam(c), options(o), rect(r), coverage(cover), screen(s), back(b) {
     tiles_x = (rect.x1 - rect.x0 + kTile - 1) / kTile;
     const int grid = int(std::lround(std::sqrt(double(o.spp))));
     stratified = grid * grid == o.spp ? grid : 0;
@@ -122,7 +129,7 @@ struct ViewSetup {
 
 struct Tile {
   int x0, y0, x1, y1;
-  std::vector<Vec> dirs;  // per pixel (row-major within kTile x kTile), per ray
+  std::vector<double> ox, oy;  // per pixel (row-major within kTile x kTile), per ray: the sample's offset from the pixel's corner
   std::vector<Hit> hits;
   uint8_t samples_traced[kTile * kTile];  // per pixel: its group's sample packets are traced
   uint8_t centres_traced[kTile];          // per row: its centre packet is traced
@@ -149,24 +156,26 @@ bool choose_packets(const ViewSetup& v, Tile& t) {
   return any;
 }
 
-// Ray directions of the tile's traced packets: spp jittered samples (stratified on a k x k
+// Sample positions of the tile's traced packets: spp jittered samples (stratified on a k x k
 // grid when spp = k^2, else uniform in the pixel), then the pixel centre. The jitter of a pixel
 // is seeded by (seed, pixel), so images do not depend on how pixels are split among threads.
 // The grid cell is counted, not divided out: an integer division per sample was a fifth of
 // this loop.
-void make_rays(const ViewSetup& v, Tile& t) {
+void make_samples(const ViewSetup& v, Tile& t) {
   const int spp = v.options.spp, grid = v.stratified;
   const double cell = grid > 0 ? 1.0 / grid : 1.0;
   for (int y = t.y0; y < t.y1; ++y) {
     if (!t.centres_traced[y - t.y0]) continue;
     for (int x = t.x0; x < t.x1; ++x) {
-      Vec* dirs = &t.dirs[t.at(x, y, 0, v.rays)];
-      dirs[spp] = ray_direction(v.cam, x + 0.5, y + 0.5);
+      const size_t base = t.at(x, y, 0, v.rays);
+      double* ox = &t.ox[base];
+      double* oy = &t.oy[base];
+      ox[spp] = oy[spp] = 0.5;
       if (!t.samples_traced[t.pixel(x, y)]) continue;
       Random r(v.options.seed ^ (uint64_t(y) * uint64_t(v.cam.width) + uint64_t(x)) * 0x9E3779B97F4A7C15ull);
       for (int s = 0, cx = 0, cy = 0; s < spp; ++s) {
         const double dx = r.uniform(), dy = r.uniform();
-        dirs[s] = grid > 0 ? ray_direction(v.cam, x + (cx + dx) * cell, y + (cy + dy) * cell) : ray_direction(v.cam, x + dx, y + dy);
+        ox[s] = grid > 0 ? (cx + dx) * cell : dx, oy[s] = grid > 0 ? (cy + dy) * cell : dy;
         if (grid > 0 && ++cx == grid) cx = 0, ++cy;
       }
     }
@@ -253,14 +262,15 @@ struct ObjectScene::Impl {
   }
 
   std::vector<uint8_t> coverage(const Camera& c, const PixelRect& rect) const;
+  std::vector<uint8_t> back_faces(const Camera& c) const;
   size_t trace(const ViewSetup& v, Tile& t) const;
+  size_t rasterize(const ViewSetup& v, Tile& t) const;
   void resolve(const ViewSetup& v, const Tile& t, ViewImages& img) const;
 
-  // Two-sided shading of one sample; `normal` is the face normal turned toward the camera.
-  void shade(const Hit& h, const Vec& dir, const Vec lights[2], const Camera& cam, const RenderOptions& o, float color[3],
+  // Two-sided shading of one sample: `back` tells that the camera sees the face's back.
+  void shade(const Hit& h, bool back, const Vec lights[2], const Camera& cam, const RenderOptions& o, float color[3],
              float albedo[3]) const {
     Vec n = face_normals[h.face];
-    const bool back = dot(n, dir) > 0;
     if (back) n = {-n.x, -n.y, -n.z};
     // The preview shows geometry and orientation: flat grey fronts, tinted backs, no texture.
     const Vec& flat = flat_albedo[h.face];
@@ -334,6 +344,17 @@ std::vector<uint8_t> ObjectScene::Impl::coverage(const Camera& c, const PixelRec
   return mask;
 }
 
+// Per face: the camera lies on its back side, so every ray that hits it sees its back (the
+// sign of n . (corner - origin) is that of n . dir for each ray from the origin that hits it).
+std::vector<uint8_t> ObjectScene::Impl::back_faces(const Camera& c) const {
+  std::vector<uint8_t> back(mesh.face_count());
+  for (size_t f = 0; f < back.size(); ++f) {
+    const Vec a = corner(f, 0), n = face_normals[f];
+    back[f] = n.x * (a.x - c.origin[0]) + n.y * (a.y - c.origin[1]) + n.z * (a.z - c.origin[2]) > 0;
+  }
+  return back;
+}
+
 // Sample packets, then the row's centre packet (ViewSetup): 16 rays each where the group fills
 // them. At 16 spp a sample packet is one pixel's samples, the most coherent rays there are
 // (16 lanes, AVX-512 wide). Returns the number of rays traced.
@@ -348,8 +369,8 @@ size_t ObjectScene::Impl::trace(const ViewSetup& v, Tile& t) const {
     for (int i = 0; i < count; ++i) t.hits[ray[i]] = {p.face[i], p.u[i], p.v[i], p.t[i]};
     count = 0;
   };
-  auto add = [&](size_t r) {
-    const Vec& d = t.dirs[r];
+  auto add = [&](int x, int y, size_t r) {
+    const Vec d = ray_direction(v.cam, x + t.ox[r], y + t.oy[r]);
     p.dir_x[count] = d.x, p.dir_y[count] = d.y, p.dir_z[count] = d.z;
     ray[count++] = r;
     if (count == 16) flush();
@@ -359,13 +380,38 @@ size_t ObjectScene::Impl::trace(const ViewSetup& v, Tile& t) const {
     for (int x = t.x0; x < t.x1; x += v.group) {
       if (!t.samples_traced[t.pixel(x, y)]) continue;
       for (int i = x; i < std::min(x + v.group, t.x1); ++i)
-        for (int s = 0; s < v.options.spp; ++s) add(t.at(i, y, s, v.rays));
+        for (int s = 0; s < v.options.spp; ++s) add(i, y, t.at(i, y, s, v.rays));
       if (count > 0) flush();
     }
-    for (int x = t.x0; x < t.x1; ++x) add(t.at(x, y, v.options.spp, v.rays));
+    for (int x = t.x0; x < t.x1; ++x) add(x, y, t.at(x, y, v.options.spp, v.rays));
     if (count > 0) flush();
   }
   return traced;
+}
+
+// The same hits as trace's (up to rounding and the face a sample exactly on a shared edge
+// goes to) from the rasterized projection: the nearest face per sample, then its planar depth,
+// and the barycentrics where shading reads them (textures, vertex colours, the preview's
+// edges). Only the pixels whose samples are traced are rasterized. Returns the samples resolved.
+size_t ObjectScene::Impl::rasterize(const ViewSetup& v, Tile& t) const {
+  thread_local std::vector<uint32_t> faces;
+  faces.resize(t.hits.size());
+  const int tile_index = ((t.y0 - v.rect.y0) / kTile) * v.tiles_x + (t.x0 - v.rect.x0) / kTile;
+  v.screen->nearest_faces(tile_index, t.x0, t.y0, t.x1, t.y1, t.samples_traced, t.ox.data(), t.oy.data(), v.rays, faces.data());
+  size_t resolved = 0;
+  for (int y = t.y0; y < t.y1; ++y)
+    for (int x = t.x0; x < t.x1; ++x) {
+      if (!t.samples_traced[t.pixel(x, y)]) continue;
+      resolved += size_t(v.rays);
+      for (size_t r = t.at(x, y, 0, v.rays), end = r + size_t(v.rays); r < end; ++r) {
+        Hit& h = t.hits[r];
+        h = {faces[r], 0, 0, -1};
+        if (h.face == kNoFace) continue;
+        const bool barycentrics = v.options.preview || flat_albedo[h.face].x < 0;
+        v.screen->hit_at(h.face, x + t.ox[r], y + t.oy[r], barycentrics, h.u, h.v, h.t);
+      }
+    }
+  return resolved;
 }
 
 // Colour and albedo: the mean of the covered samples (straight alpha); normal and depth: the
@@ -373,16 +419,16 @@ size_t ObjectScene::Impl::trace(const ViewSetup& v, Tile& t) const {
 // between triangles that do not share vertices), the covered sample nearest the centre, so
 // alpha > 0 always comes with a depth and a normal.
 // Which ray of a pixel gives its normal and depth: the centre one (index base + spp) if it hits,
-// else the covered sample whose direction is closest to the centre's.
+// else the covered sample nearest the centre in the image.
 size_t geometry_sample(const Tile& t, size_t base, int spp) {
   const size_t centre = base + size_t(spp);
   if (t.hits[centre].t >= 0) return centre;
   size_t best = centre;
-  float best_cos = -2;
+  double best_distance = 3;
   for (size_t s = base; s < centre; ++s) {
     if (t.hits[s].t < 0) continue;
-    const float c = dot(t.dirs[s], t.dirs[centre]) / std::sqrt(dot(t.dirs[s], t.dirs[s]) * dot(t.dirs[centre], t.dirs[centre]));
-    if (c > best_cos) best_cos = c, best = s;
+    const double dx = t.ox[s] - 0.5, dy = t.oy[s] - 0.5, d = dx * dx + dy * dy;
+    if (d < best_distance) best_distance = d, best = s;
   }
   return best;
 }
@@ -399,7 +445,7 @@ void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& i
         const Hit& h = t.hits[base + s];
         if (h.t < 0) continue;
         float c[3], a[3];
-        shade(h, t.dirs[base + s], v.lights, v.cam, v.options, c, a);
+        shade(h, v.back[h.face], v.lights, v.cam, v.options, c, a);
         for (int k = 0; k < 3; ++k) color[k] += c[k], albedo[k] += a[k];
         ++covered;
       }
@@ -410,7 +456,7 @@ void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& i
       const size_t g = geometry_sample(t, base, spp);
       if (t.hits[g].t >= 0) {
         Vec n = face_normals[t.hits[g].face];
-        if (dot(n, t.dirs[g]) > 0) n = {-n.x, -n.y, -n.z};
+        if (v.back[t.hits[g].face]) n = {-n.x, -n.y, -n.z};
         float* nd = &img.normal_depth[4 * p];
         nd[0] = -n.x, nd[1] = n.z, nd[2] = -n.y, nd[3] = t.hits[g].t;  // SPEC 6 axis order; t is planar depth
       }
@@ -425,8 +471,10 @@ ViewImages ObjectScene::render(const Camera& cam, const RenderOptions& o, Render
   img.color.assign(4 * pixels, 0), img.albedo.assign(4 * pixels, 0), img.normal_depth.assign(4 * pixels, 0.0f);
   const PixelRect rect = projected_bbox(cam, impl_->bmin, impl_->bmax);
   if (rect.x1 <= rect.x0 || rect.y1 <= rect.y0) return img;
-  const std::vector<uint8_t> coverage = impl_->coverage(cam, rect);
-  const ViewSetup v(cam, o, rect, coverage.data());
+  const std::vector<uint8_t> coverage = impl_->coverage(cam, rect), back = impl_->back_faces(cam);
+  ScreenMesh screen;
+  const bool rasterized = !o.trace_only && screen.build(impl_->mesh, cam, rect.x0, rect.y0, rect.x1, rect.y1, kTile);
+  const ViewSetup v(cam, o, rect, coverage.data(), rasterized ? &screen : nullptr, back.data());
   const int tiles_y = (rect.y1 - rect.y0 + kTile - 1) / kTile, tiles = v.tiles_x * tiles_y;
   tbb::parallel_for(0, tiles, [&](int index) {
     using Clock = std::chrono::steady_clock;
@@ -435,10 +483,11 @@ ViewImages ObjectScene::render(const Camera& cam, const RenderOptions& o, Render
     t.x0 = rect.x0 + (index % v.tiles_x) * kTile, t.y0 = rect.y0 + (index / v.tiles_x) * kTile;
     t.x1 = std::min(t.x0 + kTile, rect.x1), t.y1 = std::min(t.y0 + kTile, rect.y1);
     if (!choose_packets(v, t)) return;  // every ray would miss: the tile stays background
-    t.dirs.resize(size_t(kTile) * kTile * v.rays);  // every entry a tile uses is written by make_rays and trace
-    t.hits.resize(t.dirs.size());
-    make_rays(v, t);
-    const size_t rays = impl_->trace(v, t);
+    t.ox.resize(size_t(kTile) * kTile * v.rays);  // every entry a tile uses is written by make_samples and trace
+    t.oy.resize(t.ox.size());
+    t.hits.resize(t.ox.size());
+    make_samples(v, t);
+    const size_t rays = v.screen ? impl_->rasterize(v, t) : impl_->trace(v, t);
     const auto t1 = Clock::now();
     impl_->resolve(v, t, img);
     if (times) {

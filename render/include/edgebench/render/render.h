@@ -24,6 +24,7 @@ struct RenderOptions {
   int spp = 4;           // jittered samples per pixel for colour, albedo and alpha (stratified when square)
   bool preview = false;  // wireframe overlay, back faces tinted (a report's picture, not training data)
   uint64_t seed = 0;     // jitter; images are a pure function of (mesh, camera, options)
+  bool trace_only = false;  // find every sample's face with Embree rays, also where the projection is rasterized (tests compare the two)
 };
 
 // One view's images, row-major, top row first, 4 channels per pixel.
