@@ -13,9 +13,11 @@
 namespace edgebench::render {
 namespace {
 
-// Both formats' deflate streams through libdeflate at level 6: measured on real views
-// (docs/BENCHMARKS.md), as small as zlib at level 6 and 1.7x as fast as zlib at level 4.
-constexpr int kDeflateLevel = 6;
+// Both formats' deflate streams through libdeflate at level 4: measured on the 40 views of a
+// corpus mesh (docs/BENCHMARKS.md), 1.9% more bytes than level 6 in 12% less time (level 6 was
+// as small as zlib at level 6 and 1.7x as fast as zlib at level 4; level 1 is slower on the
+// views' long zero runs).
+constexpr int kDeflateLevel = 4;
 
 // One compressor per thread (its tables are ~1 MB: allocated once, not per image).
 libdeflate_compressor* thread_compressor() {
@@ -77,7 +79,9 @@ void put_png_chunk(std::vector<uint8_t>& out, const char type[5], const uint8_t*
 // on flat untextured renders about as fast and 25% larger (PNGs are a tenth of a view's bytes).
 void write_png_file(const std::string& path, int width, int height, const uint8_t* rgba) {
   const size_t stride = 4 * size_t(width);
-  std::vector<uint8_t> filtered(size_t(height) * (stride + 1));
+  // Reused per thread: 2 MB of fresh buffers per image were page faults and zeroing.
+  thread_local std::vector<uint8_t> filtered, png, idat;
+  filtered.resize(size_t(height) * (stride + 1));
   for (size_t y = 0; y < size_t(height); ++y) {
     uint8_t* row = &filtered[y * (stride + 1)];
     const uint8_t* cur = rgba + y * stride;
@@ -86,14 +90,14 @@ void write_png_file(const std::string& path, int width, int height, const uint8_
     else
       for (size_t i = 0; i < stride; ++i) row[1 + i] = uint8_t(cur[i] - cur[i - stride]);
   }
-  std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  png.assign({0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'});
   std::vector<uint8_t> ihdr;
   put_u32_be(ihdr, uint32_t(width)), put_u32_be(ihdr, uint32_t(height));
   ihdr.insert(ihdr.end(), {8, 6, 0, 0, 0});  // 8-bit RGBA, deflate, adaptive filtering, no interlace
   put_png_chunk(png, "IHDR", ihdr.data(), ihdr.size());
   const uint8_t srgb = 0;  // perceptual intent: the colour values are sRGB
   put_png_chunk(png, "sRGB", &srgb, 1);
-  std::vector<uint8_t> idat;
+  idat.clear();
   append_zlib(filtered.data(), filtered.size(), idat);
   put_png_chunk(png, "IDAT", idat.data(), idat.size());
   put_png_chunk(png, "IEND", nullptr, 0);

@@ -137,10 +137,10 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void rasterize_face
 }  // namespace
 
 void ScreenMesh::nearest_faces(int tile_index, int px0, int py0, int px1, int py1, const uint8_t* active, const double* ox,
-                               const double* oy, int rays, uint32_t* face) const {
-  thread_local std::vector<float> nearest, sx, sy;  // 1 / depth of the nearest face so far (0: none); sample positions in the tile
+                               const double* oy, int rays, uint32_t* face, float* inv_depth) const {
+  thread_local std::vector<float> sx, sy;  // sample positions in the tile
   const size_t count = size_t(tile_) * tile_ * rays;
-  nearest.assign(count, 0.0f);
+  std::fill(inv_depth, inv_depth + count, 0.0f);
   sx.resize(count), sy.resize(count);
   std::fill(face, face + count, kNoFace);
   for (int y = py0; y < py1; ++y)
@@ -159,15 +159,18 @@ void ScreenMesh::nearest_faces(int tile_index, int px0, int py0, int px1, int py
     lanes.wa = float(t.wa), lanes.wb = float(t.wb), lanes.wc = float(t.wc + t.wa * px0 + t.wb * py0);
     const int xa = std::max(t.x0, px0), xb = std::min(t.x1, px1), ya = std::max(t.y0, py0), yb = std::min(t.y1, py1);
     rasterize_face(lanes, bin_faces_[i], xa - px0, xb - px0, ya - py0, yb - py0, tile_, active, sx.data(), sy.data(), rays,
-                   nearest.data(), face);
+                   inv_depth, face);
   }
 }
 
-void ScreenMesh::hit_at(uint32_t f, double sx, double sy, bool barycentrics, float& u, float& v, float& t) const {
+float ScreenMesh::depth_at(uint32_t f, double sx, double sy) const {
   const Face& face = faces_[f];
-  t = float(1 / (face.wa * sx + face.wb * sy + face.wc));
+  return float(1 / (face.wa * sx + face.wb * sy + face.wc));
+}
+
+void ScreenMesh::barycentrics_at(uint32_t f, double sx, double sy, float& u, float& v) const {
+  const Face& face = faces_[f];
   u = v = 0;
-  if (!barycentrics) return;
   double e[3];
   for (int k = 0; k < 3; ++k) e[k] = std::max(0.0, face.ea[k] * (sx - face.ex[k]) + face.eb[k] * (sy - face.ey[k]));
   // Corner i's image-space weight is the edge opposite it (edge k runs corner k to k + 1);

@@ -33,13 +33,16 @@ class ScreenMesh {
   // One tile's samples: pixel p (row-major in the tile, `tile` wide, origin (px0, py0) in the
   // image) has `rays` samples at (px + ox[p * rays + s], py + oy[...]), offsets in [0, 1),
   // looked at only where active[p]. Writes the nearest face of each such sample to
-  // face[p * rays + s] (kNoFace when none contains it).
+  // face[p * rays + s] (kNoFace when none contains it) and 1 / its planar depth there, in
+  // single precision, to inv_depth[p * rays + s] (0 when none).
   void nearest_faces(int tile_index, int px0, int py0, int px1, int py1, const uint8_t* active, const double* ox,
-                     const double* oy, int rays, uint32_t* face) const;
+                     const double* oy, int rays, uint32_t* face, float* inv_depth) const;
 
-  // Planar depth t of face f at image point (sx, sy); with `barycentrics` also the weights
-  // (u, v) of its 2nd and 3rd corners there, as Embree reports them.
-  void hit_at(uint32_t f, double sx, double sy, bool barycentrics, float& u, float& v, float& t) const;
+  // Planar depth of face f's plane at image point (sx, sy), in double precision, rounded once.
+  float depth_at(uint32_t f, double sx, double sy) const;
+  // The weights (u, v) of face f's 2nd and 3rd corners at the point under (sx, sy), as Embree
+  // reports them (perspective-correct).
+  void barycentrics_at(uint32_t f, double sx, double sy, float& u, float& v) const;
 
  private:
   struct Face {

@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -82,6 +84,28 @@ int64_t elapsed_ns(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - since).count();
 }
 
+// Image buffers handed from view to view (a fresh set is 6 MB of page faults and zeroing at
+// 512 px). A pool, not one set per thread: a thread waiting inside a view's parallel tiles may
+// start another view.
+class ImagePool {
+ public:
+  std::unique_ptr<ViewImages> take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.empty()) return std::make_unique<ViewImages>();
+    std::unique_ptr<ViewImages> images = std::move(free_.back());
+    free_.pop_back();
+    return images;
+  }
+  void give(std::unique_ptr<ViewImages> images) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(images));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<ViewImages>> free_;
+};
+
 // A view is cropped when the object covers a pixel of the image's border.
 bool touches_border(const ViewImages& v) {
   auto covered = [&](int x, int y) { return v.color[4 * (size_t(y) * size_t(v.width) + size_t(x)) + 3] > 0; };
@@ -128,12 +152,15 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
     fs::remove_all(partial);
     fs::create_directories(partial);
     std::atomic<int> cropped{0};
+    static ImagePool pool;
     tbb::parallel_for(size_t(0), cameras.size(), [&](size_t i) {
-      const ViewImages images = scene.render(cameras[i].second, o.render, &times);
-      cropped += touches_border(images) ? 1 : 0;
+      std::unique_ptr<ViewImages> images = pool.take();
+      scene.render(cameras[i].second, o.render, &times, *images);
+      cropped += touches_border(*images) ? 1 : 0;
       const auto t0 = std::chrono::steady_clock::now();
-      write_view(partial.string(), cameras[i].first, cameras[i].second, images, scene, o.render.preview, o.exr_half);
+      write_view(partial.string(), cameras[i].first, cameras[i].second, *images, scene, o.render.preview, o.exr_half);
       times.encode_ns += elapsed_ns(t0);
+      pool.give(std::move(images));
     });
     fs::remove_all(folder);
     fs::rename(partial, folder);

@@ -106,12 +106,13 @@ struct ViewSetup {
   int group;                      // pixels whose samples share packets
   const uint8_t* coverage;        // per pixel of rect, row-major: a triangle may reach it
   const ScreenMesh* screen;       // null: trace with Embree
-  const uint8_t* back;            // per face: the camera sees its back (is on the side its normal points away from)
   float origin[3];
   Vec lights[2];                  // unit, world frame
+  std::vector<uint8_t> back;      // per face: the camera sees its back (ObjectScene::Impl::light_faces)
+  std::vector<float> light;       // per face: the light it gets, turned toward the camera
 
-  ViewSetup(const Camera& c, const RenderOptions& o, PixelRect r, const uint8_t* cover, const ScreenMesh* s, const uint8_t* b)
-      : cam(c), options(o), rect(r), coverage(cover), screen(s), back(b) {
+  ViewSetup(const Camera& c, const RenderOptions& o, PixelRect r, const uint8_t* cover, const ScreenMesh* s)
+      : cam(c), options(o), rect(r), coverage(cover), screen(s) {
     tiles_x = (rect.x1 - rect.x0 + kTile - 1) / kTile;
     const int grid = int(std::lround(std::sqrt(double(o.spp))));
     stratified = grid * grid == o.spp ? grid : 0;
@@ -262,16 +263,15 @@ struct ObjectScene::Impl {
   }
 
   std::vector<uint8_t> coverage(const Camera& c, const PixelRect& rect) const;
-  std::vector<uint8_t> back_faces(const Camera& c) const;
+  void light_faces(ViewSetup& v) const;
   size_t trace(const ViewSetup& v, Tile& t) const;
   size_t rasterize(const ViewSetup& v, Tile& t) const;
   void resolve(const ViewSetup& v, const Tile& t, ViewImages& img) const;
 
-  // Two-sided shading of one sample: `back` tells that the camera sees the face's back.
-  void shade(const Hit& h, bool back, const Vec lights[2], const Camera& cam, const RenderOptions& o, float color[3],
-             float albedo[3]) const {
-    Vec n = face_normals[h.face];
-    if (back) n = {-n.x, -n.y, -n.z};
+  // Two-sided shading of one sample: the albedo times the light its face gets (light_faces).
+  void shade(const Hit& h, const ViewSetup& v, float color[3], float albedo[3]) const {
+    const RenderOptions& o = v.options;
+    const bool back = v.back[h.face];
     // The preview shows geometry and orientation: flat grey fronts, tinted backs, no texture.
     const Vec& flat = flat_albedo[h.face];
     if (o.preview)
@@ -280,10 +280,9 @@ struct ObjectScene::Impl {
       albedo[0] = flat.x, albedo[1] = flat.y, albedo[2] = flat.z;
     else
       base_color(h, albedo);
-    float light = kAmbient;
-    for (int i = 0; i < 2; ++i) light += kLights[i][3] * std::max(0.0f, dot(n, lights[i]));
+    const float light = v.light[h.face];
     for (int c = 0; c < 3; ++c) color[c] = albedo[c] * light;
-    if (o.preview && edge_distance(h) < 0.8f * h.t / float(cam.fx))  // h.t is the planar depth
+    if (o.preview && edge_distance(h) < 0.8f * h.t / float(v.cam.fx))  // h.t is the planar depth
       for (int c = 0; c < 3; ++c) color[c] = kWire[c];
   }
 };
@@ -344,15 +343,21 @@ std::vector<uint8_t> ObjectScene::Impl::coverage(const Camera& c, const PixelRec
   return mask;
 }
 
-// Per face: the camera lies on its back side, so every ray that hits it sees its back (the
-// sign of n . (corner - origin) is that of n . dir for each ray from the origin that hits it).
-std::vector<uint8_t> ObjectScene::Impl::back_faces(const Camera& c) const {
-  std::vector<uint8_t> back(mesh.face_count());
-  for (size_t f = 0; f < back.size(); ++f) {
-    const Vec a = corner(f, 0), n = face_normals[f];
-    back[f] = n.x * (a.x - c.origin[0]) + n.y * (a.y - c.origin[1]) + n.z * (a.z - c.origin[2]) > 0;
+// Per face, once per view: whether the camera lies on its back side (then every ray that hits
+// it sees its back: the sign of n . (corner - origin) is that of n . dir for each ray from the
+// origin that hits it), and the light of the lamps on the side it shows (shading is flat, so
+// the same for each of its samples).
+void ObjectScene::Impl::light_faces(ViewSetup& v) const {
+  v.back.resize(mesh.face_count()), v.light.resize(mesh.face_count());
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    const Vec a = corner(f, 0);
+    Vec n = face_normals[f];
+    v.back[f] = n.x * (a.x - v.cam.origin[0]) + n.y * (a.y - v.cam.origin[1]) + n.z * (a.z - v.cam.origin[2]) > 0;
+    if (v.back[f]) n = {-n.x, -n.y, -n.z};
+    float light = kAmbient;
+    for (int i = 0; i < 2; ++i) light += kLights[i][3] * std::max(0.0f, dot(n, v.lights[i]));
+    v.light[f] = light;
   }
-  return back;
 }
 
 // Sample packets, then the row's centre packet (ViewSetup): 16 rays each where the group fills
@@ -389,31 +394,6 @@ size_t ObjectScene::Impl::trace(const ViewSetup& v, Tile& t) const {
   return traced;
 }
 
-// The same hits as trace's (up to rounding and the face a sample exactly on a shared edge
-// goes to) from the rasterized projection: the nearest face per sample, then its planar depth,
-// and the barycentrics where shading reads them (textures, vertex colours, the preview's
-// edges). Only the pixels whose samples are traced are rasterized. Returns the samples resolved.
-size_t ObjectScene::Impl::rasterize(const ViewSetup& v, Tile& t) const {
-  thread_local std::vector<uint32_t> faces;
-  faces.resize(t.hits.size());
-  const int tile_index = ((t.y0 - v.rect.y0) / kTile) * v.tiles_x + (t.x0 - v.rect.x0) / kTile;
-  v.screen->nearest_faces(tile_index, t.x0, t.y0, t.x1, t.y1, t.samples_traced, t.ox.data(), t.oy.data(), v.rays, faces.data());
-  size_t resolved = 0;
-  for (int y = t.y0; y < t.y1; ++y)
-    for (int x = t.x0; x < t.x1; ++x) {
-      if (!t.samples_traced[t.pixel(x, y)]) continue;
-      resolved += size_t(v.rays);
-      for (size_t r = t.at(x, y, 0, v.rays), end = r + size_t(v.rays); r < end; ++r) {
-        Hit& h = t.hits[r];
-        h = {faces[r], 0, 0, -1};
-        if (h.face == kNoFace) continue;
-        const bool barycentrics = v.options.preview || flat_albedo[h.face].x < 0;
-        v.screen->hit_at(h.face, x + t.ox[r], y + t.oy[r], barycentrics, h.u, h.v, h.t);
-      }
-    }
-  return resolved;
-}
-
 // Colour and albedo: the mean of the covered samples (straight alpha); normal and depth: the
 // centre ray, or, when it misses a pixel some samples cover (a silhouette edge, a crack
 // between triangles that do not share vertices), the covered sample nearest the centre, so
@@ -433,6 +413,38 @@ size_t geometry_sample(const Tile& t, size_t base, int spp) {
   return best;
 }
 
+// The same hits as trace's (up to rounding and the face a sample exactly on a shared edge
+// goes to) from the rasterized projection: the nearest face per sample; the barycentrics where
+// shading reads them (textures, vertex colours, the preview's edges); the planar depth in double
+// precision for the sample that gives the pixel its depth (geometry_sample), the rasterizer's
+// single-precision one for the others (they only colour). Only the pixels whose samples are
+// traced are rasterized. Returns the samples resolved.
+size_t ObjectScene::Impl::rasterize(const ViewSetup& v, Tile& t) const {
+  thread_local std::vector<uint32_t> faces;
+  thread_local std::vector<float> inv_depth;
+  faces.resize(t.hits.size()), inv_depth.resize(t.hits.size());
+  const int tile_index = ((t.y0 - v.rect.y0) / kTile) * v.tiles_x + (t.x0 - v.rect.x0) / kTile;
+  v.screen->nearest_faces(tile_index, t.x0, t.y0, t.x1, t.y1, t.samples_traced, t.ox.data(), t.oy.data(), v.rays, faces.data(),
+                          inv_depth.data());
+  const bool preview = v.options.preview;
+  size_t resolved = 0;
+  for (int y = t.y0; y < t.y1; ++y)
+    for (int x = t.x0; x < t.x1; ++x) {
+      if (!t.samples_traced[t.pixel(x, y)]) continue;
+      resolved += size_t(v.rays);
+      const size_t base = t.at(x, y, 0, v.rays);
+      for (size_t r = base; r < base + size_t(v.rays); ++r) {
+        Hit& h = t.hits[r];
+        h = {faces[r], 0, 0, faces[r] == kNoFace ? -1.0f : 1.0f / inv_depth[r]};
+        if (h.face != kNoFace && (preview || flat_albedo[h.face].x < 0)) v.screen->barycentrics_at(h.face, x + t.ox[r], y + t.oy[r], h.u, h.v);
+      }
+      const size_t g = geometry_sample(t, base, v.options.spp);
+      Hit& h = t.hits[g];
+      if (h.face != kNoFace) h.t = v.screen->depth_at(h.face, x + t.ox[g], y + t.oy[g]);
+    }
+  return resolved;
+}
+
 void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& img) const {
   const int spp = v.options.spp;
   for (int y = t.y0; y < t.y1; ++y)
@@ -445,7 +457,7 @@ void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& i
         const Hit& h = t.hits[base + s];
         if (h.t < 0) continue;
         float c[3], a[3];
-        shade(h, v.back[h.face], v.lights, v.cam, v.options, c, a);
+        shade(h, v, c, a);
         for (int k = 0; k < 3; ++k) color[k] += c[k], albedo[k] += a[k];
         ++covered;
       }
@@ -464,17 +476,38 @@ void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& i
 }
 
 ViewImages ObjectScene::render(const Camera& cam, const RenderOptions& o, RenderTimes* times) const {
-  if (o.spp < 1 || o.spp > 1024) throw std::invalid_argument("spp must be 1..1024");
   ViewImages img;
-  img.width = cam.width, img.height = cam.height;
-  const size_t pixels = size_t(cam.width) * cam.height;
-  img.color.assign(4 * pixels, 0), img.albedo.assign(4 * pixels, 0), img.normal_depth.assign(4 * pixels, 0.0f);
+  render(cam, o, times, img);
+  return img;
+}
+
+// All background: the drawn rows of an image of the same size cleared, any other size made anew.
+static void clear_images(int width, int height, ViewImages& img) {
+  const size_t pixels = size_t(width) * height;
+  if (img.width == width && img.height == height && img.color.size() == 4 * pixels && img.albedo.size() == 4 * pixels &&
+      img.normal_depth.size() == 4 * pixels) {
+    const size_t from = 4 * size_t(img.drawn_y0) * width, to = 4 * size_t(img.drawn_y1) * width;
+    std::fill(img.color.begin() + long(from), img.color.begin() + long(to), uint8_t(0));
+    std::fill(img.albedo.begin() + long(from), img.albedo.begin() + long(to), uint8_t(0));
+    std::fill(img.normal_depth.begin() + long(from), img.normal_depth.begin() + long(to), 0.0f);
+  } else {
+    img.width = width, img.height = height;
+    img.color.assign(4 * pixels, 0), img.albedo.assign(4 * pixels, 0), img.normal_depth.assign(4 * pixels, 0.0f);
+  }
+  img.drawn_y0 = img.drawn_y1 = 0;
+}
+
+void ObjectScene::render(const Camera& cam, const RenderOptions& o, RenderTimes* times, ViewImages& img) const {
+  if (o.spp < 1 || o.spp > 1024) throw std::invalid_argument("spp must be 1..1024");
+  clear_images(cam.width, cam.height, img);
   const PixelRect rect = projected_bbox(cam, impl_->bmin, impl_->bmax);
-  if (rect.x1 <= rect.x0 || rect.y1 <= rect.y0) return img;
-  const std::vector<uint8_t> coverage = impl_->coverage(cam, rect), back = impl_->back_faces(cam);
+  if (rect.x1 <= rect.x0 || rect.y1 <= rect.y0) return;
+  img.drawn_y0 = rect.y0, img.drawn_y1 = rect.y1;
+  const std::vector<uint8_t> coverage = impl_->coverage(cam, rect);
   ScreenMesh screen;
   const bool rasterized = !o.trace_only && screen.build(impl_->mesh, cam, rect.x0, rect.y0, rect.x1, rect.y1, kTile);
-  const ViewSetup v(cam, o, rect, coverage.data(), rasterized ? &screen : nullptr, back.data());
+  ViewSetup v(cam, o, rect, coverage.data(), rasterized ? &screen : nullptr);
+  impl_->light_faces(v);
   const int tiles_y = (rect.y1 - rect.y0 + kTile - 1) / kTile, tiles = v.tiles_x * tiles_y;
   tbb::parallel_for(0, tiles, [&](int index) {
     using Clock = std::chrono::steady_clock;
@@ -496,7 +529,6 @@ ViewImages ObjectScene::render(const Camera& cam, const RenderOptions& o, Render
       times->shade_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t1).count();
     }
   });
-  return img;
 }
 
 }  // namespace edgebench::render
