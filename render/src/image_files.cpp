@@ -30,14 +30,17 @@ libdeflate_compressor* thread_compressor() {
   return holder.c;
 }
 
-// A zlib stream (RFC 1950) of `size` bytes appended to `out`.
+// A zlib stream (RFC 1950) of `size` bytes appended to `out`. Compressed into a buffer of the
+// thread first: growing `out` by the bound would zero a megabyte per image (a third of the
+// encoder's memory traffic).
 void append_zlib(const uint8_t* data, size_t size, std::vector<uint8_t>& out) {
   libdeflate_compressor* c = thread_compressor();
-  const size_t at = out.size();
-  out.resize(at + libdeflate_zlib_compress_bound(c, size));
-  const size_t n = libdeflate_zlib_compress(c, data, size, out.data() + at, out.size() - at);
+  thread_local std::vector<uint8_t> buffer;
+  const size_t bound = libdeflate_zlib_compress_bound(c, size);
+  if (buffer.size() < bound) buffer.resize(bound);
+  const size_t n = libdeflate_zlib_compress(c, data, size, buffer.data(), buffer.size());
   if (n == 0) throw std::runtime_error("deflate failed");
-  out.resize(at + n);
+  out.insert(out.end(), buffer.data(), buffer.data() + n);
 }
 
 void rename_into_place(const std::string& partial, const std::string& path) {

@@ -139,15 +139,15 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void rasterize_face
 void ScreenMesh::nearest_faces(int tile_index, int px0, int py0, int px1, int py1, const uint8_t* active, const double* ox,
                                const double* oy, int rays, uint32_t* face, float* inv_depth) const {
   thread_local std::vector<float> sx, sy;  // sample positions in the tile
-  const size_t count = size_t(tile_) * tile_ * rays;
-  std::fill(inv_depth, inv_depth + count, 0.0f);
-  sx.resize(count), sy.resize(count);
-  std::fill(face, face + count, kNoFace);
+  sx.resize(size_t(tile_) * tile_ * rays), sy.resize(sx.size());
   for (int y = py0; y < py1; ++y)
     for (int x = px0; x < px1; ++x) {
       const size_t p = size_t(y - py0) * tile_ + size_t(x - px0);
       if (!active[p]) continue;
-      for (size_t r = p * rays; r < (p + 1) * rays; ++r) sx[r] = float((x - px0) + ox[r]), sy[r] = float((y - py0) + oy[r]);
+      for (size_t r = p * rays; r < (p + 1) * rays; ++r) {
+        sx[r] = float((x - px0) + ox[r]), sy[r] = float((y - py0) + oy[r]);
+        face[r] = kNoFace, inv_depth[r] = 0;
+      }
     }
   for (uint32_t i = bin_start_[tile_index]; i < bin_start_[tile_index + 1]; ++i) {
     const Face& t = faces_[bin_faces_[i]];

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include "edgebench/core/random.h"
 #include "edgebench/render/render.h"
@@ -481,20 +482,23 @@ ViewImages ObjectScene::render(const Camera& cam, const RenderOptions& o, Render
   return img;
 }
 
-// All background: the drawn rows of an image of the same size cleared, any other size made anew.
+// All background: the drawn tiles of an image of the same size cleared, any other size made anew.
 static void clear_images(int width, int height, ViewImages& img) {
   const size_t pixels = size_t(width) * height;
   if (img.width == width && img.height == height && img.color.size() == 4 * pixels && img.albedo.size() == 4 * pixels &&
       img.normal_depth.size() == 4 * pixels) {
-    const size_t from = 4 * size_t(img.drawn_y0) * width, to = 4 * size_t(img.drawn_y1) * width;
-    std::fill(img.color.begin() + long(from), img.color.begin() + long(to), uint8_t(0));
-    std::fill(img.albedo.begin() + long(from), img.albedo.begin() + long(to), uint8_t(0));
-    std::fill(img.normal_depth.begin() + long(from), img.normal_depth.begin() + long(to), 0.0f);
+    for (size_t i = 0; i + 3 < img.drawn.size(); i += 4)
+      for (int y = img.drawn[i + 1]; y < img.drawn[i + 3]; ++y) {
+        const size_t from = 4 * (size_t(y) * width + size_t(img.drawn[i])), to = 4 * (size_t(y) * width + size_t(img.drawn[i + 2]));
+        std::fill(img.color.begin() + long(from), img.color.begin() + long(to), uint8_t(0));
+        std::fill(img.albedo.begin() + long(from), img.albedo.begin() + long(to), uint8_t(0));
+        std::fill(img.normal_depth.begin() + long(from), img.normal_depth.begin() + long(to), 0.0f);
+      }
   } else {
     img.width = width, img.height = height;
     img.color.assign(4 * pixels, 0), img.albedo.assign(4 * pixels, 0), img.normal_depth.assign(4 * pixels, 0.0f);
   }
-  img.drawn_y0 = img.drawn_y1 = 0;
+  img.drawn.clear();
 }
 
 void ObjectScene::render(const Camera& cam, const RenderOptions& o, RenderTimes* times, ViewImages& img) const {
@@ -502,12 +506,12 @@ void ObjectScene::render(const Camera& cam, const RenderOptions& o, RenderTimes*
   clear_images(cam.width, cam.height, img);
   const PixelRect rect = projected_bbox(cam, impl_->bmin, impl_->bmax);
   if (rect.x1 <= rect.x0 || rect.y1 <= rect.y0) return;
-  img.drawn_y0 = rect.y0, img.drawn_y1 = rect.y1;
   const std::vector<uint8_t> coverage = impl_->coverage(cam, rect);
   ScreenMesh screen;
   const bool rasterized = !o.trace_only && screen.build(impl_->mesh, cam, rect.x0, rect.y0, rect.x1, rect.y1, kTile);
   ViewSetup v(cam, o, rect, coverage.data(), rasterized ? &screen : nullptr);
   impl_->light_faces(v);
+  std::mutex drawn_mutex;
   const int tiles_y = (rect.y1 - rect.y0 + kTile - 1) / kTile, tiles = v.tiles_x * tiles_y;
   tbb::parallel_for(0, tiles, [&](int index) {
     using Clock = std::chrono::steady_clock;
@@ -523,6 +527,10 @@ void ObjectScene::render(const Camera& cam, const RenderOptions& o, RenderTimes*
     const size_t rays = v.screen ? impl_->rasterize(v, t) : impl_->trace(v, t);
     const auto t1 = Clock::now();
     impl_->resolve(v, t, img);
+    {
+      std::lock_guard<std::mutex> lock(drawn_mutex);
+      img.drawn.insert(img.drawn.end(), {t.x0, t.y0, t.x1, t.y1});
+    }
     if (times) {
       times->trace_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
       times->rays += int64_t(rays);

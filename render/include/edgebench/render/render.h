@@ -33,7 +33,7 @@ struct ViewImages {
   std::vector<uint8_t> color;       // sRGB, straight alpha = coverage
   std::vector<uint8_t> albedo;      // sRGB base colour, same alpha
   std::vector<float> normal_depth;  // world normal as (-X, +Z, -Y) of the render frame, planar z-depth; 0 = background
-  int drawn_y0 = 0, drawn_y1 = 0;   // rows that may hold drawn pixels; every other row is background (zero)
+  std::vector<int> drawn;           // x0, y0, x1, y1 of each tile drawn into; every other pixel is background (zero)
 };
 
 // Time spent per phase in nanoseconds, summed over threads (so it can exceed wall time).
@@ -55,7 +55,7 @@ class ObjectScene {
 
   ViewImages render(const Camera& camera, const RenderOptions& options, RenderTimes* times = nullptr) const;
   // The same into `images`, reusing its buffers: a view of the same size costs no allocation,
-  // and only its drawn rows are cleared (fresh 512 px buffers are 6 MB of page faults and zeroing).
+  // and only its drawn tiles are cleared (fresh 512 px buffers are 6 MB of page faults and zeroing).
   void render(const Camera& camera, const RenderOptions& options, RenderTimes* times, ViewImages& images) const;
   const double* bbox_min() const;
   const double* bbox_max() const;
