@@ -853,16 +853,17 @@ TEST(RenderNaming, AFileHasOneFolderNameHoweverItIsListed) {
 }
 
 
-// The EXR writer copies the bytes of an all-zero 16-row chunk instead of compressing it
-// again: what OpenEXR reads back is exactly the image, zero bands, partial last chunk and all.
-TEST(RenderFiles, ExrReadsBackExactlyWithZeroBands) {
+// The EXR writer copies the bytes of an all-zero 32 x 32 tile instead of compressing it
+// again: what OpenEXR reads back is exactly the image, zero tiles, partial last tiles and all.
+TEST(RenderFiles, ExrReadsBackExactlyWithZeroTiles) {
   const fs::path dir = tmp_dir("exr-exact");
-  const int w = 37, h = 75;  // 75 rows: four full chunks and a partial one
+  const int w = 70, h = 100;  // two full tile columns and a partial one, three full tile rows and a partial one
   std::vector<float> px(size_t(w) * h * 4, 0.0f);
   uint64_t state = 7;
   for (int y = 0; y < h; ++y)
-    if ((y / 16) % 2 == 1 || y >= 64)  // chunks 0 and 2 stay zero (two copies of one cached chunk)
-      for (int i = 0; i < 4 * w; ++i) px[size_t(y) * 4 * w + i] = float(int((state = state * 6364136223846793005ull + 1) >> 44)) * 1e-3f - 300;
+    for (int x = 0; x < w; ++x)
+      if ((x / 32 == 1 && y / 32 == 1) || x >= 64 || y >= 96)  // five full tiles stay zero: copies of one cached tile
+        for (int c = 0; c < 4; ++c) px[(size_t(y) * w + x) * 4 + c] = float(int((state = state * 6364136223846793005ull + 1) >> 44)) * 1e-3f - 300;
   for (bool half : {false, true}) {
     const fs::path path = dir / (half ? "half.exr" : "full.exr");
     write_exr_file(path.string(), w, h, px.data(), half);

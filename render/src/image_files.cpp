@@ -110,14 +110,18 @@ void write_png_file(const std::string& path, int width, int height, const uint8_
 namespace {
 
 // One EXR written through OpenEXR's core (C) API, which lets a chunk be written as given
-// bytes: an all-zero chunk of 16 rows (the background above and below the object) compresses
-// to the same bytes every time, so it is compressed once per file and copied after that.
+// bytes. The image is stored in tiles of 32 x 32 pixels (every OpenEXR reader reads tiled
+// files as it reads scanline ones): an all-zero tile (the background around the object, most
+// of a view) compresses to the same bytes every time, so it is compressed once per file and
+// copied after that. Measured on the 40 views of a corpus mesh (docs/BENCHMARKS.md): 40% less
+// deflate work than 16-row scanline chunks, whose rows the background crosses, at 1% fewer bytes.
 struct ExrWriter {
   exr_context_t ctx = nullptr;
   std::string error;
-  std::vector<uint8_t> zero_chunk;  // the bytes written for an all-zero full chunk
+  std::vector<uint8_t> zero_chunk;  // the bytes written for an all-zero full tile
   bool capture = false;
   std::vector<uint8_t> predicted, compressed;  // the compress step's buffers, reused per chunk
+  std::vector<uint8_t>* file = nullptr;        // the whole file, written at once (a system call per tile was a tenth of the time)
   bool stored = false;                         // the chunk is written uncompressed (ZIP would not shrink it)
 
   static void on_error(exr_const_context_t ctx, exr_result_t code, const char* message) {
@@ -151,6 +155,13 @@ struct ExrWriter {
     e->compressed_bytes = self->stored ? n : self->compressed.size();
     return EXR_ERR_SUCCESS;
   }
+  // The stream's write: into `file` at `offset`.
+  static int64_t write_at(exr_const_context_t, void* user, const void* data, uint64_t size, uint64_t offset, exr_stream_error_func_ptr_t) {
+    std::vector<uint8_t>& file = *static_cast<ExrWriter*>(user)->file;
+    if (file.size() < offset + size) file.resize(offset + size);
+    std::memcpy(file.data() + offset, data, size);
+    return int64_t(size);
+  }
   // The write step: our compressed bytes (or the packed ones), keeping a copy when asked.
   static exr_result_t write_chunk(exr_encode_pipeline_t* e) {
     auto* self = static_cast<ExrWriter*>(e->encoding_user_data);
@@ -158,7 +169,7 @@ struct ExrWriter {
     const uint8_t* data = packed ? static_cast<const uint8_t*>(e->packed_buffer) : self->compressed.data();
     const uint64_t size = packed ? e->packed_bytes : self->compressed.size();
     if (self->capture) self->zero_chunk.assign(data, data + size);
-    return exr_write_scanline_chunk(self->ctx, e->part_index, e->chunk.start_y, data, size);
+    return exr_write_tile_chunk(self->ctx, e->part_index, e->chunk.start_x, e->chunk.start_y, 0, 0, data, size);
   }
   ~ExrWriter() {
     if (ctx) exr_finish(&ctx);
@@ -169,18 +180,22 @@ void check_exr(exr_result_t r, const ExrWriter& w, const char* step) {
   if (r != EXR_ERR_SUCCESS) throw std::runtime_error(std::string(step) + ": " + (w.error.empty() ? exr_get_default_error_message(r) : w.error));
 }
 
-bool all_zero(const uint8_t* p, size_t n) {
-  static const uint8_t zeros[4096] = {};
-  for (; n >= sizeof zeros; p += sizeof zeros, n -= sizeof zeros)
-    if (std::memcmp(p, zeros, sizeof zeros) != 0) return false;
-  return std::memcmp(p, zeros, n) == 0;
+constexpr int kExrTile = 32;
+
+// Whether `rows` rows of `bytes` bytes each, `row` bytes apart, are all zero.
+bool all_zero(const uint8_t* p, int rows, size_t bytes, size_t row) {
+  static const uint8_t zeros[4 * 4 * kExrTile] = {};
+  for (int r = 0; r < rows; ++r, p += row)
+    for (size_t at = 0; at < bytes; at += sizeof zeros)
+      if (std::memcmp(p + at, zeros, std::min(sizeof zeros, bytes - at)) != 0) return false;
+  return true;
 }
 
-// Encodes and writes the chunk that starts at row `y` (`first` points at its first pixel).
-void write_exr_chunk(ExrWriter& w, int part, int y, const uint8_t* first, size_t element, size_t row, bool capture) {
+// Encodes and writes tile (tx, ty) (`first` points at its first pixel).
+void write_exr_tile(ExrWriter& w, int part, int tx, int ty, const uint8_t* first, size_t element, size_t row, bool capture) {
   exr_chunk_info_t chunk;
   exr_encode_pipeline_t encode;
-  check_exr(exr_write_scanline_chunk_info(w.ctx, part, y, &chunk), w, "write");
+  check_exr(exr_write_tile_chunk_info(w.ctx, part, tx, ty, 0, 0, &chunk), w, "write");
   check_exr(exr_encoding_initialize(w.ctx, part, &chunk, &encode), w, "encode");
   static const char kOrder[] = "RGBA";  // the channels' order in our pixels (the file lists them sorted)
   for (int c = 0; c < encode.channel_count; ++c) {
@@ -206,24 +221,26 @@ void write_exr_parts(ExrWriter& w, const std::string& partial, int width, int he
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
   init.error_handler_fn = &ExrWriter::on_error;
   init.user_data = &w;
+  init.write_fn = &ExrWriter::write_at;
   check_exr(exr_start_write(&w.ctx, partial.c_str(), EXR_WRITE_FILE_DIRECTLY, &init), w, "open");
   int part = 0;
-  check_exr(exr_add_part(w.ctx, "", EXR_STORAGE_SCANLINE, &part), w, "part");
+  check_exr(exr_add_part(w.ctx, "", EXR_STORAGE_TILED, &part), w, "part");
   check_exr(exr_initialize_required_attr_simple(w.ctx, part, width, height, EXR_COMPRESSION_ZIP), w, "header");
+  check_exr(exr_set_tile_descriptor(w.ctx, part, kExrTile, kExrTile, EXR_TILE_ONE_LEVEL, EXR_TILE_ROUND_DOWN), w, "tiles");
   for (const char* name : {"A", "B", "G", "R"})
     check_exr(exr_add_channel(w.ctx, part, name, half ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR, 1, 1), w, "channel");
   check_exr(exr_write_header(w.ctx), w, "header");
-  int32_t lines = 0;
-  check_exr(exr_get_scanlines_per_chunk(w.ctx, part, &lines), w, "chunking");
-  const size_t element = half ? 2 : 4, row = 4 * element * size_t(width);
-  for (int y = 0; y < height; y += lines) {
-    const uint8_t* first = pixels + size_t(y) * row;
-    const bool zero = y + lines <= height && all_zero(first, size_t(lines) * row);
-    if (zero && !w.zero_chunk.empty())
-      check_exr(exr_write_scanline_chunk(w.ctx, part, y, w.zero_chunk.data(), w.zero_chunk.size()), w, "write");
-    else
-      write_exr_chunk(w, part, y, first, element, row, zero);
-  }
+  const size_t element = half ? 2 : 4, pixel = 4 * element, row = pixel * size_t(width);
+  for (int ty = 0; ty * kExrTile < height; ++ty)
+    for (int tx = 0; tx * kExrTile < width; ++tx) {
+      const int x0 = tx * kExrTile, y0 = ty * kExrTile;
+      const uint8_t* first = pixels + size_t(y0) * row + size_t(x0) * pixel;
+      const bool zero = x0 + kExrTile <= width && y0 + kExrTile <= height && all_zero(first, kExrTile, kExrTile * pixel, row);
+      if (zero && !w.zero_chunk.empty())
+        check_exr(exr_write_tile_chunk(w.ctx, part, tx, ty, 0, 0, w.zero_chunk.data(), w.zero_chunk.size()), w, "write");
+      else
+        write_exr_tile(w, part, tx, ty, first, element, row, zero);
+    }
   exr_context_t done = w.ctx;
   w.ctx = nullptr;
   check_exr(exr_finish(&done), w, "close");
@@ -240,17 +257,19 @@ void write_exr_file(const std::string& path, int width, int height, const float*
     pixels = reinterpret_cast<const uint8_t*>(halves.data());
   }
   const std::string partial = path + ".partial.exr";
+  thread_local std::vector<uint8_t> file;
+  file.clear();
   ExrWriter writer;
+  writer.file = &file;
   try {
     write_exr_parts(writer, partial, width, height, pixels, half);
   } catch (const std::exception& e) {
     exr_context_t open = writer.ctx;
     writer.ctx = nullptr;
     if (open) exr_finish(&open);
-    std::remove(partial.c_str());
     throw std::runtime_error(path + ": cannot write the EXR (" + e.what() + ")");
   }
-  rename_into_place(partial, path);
+  write_bytes(path, partial, file);
 }
 
 
