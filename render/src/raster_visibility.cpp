@@ -99,21 +99,26 @@ struct FaceLanes {
 // The samples of the face's pixels in one tile: per sample three edge tests and a depth test,
 // without branches, so that the compiler runs 8 or 16 samples at once; compiled for AVX-512,
 // AVX2 and the baseline (chosen at load time). The build keeps floating-point contraction off,
-// so every variant rounds the same way. A pixel whose square an edge excludes whole is skipped.
+// so every variant rounds the same way. A pixel whose square an edge excludes whole (beyond a
+// margin for rounding) is skipped: its samples would all fail that edge's test.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void rasterize_face(
-    const FaceLanes& f, uint32_t id, int xa, int xb, int ya, int yb, int tile, const uint8_t* active, const float* sx,
+    const FaceLanes& lanes, uint32_t id, int xa, int xb, int ya, int yb, int tile, const uint8_t* active, const float* sx,
     const float* sy, int rays, float* __restrict__ nearest, uint32_t* __restrict__ face) {
+  const FaceLanes f = lanes;  // a copy the stores below cannot alias: its fields stay in registers
   const int own[3] = {int(f.owns_zero[0]), int(f.owns_zero[1]), int(f.owns_zero[2])};
-  for (int y = ya; y < yb; ++y)
+  for (int y = ya; y < yb; ++y) {
+    // Edge k at the best point of pixel x's square: a x + reach[k]; the margin bounds rounding.
+    float reach[3], margin[3];
+    for (int k = 0; k < 3; ++k) {
+      const float along_x = f.a[k] * (0.5f - f.x[k]), along_y = f.b[k] * (float(y) + 0.5f - f.y[k]);
+      reach[k] = along_x + along_y + f.radius[k];
+      margin[k] = -1e-5f * (std::abs(along_x) + std::abs(along_y) + std::abs(f.a[k]) * float(tile) + f.radius[k]);
+    }
     for (int x = xa; x < xb; ++x) {
       const size_t p = size_t(y) * size_t(tile) + size_t(x);
       if (!active[p]) continue;
-      bool outside = false;
-      for (int k = 0; k < 3; ++k) {
-        const float along_x = f.a[k] * (float(x) + 0.5f - f.x[k]), along_y = f.b[k] * (float(y) + 0.5f - f.y[k]);
-        outside |= along_x + along_y + f.radius[k] < -1e-5f * (std::abs(along_x) + std::abs(along_y) + f.radius[k]);
-      }
-      if (outside) continue;
+      const float fx = float(x);
+      if (f.a[0] * fx + reach[0] < margin[0] || f.a[1] * fx + reach[1] < margin[1] || f.a[2] * fx + reach[2] < margin[2]) continue;
       const size_t base = p * size_t(rays);
       const float* px = sx + base;
       const float* py = sy + base;
@@ -132,6 +137,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void rasterize_face
         id_near[s] = take ? id : id_old;
       }
     }
+  }
 }
 
 }  // namespace
