@@ -13,11 +13,11 @@
 namespace edgebench::render {
 namespace {
 
-// Both formats' deflate streams through libdeflate at level 4: measured on the 40 views of a
-// corpus mesh (docs/BENCHMARKS.md), 1.9% more bytes than level 6 in 12% less time (level 6 was
-// as small as zlib at level 6 and 1.7x as fast as zlib at level 4; level 1 is slower on the
-// views' long zero runs).
-constexpr int kDeflateLevel = 4;
+// Both formats' deflate streams through libdeflate at level 2: on the 40 views of a corpus
+// mesh (docs/BENCHMARKS.md) 1.1% more bytes than level 4 for 3% less CPU time of the whole
+// render, about 3% more than level 6 (which was as small as zlib at level 6 and 1.7x as fast as
+// zlib at level 4); level 1 is slower on the views' long zero runs.
+constexpr int kDeflateLevel = 2;
 
 // One compressor per thread (its tables are ~1 MB: allocated once, not per image).
 libdeflate_compressor* thread_compressor() {
