@@ -38,9 +38,10 @@ Vec cross(Vec a, Vec b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, 
 float dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 float length(Vec a) { return std::sqrt(dot(a, a)); }
 
-uint8_t to_srgb8(float linear) {
-  // 8-bit output needs 1/4096 steps of linear input only above ~0.003; a 16k table is exact
-  // to the 8-bit rounding everywhere and avoids one pow() per channel.
+// The 8-bit sRGB code of linear values 0, 1/16384, ..., 1. Output needs 1/4096 steps of
+// linear input only above ~0.003; 16k entries are exact to the 8-bit rounding everywhere and
+// avoid one pow() per channel.
+const uint8_t* srgb_table() {
   static const auto table = [] {
     std::vector<uint8_t> t(16385);
     for (size_t i = 0; i < t.size(); ++i) {
@@ -50,8 +51,10 @@ uint8_t to_srgb8(float linear) {
     }
     return t;
   }();
-  return table[size_t(std::clamp(linear, 0.0f, 1.0f) * 16384 + 0.5f)];
+  return table.data();
 }
+
+uint8_t to_srgb8(const uint8_t* table, float linear) { return table[size_t(std::clamp(linear, 0.0f, 1.0f) * 16384 + 0.5f)]; }
 
 struct PixelRect {
   int x0, y0, x1, y1;  // [x0, x1) x [y0, y1)
@@ -448,6 +451,9 @@ size_t ObjectScene::Impl::rasterize(const ViewSetup& v, Tile& t) const {
 
 void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& img) const {
   const int spp = v.options.spp;
+  const uint8_t* srgb = srgb_table();
+  uint8_t alpha[1025];  // per number of covered samples (spp <= 1024)
+  for (int n = 0; n <= spp; ++n) alpha[n] = uint8_t(std::lround(255.0 * n / spp));
   for (int y = t.y0; y < t.y1; ++y)
     for (int x = t.x0; x < t.x1; ++x) {
       if (!t.samples_traced[t.pixel(x, y)]) continue;  // no triangle near: background
@@ -457,14 +463,15 @@ void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& i
       for (int s = 0; s < spp; ++s) {
         const Hit& h = t.hits[base + s];
         if (h.t < 0) continue;
+        ++covered;
         float c[3], a[3];
         shade(h, v, c, a);
         for (int k = 0; k < 3; ++k) color[k] += c[k], albedo[k] += a[k];
-        ++covered;
       }
       if (covered > 0) {
-        for (int k = 0; k < 3; ++k) img.color[4 * p + k] = to_srgb8(color[k] / covered), img.albedo[4 * p + k] = to_srgb8(albedo[k] / covered);
-        img.color[4 * p + 3] = img.albedo[4 * p + 3] = uint8_t(std::lround(255.0 * covered / spp));
+        for (int k = 0; k < 3; ++k)
+          img.color[4 * p + k] = to_srgb8(srgb, color[k] / covered), img.albedo[4 * p + k] = to_srgb8(srgb, albedo[k] / covered);
+        img.color[4 * p + 3] = img.albedo[4 * p + 3] = alpha[covered];
       }
       const size_t g = geometry_sample(t, base, spp);
       if (t.hits[g].t >= 0) {
