@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace edgebench::render {
 namespace {
@@ -34,6 +35,8 @@ bool ScreenMesh::build(const Mesh& mesh, const Camera& c, int x0, int y0, int x1
   faces_.assign(mesh.face_count(), Face{});
   bin_start_.assign(size_t(tiles_x) * tiles_y + 1, 0);
   std::vector<int> tile_box(4 * mesh.face_count(), 0);  // tx0, ty0, tx1, ty1 (empty: tx0 = tx1)
+  std::vector<uint8_t> back(mesh.face_count());          // the camera sees the face's back
+  double volume = 0;                                     // 6 x the signed volume: > 0 when the faces point outward
   for (size_t f = 0; f < mesh.face_count(); ++f) {
     const uint32_t* tri = &mesh.faces[3 * f];
     const Projected p[3] = {image[tri[0]], image[tri[1]], image[tri[2]]};
@@ -45,6 +48,7 @@ bool ScreenMesh::build(const Mesh& mesh, const Camera& c, int x0, int y0, int x1
     const double nrm[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
     const double h = nrm[0] * q[0][0] + nrm[1] * q[0][1] + nrm[2] * q[0][2];
     if (!(area != 0) || !(h != 0) || !std::isfinite(area)) continue;  // edge-on: no sample lies inside
+    back[f] = h > 0, volume += h;
     const double side = area > 0 ? 1 : -1;
     for (int k = 0; k < 3; ++k) {
       const Projected& from = p[k];
@@ -62,6 +66,7 @@ bool ScreenMesh::build(const Mesh& mesh, const Camera& c, int x0, int y0, int x1
     face.wa = nrm[0] / (h * c.fx), face.wb = nrm[1] / (h * c.fy);
     face.wc = (nrm[2] - nrm[0] * c.cx / c.fx - nrm[1] * c.cy / c.fy) / h;
     for (int k = 0; k < 3; ++k) face.inv_z[k] = 1 / q[k][2];
+    face.nearest_w = std::max({face.inv_z[0], face.inv_z[1], face.inv_z[2]});
     auto clampi = [](double v, int lo, int hi) { return int(std::clamp(v, double(lo), double(hi))); };
     face.x0 = clampi(std::floor(std::min({p[0].x, p[1].x, p[2].x})), x0, x1);
     face.x1 = clampi(std::floor(std::max({p[0].x, p[1].x, p[2].x})) + 1, x0, x1);
@@ -76,10 +81,17 @@ bool ScreenMesh::build(const Mesh& mesh, const Camera& c, int x0, int y0, int x1
   for (size_t i = 1; i < bin_start_.size(); ++i) bin_start_[i] += bin_start_[i - 1];
   bin_faces_.resize(bin_start_.back());
   std::vector<uint32_t> fill(bin_start_.begin(), bin_start_.end() - 1);
-  for (size_t f = 0; f < mesh.face_count(); ++f) {  // in face order: equal depths keep the first face
-    const int* b = &tile_box[4 * f];
-    for (int ty = b[1]; ty < b[3]; ++ty)
-      for (int tx = b[0]; tx < b[2]; ++tx) bin_faces_[fill[size_t(ty) * tiles_x + tx]++] = uint32_t(f);
+  // The side a closed mesh shows from outside first (its front when the faces point outward),
+  // so that the other side's faces, behind it, are mostly skipped (nearest_faces).
+  const uint8_t first = volume > 0 ? 0 : 1;
+  for (uint8_t side : {first, uint8_t(1 - first)}) {
+    for (size_t f = 0; f < mesh.face_count(); ++f) {
+      if (back[f] != side) continue;
+      const int* b = &tile_box[4 * f];
+      for (int ty = b[1]; ty < b[3]; ++ty)
+        for (int tx = b[0]; tx < b[2]; ++tx) bin_faces_[fill[size_t(ty) * tiles_x + tx]++] = uint32_t(f);
+    }
+    if (side == first) bin_split_.assign(fill.begin(), fill.end());
   }
   return true;
 }
@@ -94,6 +106,7 @@ struct FaceLanes {
   float a[3], b[3], x[3], y[3], radius[3];  // radius: how far e moves within a pixel of its centre
   bool owns_zero[3];
   float wa, wb, wc;
+  float nearest_w;  // no sample of the face has a larger 1 / depth
 };
 
 // The samples of the face's pixels in one tile: per sample three edge tests and a depth test,
@@ -102,8 +115,8 @@ struct FaceLanes {
 // so every variant rounds the same way. A pixel whose square an edge excludes whole (beyond a
 // margin for rounding) is skipped: its samples would all fail that edge's test.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void rasterize_face(
-    const FaceLanes& lanes, uint32_t id, int xa, int xb, int ya, int yb, int tile, const uint8_t* active, const float* sx,
-    const float* sy, int rays, float* __restrict__ nearest, uint32_t* __restrict__ face) {
+    const FaceLanes& lanes, uint32_t id, int xa, int xb, int ya, int yb, int tile, const uint8_t* active, const float* far,
+    const float* sx, const float* sy, int rays, float* __restrict__ nearest, uint32_t* __restrict__ face) {
   const FaceLanes f = lanes;  // a copy the stores below cannot alias: its fields stay in registers
   const int own[3] = {int(f.owns_zero[0]), int(f.owns_zero[1]), int(f.owns_zero[2])};
   for (int y = ya; y < yb; ++y) {
@@ -116,7 +129,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void rasterize_face
     }
     for (int x = xa; x < xb; ++x) {
       const size_t p = size_t(y) * size_t(tile) + size_t(x);
-      if (!active[p]) continue;
+      if (!active[p] || far[p] > f.nearest_w) continue;
       const float fx = float(x);
       if (f.a[0] * fx + reach[0] < margin[0] || f.a[1] * fx + reach[1] < margin[1] || f.a[2] * fx + reach[2] < margin[2]) continue;
       const size_t base = p * size_t(rays);
@@ -132,12 +145,27 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void rasterize_face
                        (int(e2 > 0) | (int(e2 == 0) & own[2]));
         const float w = f.wa * px[s] + f.wb * py[s] + f.wc, w_old = w_near[s];
         const uint32_t id_old = id_near[s];
-        const int take = in & int(w > w_old);
+        const int take = in & (int(w > w_old) | (int(w == w_old) & int(id < id_old)));  // equal depths: the first face
         w_near[s] = take ? w : w_old;
         id_near[s] = take ? id : id_old;
       }
     }
   }
+}
+
+// Per active pixel the least 1 / depth of its samples' nearest faces (0 when one has none
+// yet) into `far`; returns the least of those (0 when there is none).
+float farthest_nearest(int px0, int py0, int px1, int py1, int tile, const uint8_t* active, int rays, const float* inv_depth,
+                       float* far) {
+  float least = std::numeric_limits<float>::infinity();
+  for (int y = py0; y < py1; ++y)
+    for (int x = px0; x < px1; ++x) {
+      const size_t p = size_t(y - py0) * size_t(tile) + size_t(x - px0);
+      if (!active[p]) continue;
+      far[p] = *std::min_element(inv_depth + p * size_t(rays), inv_depth + (p + 1) * size_t(rays));
+      least = std::min(least, far[p]);
+    }
+  return least == std::numeric_limits<float>::infinity() ? 0 : least;
 }
 
 }  // namespace
@@ -155,17 +183,26 @@ void ScreenMesh::nearest_faces(int tile_index, int px0, int py0, int px1, int py
         face[r] = kNoFace, inv_depth[r] = 0;
       }
     }
+  // After the first side: per pixel and for the tile the least 1 / depth of a sample's nearest
+  // face. A face nowhere nearer than that (the 1e-5 covers rounding) passes no depth test there.
+  thread_local std::vector<float> pixel_far;
+  pixel_far.assign(size_t(tile_) * tile_, 0.0f);
+  float farthest = 0;
   for (uint32_t i = bin_start_[tile_index]; i < bin_start_[tile_index + 1]; ++i) {
+    if (i == bin_split_[tile_index]) farthest = farthest_nearest(px0, py0, px1, py1, tile_, active, rays, inv_depth, pixel_far.data());
     const Face& t = faces_[bin_faces_[i]];
+    const float nearest_w = float(t.nearest_w) * 1.00001f;
+    if (nearest_w < farthest) continue;
     FaceLanes lanes;
     for (int k = 0; k < 3; ++k) {
       lanes.a[k] = float(t.ea[k]), lanes.b[k] = float(t.eb[k]), lanes.x[k] = float(t.ex[k] - px0), lanes.y[k] = float(t.ey[k] - py0);
       lanes.radius[k] = float(t.radius[k]), lanes.owns_zero[k] = t.owns_zero[k];
     }
     lanes.wa = float(t.wa), lanes.wb = float(t.wb), lanes.wc = float(t.wc + t.wa * px0 + t.wb * py0);
+    lanes.nearest_w = nearest_w;
     const int xa = std::max(t.x0, px0), xb = std::min(t.x1, px1), ya = std::max(t.y0, py0), yb = std::min(t.y1, py1);
-    rasterize_face(lanes, bin_faces_[i], xa - px0, xb - px0, ya - py0, yb - py0, tile_, active, sx.data(), sy.data(), rays,
-                   inv_depth, face);
+    rasterize_face(lanes, bin_faces_[i], xa - px0, xb - px0, ya - py0, yb - py0, tile_, active, pixel_far.data(), sx.data(),
+                   sy.data(), rays, inv_depth, face);
   }
 }
 

@@ -10,8 +10,10 @@
 // plane at the sample (double precision), the barycentrics are perspective-correct.
 //
 // Cost: build O(V + F + binned (face, tile) pairs) per view; nearest_faces O(pairs of a face
-// and a pixel its box reaches in the tile) with three edge tests per pair, and per sample
-// three more and a depth test only where an edge crosses the pixel.
+// and a pixel its box reaches in the tile) with three edge tests per pair and, where no edge
+// excludes the pixel, per sample three more and a depth test. A tile's faces come side by side
+// (the side a closed mesh shows from outside first): one of the second side that lies behind
+// every sample's nearest face so far is skipped whole, which halves the work on closed meshes.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -50,12 +52,13 @@ class ScreenMesh {
     double radius[3];                   // |ea| / 2 + |eb| / 2: how far e moves within a pixel of its centre
     bool owns_zero[3];                  // a sample with e = 0 is inside
     double wa, wb, wc;                  // 1 / planar depth = wa x + wb y + wc
-    double inv_z[3];                    // per corner 1 / depth
+    double inv_z[3], nearest_w;         // per corner 1 / depth; their largest (the nearest point's)
     int x0, y0, x1, y1;                 // pixels its projection can reach, [x0, x1) x [y0, y1)
   };
   int tile_ = 16;
   std::vector<Face> faces_;
   std::vector<uint32_t> bin_start_, bin_faces_;  // faces of tile i: bin_faces_[bin_start_[i] .. bin_start_[i + 1])
+  std::vector<uint32_t> bin_split_;              // where tile i's faces of the side seen second begin
 };
 
 }  // namespace edgebench::render
