@@ -31,8 +31,7 @@ libdeflate_compressor* thread_compressor() {
 }
 
 // A zlib stream (RFC 1950) of `size` bytes appended to `out`. Compressed into a buffer of the
-// thread first: growing `out` by the bound would zero a megabyte per image (a third of the
-// encoder's memory traffic).
+// thread first: growing `out` by the bound would zero a megabyte per image.
 void append_zlib(const uint8_t* data, size_t size, std::vector<uint8_t>& out) {
   libdeflate_compressor* c = thread_compressor();
   thread_local std::vector<uint8_t> buffer;
@@ -82,7 +81,7 @@ void put_png_chunk(std::vector<uint8_t>& out, const char type[5], const uint8_t*
 // on flat untextured renders about as fast and 25% larger (PNGs are a tenth of a view's bytes).
 void write_png_file(const std::string& path, int width, int height, const uint8_t* rgba) {
   const size_t stride = 4 * size_t(width);
-  // Reused per thread: 2 MB of fresh buffers per image were page faults and zeroing.
+  // Reused per thread: no allocation per image.
   thread_local std::vector<uint8_t> filtered, png, idat;
   filtered.resize(size_t(height) * (stride + 1));
   for (size_t y = 0; y < size_t(height); ++y) {
@@ -113,15 +112,16 @@ namespace {
 // bytes. The image is stored in tiles of 32 x 32 pixels (every OpenEXR reader reads tiled
 // files as it reads scanline ones): an all-zero tile (the background around the object, most
 // of a view) compresses to the same bytes every time, so it is compressed once per file and
-// copied after that. Measured on the 40 views of a corpus mesh (docs/BENCHMARKS.md): 40% less
-// deflate work than 16-row scanline chunks, whose rows the background crosses, at 1% fewer bytes.
+// copied after that. Measured on the 40 views of a corpus mesh (docs/BENCHMARKS.md): 20% less
+// deflate work than 16-row scanline chunks, whose rows the background crosses, for 3% more
+// bytes (the tiles' offsets and chunk headers).
 struct ExrWriter {
   exr_context_t ctx = nullptr;
   std::string error;
   std::vector<uint8_t> zero_chunk;  // the bytes written for an all-zero full tile
   bool capture = false;
   std::vector<uint8_t> predicted, compressed;  // the compress step's buffers, reused per chunk
-  std::vector<uint8_t>* file = nullptr;        // the whole file, written at once (a system call per tile was a tenth of the time)
+  std::vector<uint8_t>* file = nullptr;        // the whole file, written at once (a system call per tile cost more than the tiles saved)
   bool stored = false;                         // the chunk is written uncompressed (ZIP would not shrink it)
 
   static void on_error(exr_const_context_t ctx, exr_result_t code, const char* message) {

@@ -84,9 +84,9 @@ int64_t elapsed_ns(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - since).count();
 }
 
-// Image buffers handed from view to view (a fresh set is 6 MB of page faults and zeroing at
-// 512 px). A pool, not one set per thread: a thread waiting inside a view's parallel tiles may
-// start another view.
+// Image buffers handed from view to view (a fresh set is 6 MB to allocate and zero at 512 px).
+// A pool, not one set per thread: a thread waiting inside a view's parallel tiles may start
+// another view.
 class ImagePool {
  public:
   std::unique_ptr<ViewImages> take() {

@@ -32,7 +32,7 @@ struct RenderBatchSummary {
   std::vector<std::pair<std::string, size_t>> failure_reasons;  // "stage: reason" (numbers as N), most first
   double seconds = 0;
   double trace_s = 0, shade_s = 0, encode_s = 0;  // summed over threads
-  int64_t rays = 0;                               // traced
+  int64_t rays = 0;                               // samples resolved (traced or rasterized)
 };
 
 // Each object is rendered into OUT/<folder>.partial and renamed when complete, so a folder

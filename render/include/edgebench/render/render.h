@@ -1,9 +1,12 @@
-// Conditioning views of one object with Embree: shaded colour, albedo, normal + depth (SPEC 6).
+// Conditioning views of one object: shaded colour, albedo, normal + depth (SPEC 6).
 //
-// Cost of a view: (spp + 1) rays per pixel that a triangle's projection (grown 1.5 pixels)
-// reaches, in packets of 16 (the rest is background without a ray), one shading evaluation per
-// hit, three edge tests per pixel of each face's projected box, O(width * height) memory for
-// the images. The BVH is built once per object (O(F log F)).
+// Cost of a view: (spp + 1) samples per pixel that a triangle's projection (grown 1.5 pixels)
+// reaches (the rest is background without a sample), one shading evaluation per covered
+// sample, three edge tests per pixel of each face's projected box, O(width * height) memory for
+// the images. A sample's face comes from rasterizing the faces' projections where every vertex
+// is in front of the camera (O(V + F) per view, then per face and pixel of its box three edge
+// tests and per sample three more and a depth test), else from Embree rays in packets of 16
+// (the BVH is built once per object, O(F log F)).
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -39,7 +42,7 @@ struct ViewImages {
 // Time spent per phase in nanoseconds, summed over threads (so it can exceed wall time).
 struct RenderTimes {
   std::atomic<int64_t> trace_ns{0}, shade_ns{0}, encode_ns{0};
-  std::atomic<int64_t> rays{0};  // traced (packets no triangle can reach are not)
+  std::atomic<int64_t> rays{0};  // samples resolved, traced or rasterized (pixels no triangle can reach have none)
 };
 
 // One object ready to render: its BVH and textures. Thread-safe: render views concurrently.
@@ -55,7 +58,7 @@ class ObjectScene {
 
   ViewImages render(const Camera& camera, const RenderOptions& options, RenderTimes* times = nullptr) const;
   // The same into `images`, reusing its buffers: a view of the same size costs no allocation,
-  // and only its drawn tiles are cleared (fresh 512 px buffers are 6 MB of page faults and zeroing).
+  // and only its drawn tiles are cleared (fresh 512 px buffers are 6 MB to allocate and zero).
   void render(const Camera& camera, const RenderOptions& options, RenderTimes* times, ViewImages& images) const;
   const double* bbox_min() const;
   const double* bbox_max() const;
