@@ -14,6 +14,9 @@ struct Projected {
 // Lexicographic order of image positions: the canonical direction of an edge.
 bool before(const Projected& a, const Projected& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
 
+// Beyond this many pixels from the image a projection is left to Embree's rays: a vertex almost
+// beside the camera, where single-precision edge tests would lose their sub-pixel accuracy.
+constexpr double kFarthestPixel = 1e5;
 
 }  // namespace
 
@@ -29,6 +32,7 @@ bool ScreenMesh::build(const Mesh& mesh, const Camera& c, int x0, int y0, int x1
     q[2] = d[0] * c.z[0] + d[1] * c.z[1] + d[2] * c.z[2];
     if (!(q[2] > 1e-9)) return false;
     image[i] = {c.fx * q[0] / q[2] + c.cx, c.fy * q[1] / q[2] + c.cy};
+    if (!(std::abs(image[i].x) < kFarthestPixel && std::abs(image[i].y) < kFarthestPixel)) return false;
   }
   tile_ = tile;
   const int tiles_x = (x1 - x0 + tile - 1) / tile, tiles_y = (y1 - y0 + tile - 1) / tile;
@@ -112,8 +116,9 @@ struct FaceLanes {
 // The samples of the face's pixels in one tile: per sample three edge tests and a depth test,
 // without branches, so that the compiler runs 8 or 16 samples at once; compiled for AVX-512,
 // AVX2 and the baseline (chosen at load time). The build keeps floating-point contraction off,
-// so every variant rounds the same way. A pixel whose square an edge excludes whole (beyond a
-// margin for rounding) is skipped: its samples would all fail that edge's test.
+// so every variant rounds the same way. A pixel is skipped where an edge excludes its square
+// whole (beyond a margin for rounding: its samples would all fail that edge's test) and where
+// every sample already has a nearer face than any of this one's (`far`, see nearest_faces).
 __attribute__((target_clones("avx512f", "avx2", "default"))) void rasterize_face(
     const FaceLanes& lanes, uint32_t id, int xa, int xb, int ya, int yb, int tile, const uint8_t* active, const float* far,
     const float* sx, const float* sy, int rays, float* __restrict__ nearest, uint32_t* __restrict__ face) {

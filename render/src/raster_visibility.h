@@ -29,7 +29,7 @@ class ScreenMesh {
  public:
   // Projects `mesh` for `cam` and bins its faces into tiles of `tile` x `tile` pixels covering
   // [x0, x1) x [y0, y1), row by row. Returns false, building nothing, when a vertex is not in
-  // front of the camera.
+  // front of the camera or projects more than 1e5 pixels from the image.
   bool build(const Mesh& mesh, const Camera& cam, int x0, int y0, int x1, int y1, int tile);
 
   // One tile's samples: pixel p (row-major in the tile, `tile` wide, origin (px0, py0) in the
