@@ -980,10 +980,36 @@ TEST(RenderTexture, AHugeDeclaredTextureIsRefused) {
 }
 
 
-// Ray packets whose pixels no triangle's projection reaches are not traced (Embree's rays here:
-// trace_only). The same objects
-// with a triangle behind the camera (which turns the skipping off: its projection is unbounded,
-// and it widens the traced area to the whole image) give the same images, byte for byte: the
+// Two coincident squares of two colours, one facing the camera and one facing away (so they
+// fall on both sides of the rasterizer's split of a tile's faces): at equal depth the first
+// face in the file is seen, whichever side it shows, over the whole square.
+TEST(RenderRaster, EqualDepthsShowTheFirstFace) {
+  for (bool red_first : {true, false}) {
+    Mesh m;
+    m.positions = {-0.3f, 0, -0.3f, 0.3f, 0, -0.3f, 0.3f, 0, 0.3f, -0.3f, 0, 0.3f};
+    const std::vector<uint32_t> facing = {0, 1, 2, 0, 2, 3}, away = {0, 2, 1, 0, 3, 2};
+    m.faces = facing, m.faces.insert(m.faces.end(), away.begin(), away.end());
+    m.materials.resize(2);
+    m.materials[0].base_color[0] = 1, m.materials[0].base_color[1] = m.materials[0].base_color[2] = 0;  // red
+    m.materials[1].base_color[1] = 1, m.materials[1].base_color[0] = m.materials[1].base_color[2] = 0;  // green
+    m.face_material = red_first ? std::vector<uint32_t>{0, 0, 1, 1} : std::vector<uint32_t>{1, 1, 0, 0};
+    const ObjectScene scene(std::move(m), nullptr);
+    const ViewImages v = scene.render(camera_at(0, -2.6, 0, 64), {4, false, 0});
+    size_t red = 0, green = 0;
+    for (size_t p = 0; p < size_t(v.width) * v.height; ++p) {
+      if (v.albedo[4 * p + 3] == 0) continue;
+      red += v.albedo[4 * p] > 0 && v.albedo[4 * p + 1] == 0;
+      green += v.albedo[4 * p + 1] > 0 && v.albedo[4 * p] == 0;
+    }
+    EXPECT_GT(red + green, 400u) << "the square covers the middle of the view";
+    EXPECT_EQ(red_first ? green : red, 0u) << (red_first ? "red" : "green") << " is first in the file";
+  }
+}
+
+// Ray packets whose pixels no triangle's projection reaches are not traced (Embree's rays here,
+// trace_only). The same objects with a triangle behind the camera (which turns the skipping
+// off: its projection is unbounded, and it widens the traced area to the whole image) give the
+// same images, byte for byte: the
 // skipped rays would all have missed, and the traced packets are the same. A sphere and two
 // far-apart slivers leave most pixels of the object's box empty; the sample counts give
 // packets of 16, 5, 4 and 1 pixels.
