@@ -612,6 +612,13 @@ TEST(RenderMaterial, OneGreyForEveryFormatWithoutAMaterial) {
 namespace edgebench::render {
 namespace {
 
+// The RenderCorpus tests load in helpers: some files of other corpora crash assimp.
+IsolationOptions corpus_isolation() {
+  IsolationOptions isolation;
+  isolation.worker_command = {(fs::path(EDGEBENCH_CLI).parent_path() / "edgebench-load-worker").string()};
+  return isolation;
+}
+
 // Every mesh of the development corpus, all 40 views at the defaults (at 128 px): no view
 // cropped, and no covered pixel without a depth.
 // EDGEBENCH_RENDER_CORPUS=DIR runs the same checks on another corpus (docs/CORPUS2.md).
@@ -622,9 +629,7 @@ TEST(RenderCorpus, NoViewIsCroppedAndEveryCoveredPixelHasADepth) {
   size_t objects = 0, cropped = 0, holes = 0, covered = 0, textured = 0, texture_warnings = 0;
   ViewLayoutOptions layout;
   layout.resolution = 128;
-  IsolationOptions isolation;  // in helpers: some files of other corpora crash assimp
-  isolation.worker_command = {(fs::path(EDGEBENCH_CLI).parent_path() / "edgebench-load-worker").string()};
-  const MeshLoader loader(isolation);
+  const MeshLoader loader(corpus_isolation());
   for (const std::string& file : files) {
     Mesh m;
     try {
@@ -665,9 +670,7 @@ TEST(RenderCorpus, RasterizedViewsEqualTracedViews) {
   const auto files = list_mesh_files(other ? other : EDGEBENCH_CORPUS);
   ViewLayoutOptions layout;
   layout.resolution = 128;
-  IsolationOptions isolation;
-  isolation.worker_command = {(fs::path(EDGEBENCH_CLI).parent_path() / "edgebench-load-worker").string()};
-  const MeshLoader loader(isolation);
+  const MeshLoader loader(corpus_isolation());
   size_t objects = 0, covered = 0, alpha_differs = 0, color_differs = 0, depth_differs = 0, depths = 0;
   size_t depth_apart = 0;  // another face's depth
   std::vector<std::string> colour_outliers;

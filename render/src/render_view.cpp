@@ -419,10 +419,10 @@ size_t geometry_sample(const Tile& t, size_t base, int spp) {
 
 // The same hits as trace's (up to rounding and the face a sample exactly on a shared edge
 // goes to) from the rasterized projection: the nearest face per sample; the barycentrics where
-// shading reads them (textures, vertex colours, the preview's edges); the planar depth in double
-// precision for the sample that gives the pixel its depth (geometry_sample), the rasterizer's
-// single-precision one for the others (they only colour). Only the pixels whose samples are
-// traced are rasterized. Returns the samples resolved.
+// shading reads them (textures, vertex colours, the preview's edges); the rasterizer's
+// single-precision depth (resolve writes the plane's, in double precision, for the sample that
+// gives the pixel its depth). Only the pixels whose samples are traced are rasterized. Returns
+// the samples resolved.
 size_t ObjectScene::Impl::rasterize(const ViewSetup& v, Tile& t) const {
   thread_local std::vector<uint32_t> faces;
   thread_local std::vector<float> inv_depth;
@@ -442,9 +442,6 @@ size_t ObjectScene::Impl::rasterize(const ViewSetup& v, Tile& t) const {
         h = {faces[r], 0, 0, faces[r] == kNoFace ? -1.0f : 1.0f / inv_depth[r]};
         if (h.face != kNoFace && (preview || flat_albedo[h.face].x < 0)) v.screen->barycentrics_at(h.face, x + t.ox[r], y + t.oy[r], h.u, h.v);
       }
-      const size_t g = geometry_sample(t, base, v.options.spp);
-      Hit& h = t.hits[g];
-      if (h.face != kNoFace) h.t = v.screen->depth_at(h.face, x + t.ox[g], y + t.oy[g]);
     }
   return resolved;
 }
@@ -474,11 +471,13 @@ void ObjectScene::Impl::resolve(const ViewSetup& v, const Tile& t, ViewImages& i
         img.color[4 * p + 3] = img.albedo[4 * p + 3] = alpha[covered];
       }
       const size_t g = geometry_sample(t, base, spp);
-      if (t.hits[g].t >= 0) {
-        Vec n = face_normals[t.hits[g].face];
-        if (v.back[t.hits[g].face]) n = {-n.x, -n.y, -n.z};
+      const Hit& h = t.hits[g];
+      if (h.t >= 0) {
+        Vec n = face_normals[h.face];
+        if (v.back[h.face]) n = {-n.x, -n.y, -n.z};
         float* nd = &img.normal_depth[4 * p];
-        nd[0] = -n.x, nd[1] = n.z, nd[2] = -n.y, nd[3] = t.hits[g].t;  // SPEC 6 axis order; t is planar depth
+        nd[0] = -n.x, nd[1] = n.z, nd[2] = -n.y;  // SPEC 6 axis order
+        nd[3] = v.screen ? v.screen->depth_at(h.face, x + t.ox[g], y + t.oy[g]) : h.t;  // planar depth; the plane's when rasterized
       }
     }
 }
