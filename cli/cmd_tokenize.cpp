@@ -47,6 +47,7 @@ void add_tokenize(CLI::App& app) {
         {"flipped_faces", t.flipped_faces},
         {"orient", args->orient},
         {"flipped_by_orient", prepared.flipped_by_orient},
+        {"flipped_after_quantization", prepared.flipped_after_quantization},
         {"compression_ratio", q.compression_ratio},
         {"tokens_per_face", q.tokens_per_face},
         {"roundtrip_exact", q.roundtrip_exact},

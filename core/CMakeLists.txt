@@ -18,12 +18,15 @@ add_library(edgebench_core
   src/topology.cpp
   src/similarity.cpp
   src/orient_cgal.cpp
+  src/outside_visibility.cpp
+  src/embree_device.cpp
 )
 target_include_directories(edgebench_core PUBLIC include)
 find_package(CGAL REQUIRED)
+find_package(embree 3 REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_path(MESHOPTIMIZER_INCLUDE meshoptimizer.h REQUIRED)
 find_library(MESHOPTIMIZER_LIBRARY meshoptimizer REQUIRED)
 target_include_directories(edgebench_core PRIVATE ${MESHOPTIMIZER_INCLUDE})
-target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb CGAL::CGAL Eigen3::Eigen
+target_link_libraries(edgebench_core PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb CGAL::CGAL Eigen3::Eigen embree
                       ${MESHOPTIMIZER_LIBRARY})

@@ -129,9 +129,10 @@ PreparedMesh prepare(const py::array& vertices, const py::array& faces, int bins
   if (normalize) return prepare_mesh(std::move(m), {bound, bins, orient});
   PreparedMesh p;
   p.clean = clean_mesh(m);
-  p.flipped_by_orient = orient_mesh(m, orient).flipped_faces;
+  if (orient != OrientMode::Keep) p.flipped_by_orient = orient_mesh(m, orient).flipped_faces;
   p.welded = m;
   p.quantized = quantize_mesh(m, bins, &p.requantize);
+  if (orient == OrientMode::Outward) p.flipped_after_quantization = turn_closed_components_outward(p.quantized);
   return p;
 }
 

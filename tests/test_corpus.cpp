@@ -1,5 +1,6 @@
 // Round trips on the development corpus: real artist-made meshes (../shared/CORPUS.md).
 #include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -8,6 +9,8 @@
 #include "edgebench/core/load.h"
 #include "edgebench/core/load_isolated.h"
 #include "edgebench/core/orient.h"
+#include "edgebench/core/outside_visibility.h"
+#include "edgebench/core/quantize.h"
 #include "edgebench/core/similarity.h"
 #include "edgebench/metrics/tokenizer_stats.h"
 
@@ -102,21 +105,33 @@ double cube_of_extent(const Mesh& m) {
   return e * e * e;
 }
 
-// orient = "outward" on real assets (issue 16): no closed component is left inside-out (a
-// two-sided sheet closes with zero volume), every edge-manifold component is consistently wound
-// unless CGAL had to cut the surface to orient it, and a mesh that needed nothing comes back
-// untouched, with the same tokens as under "keep".
+// orient = "outward" on real assets (issues 16, 34): no closed component is left inside-out (a
+// two-sided sheet closes with zero volume) unless the outside sees it from the front, every
+// edge-manifold component is consistently wound unless CGAL had to cut the surface to orient
+// it or the component went back to the file's winding (the outside saw more of its fronts
+// that way), and a mesh that needed nothing comes back untouched, with the same tokens as
+// under "keep".
 void expect_outward_orientation(const Corpus& corpus) {
-  size_t repaired = 0, untouched = 0;
+  size_t repaired = 0, untouched = 0, restored = 0;
   for (const CorpusMesh& cm : corpus.meshes) {
     Mesh m = cm.mesh.welded;
     const OrientReport r = orient_mesh(m, OrientMode::Outward);
     MeshComponents c;
     mesh_quality(m, &c);
     const double tolerance = 1e-9 * cube_of_extent(m);
-    for (const ComponentSummary& s : c.components)
-      if (s.closed) EXPECT_GE(s.signed_volume, -tolerance) << cm.path;
-    if (!r.cut_by_cgal) EXPECT_EQ(r.after.inconsistent_manifold_components, 0u) << cm.path;
+    // Inside-out only where the outside clearly sees the component's front (a closed surface
+    // that crosses itself, whose volume sign says little).
+    const FaceVisibility seen = outside_visibility(m);
+    std::vector<uint64_t> front(c.components.size(), 0), back(c.components.size(), 0);
+    for (size_t f = 0; f < m.face_count(); ++f) front[c.face_component[f]] += seen.front[f], back[c.face_component[f]] += seen.back[f];
+    for (size_t k = 0; k < c.components.size(); ++k)
+      if (c.components[k].closed && c.components[k].signed_volume < -tolerance) {
+        EXPECT_GT(front[k], back[k]) << cm.path << ": closed component " << k << " is inside-out and seen from behind";
+      }
+    restored += r.components_restored > 0;
+    if (!r.cut_by_cgal && r.components_restored == 0) {
+      EXPECT_EQ(r.after.inconsistent_manifold_components, 0u) << cm.path;
+    }
     if (r.flipped_faces > 0) {
       ++repaired;
       continue;
@@ -130,12 +145,83 @@ void expect_outward_orientation(const Corpus& corpus) {
   }
   EXPECT_GT(repaired, 0u) << "real assets have inside-out and mixed-winding meshes";
   EXPECT_GT(untouched, repaired);
-  std::printf("orient outward: %zu meshes repaired, %zu untouched\n", repaired, untouched);
+  std::printf("orient outward: %zu meshes repaired, %zu untouched, %zu with a component kept as the file wound it\n",
+              repaired, untouched, restored);
 }
 
 TEST_F(DevelopmentCorpus, OrientOutwardLeavesNoClosedComponentInsideOut) { expect_outward_orientation(corpus()); }
 
-// Runs `check` on each corpus of EDGEBENCH_OTHER_CORPORA (default: the second and third,
+// What prep writes under an orient mode: the cleaned mesh oriented, normalized, quantized, and
+// (outward) closed parts that quantization closed up turned outward.
+QuantizedMesh written_mesh(Mesh m, OrientMode mode) {
+  if (mode != OrientMode::Keep) orient_mesh(m, mode);
+  normalize_mesh(m, 0.95);
+  QuantizedMesh q = quantize_mesh(m, 512);
+  if (mode == OrientMode::Outward) turn_closed_components_outward(q);
+  return q;
+}
+
+Mesh mirrored_x(Mesh m) {
+  for (size_t i = 0; i < m.positions.size(); i += 3) m.positions[i] = -m.positions[i];
+  return m;
+}
+
+// The outcome `orient = "outward"` promises (issue 34), measured on what prep writes with a
+// denser ray set than orient's own (96 directions x 48^2 rays): at most 1% of the samples are
+// seen mostly from behind from outside (front-facing share < 0.5 - kSampling), and no sample's share drops
+// by more than 0.2 from what `keep` writes. On the corpus as it is and on its mirror image
+// (x -> -x: every winding reversed, the common handedness slip of a converter).
+// A sheet seen as much from the front as from the back (a billboard tree, a flat track) has a
+// share of 0.5 give or take the sampling of the rays (a few rays in ten thousand), so only a
+// share below 0.5 - kSampling counts as mostly back-facing; the samples in between are listed,
+// and the largest difference between orient's own ray set and the dense one is printed.
+constexpr double kSampling = 0.01;
+
+void expect_outward_faces_the_outside(const Corpus& corpus, const char* name) {
+  const VisibilityOptions dense{96, 48};
+  for (bool mirror : {false, true}) {
+    size_t samples = 0, back_keep = 0, back_outward = 0, below_half = 0, worse = 0;
+    double sampling = 0;
+    double worst_drop = -1, lowest = 2;
+    std::string worst_drop_path, lowest_path;
+    std::vector<std::optional<double>> keep(corpus.meshes.size()), outward(corpus.meshes.size()), coarse(corpus.meshes.size());
+    tbb::parallel_for(size_t(0), corpus.meshes.size(), [&](size_t i) {
+      const Mesh m = mirror ? mirrored_x(corpus.meshes[i].mesh.welded) : corpus.meshes[i].mesh.welded;
+      keep[i] = front_facing_share(outside_visibility(dequantize_mesh(written_mesh(m, OrientMode::Keep)), dense));
+      const Mesh written = dequantize_mesh(written_mesh(m, OrientMode::Outward));
+      outward[i] = front_facing_share(outside_visibility(written, dense));
+      coarse[i] = front_facing_share(outside_visibility(written));
+    });
+    for (size_t i = 0; i < corpus.meshes.size(); ++i) {
+      if (!keep[i] || !outward[i]) continue;
+      ++samples;
+      back_keep += *keep[i] < 0.5 - kSampling;
+      back_outward += *outward[i] < 0.5 - kSampling;
+      below_half += *outward[i] < 0.5;
+      sampling = std::max(sampling, std::fabs(*coarse[i] - *outward[i]));
+      if (*outward[i] < 0.5)
+        std::printf("  share below 0.5 after outward%s: %s (keep %.4f, outward %.4f)\n", mirror ? " (mirrored)" : "",
+                    corpus.meshes[i].path.c_str(), *keep[i], *outward[i]);
+      const double drop = *keep[i] - *outward[i];
+      worse += drop > 0.2;
+      EXPECT_LE(drop, 0.2) << corpus.meshes[i].path << (mirror ? " (mirrored)" : "") << ": keep " << *keep[i] << ", outward " << *outward[i];
+      if (drop > worst_drop) worst_drop = drop, worst_drop_path = corpus.meshes[i].path;
+      if (*outward[i] < lowest) lowest = *outward[i], lowest_path = corpus.meshes[i].path;
+    }
+    ASSERT_GT(samples, 100u);
+    EXPECT_LE(double(back_outward), 0.01 * double(samples)) << name << (mirror ? " mirrored" : "");
+    std::printf("%s%s: %zu samples; mostly back-facing (share < %.2f): keep %zu, outward %zu (below 0.5: %zu); worse "
+                "than keep by > 0.2: %zu; largest drop %.3f (%s); lowest share %.3f (%s); ray sets differ by <= %.4f\n",
+                name, mirror ? " (mirrored)" : "", samples, 0.5 - kSampling, back_keep, back_outward, below_half, worse,
+                worst_drop, worst_drop_path.c_str(), lowest, lowest_path.c_str(), sampling);
+  }
+}
+
+TEST_F(DevelopmentCorpus, OrientOutwardFacesTheOutsideAndMakesNoSampleWorse) {
+  expect_outward_faces_the_outside(corpus(), "development corpus");
+}
+
+// Runs `check(corpus, folder)` on each corpus of EDGEBENCH_OTHER_CORPORA (default: the second and third,
 // docs/CORPUS2.md) that is present; skips when none is.
 template <class Check>
 void on_other_corpora(Check check) {
@@ -155,15 +241,19 @@ void on_other_corpora(Check check) {
     const Corpus c = load_corpus(collect_mesh_files({dir}), options);
     ASSERT_GT(c.meshes.size(), 100u) << dir;
     SCOPED_TRACE(dir);
-    check(c);
+    check(c, dir);
     ++checked;
   }
   if (checked == 0) GTEST_SKIP() << "no other corpus present (scripts/fetch-corpus.sh --second / --third)";
 }
 
-TEST(OtherCorpora, EdgeRunnerOptNeedsFewerSubsequencesThanMeto) { on_other_corpora(expect_edgerunner_opt_bound); }
+TEST(OtherCorpora, EdgeRunnerOptNeedsFewerSubsequencesThanMeto) { on_other_corpora([](const Corpus& c, const std::string&) { expect_edgerunner_opt_bound(c); }); }
 
-TEST(OtherCorpora, OrientOutwardLeavesNoClosedComponentInsideOut) { on_other_corpora(expect_outward_orientation); }
+TEST(OtherCorpora, OrientOutwardLeavesNoClosedComponentInsideOut) { on_other_corpora([](const Corpus& c, const std::string&) { expect_outward_orientation(c); }); }
+
+TEST(OtherCorpora, OrientOutwardFacesTheOutsideAndMakesNoSampleWorse) {
+  on_other_corpora([](const Corpus& c, const std::string& dir) { expect_outward_faces_the_outside(c, dir.c_str()); });
+}
 
 TEST_F(DevelopmentCorpus, EdgeRunnerTokenCountIs4FPlus6S) {
   HalfEdgeEncoder enc;

@@ -6,11 +6,14 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/iterator/counting_iterator.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <vector>
 
 #include "edgebench/core/orient.h"
+#include "edgebench/core/quantize.h"
 
 namespace edgebench {
 namespace {
@@ -80,18 +83,93 @@ void make_consistent(Mesh& m, const MeshComponents& c, bool& cut) {
   }
 }
 
-// Closed components of negative volume turn outward (each on its own: in game assets a closed
-// part inside another is a separate solid, not a cavity). Open components follow the closed
-// ones: when most closed faces were inside-out the file is mirrored, and its open parts are too.
-void make_outward(Mesh& m, const MeshComponents& c) {
+// A patch whose front and back counts differ by at most this share of its rays is seen about
+// as much from either side (a sheet open to both, up to the rays' sampling).
+constexpr double kTie = 0.02;
+
+bool seen_alike(uint64_t front, uint64_t back) {
+  const uint64_t larger = std::max(front, back), smaller = std::min(front, back);
+  return double(larger - smaller) <= kTie * double(front + back);
+}
+
+void face_normal(const Mesh& m, size_t f, double n[3]) {
+  const float* p[3];
+  for (int k = 0; k < 3; ++k) p[k] = &m.positions[3 * size_t(m.faces[3 * f + k])];
+  const double u[3] = {double(p[1][0]) - p[0][0], double(p[1][1]) - p[0][1], double(p[1][2]) - p[0][2]};
+  const double v[3] = {double(p[2][0]) - p[0][0], double(p[2][1]) - p[0][1], double(p[2][2]) - p[0][2]};
+  n[0] = u[1] * v[2] - u[2] * v[1], n[1] = u[2] * v[0] - u[0] * v[2], n[2] = u[0] * v[1] - u[1] * v[0];
+}
+
+// A patch turns to the side the outside sees more of (`seen`: rays on each face's front and
+// back with the winding it has now). One seen about alike from both sides, or not at all, has
+// no evidence of that kind: in a closed component it turns outward by the sign of the
+// component's volume (each component on its own: in game assets a closed part inside another
+// is a separate solid, not a cavity; the two rules agree on a closed surface that does not
+// cross itself, and where they disagree, overlapping parts, what is seen wins); an open one
+// that is mostly horizontal (ground, a track, a roof) faces up (+Y), as a viewer above it sees
+// it; any other follows the closed parts: when most closed faces were inside-out the file is
+// mirrored, and so is it.
+void make_outward(Mesh& m, const MeshComponents& c, const FaceVisibility& seen, OrientReport& r) {
   size_t inside_out = 0, outward = 0;
   for (const ComponentSummary& s : c.components)
     if (s.closed) (s.signed_volume < 0 ? inside_out : outward) += s.faces;
   const bool mirrored = inside_out > outward;
+  const std::vector<uint32_t> patch = consistent_patches(m, r.patches);
+  std::vector<uint64_t> front(r.patches, 0), back(r.patches, 0);
+  std::vector<double> up(r.patches, 0), area(r.patches, 0);  // twice the area: sum of n.y and of |n|
   for (size_t f = 0; f < m.face_count(); ++f) {
-    const ComponentSummary& s = c.components[c.face_component[f]];
-    if (s.closed ? s.signed_volume < 0 : mirrored) flip_face(m, f);
+    const uint32_t p = patch[f];
+    front[p] += seen.front[f], back[p] += seen.back[f];
+    double n[3];
+    face_normal(m, f, n);
+    up[p] += n[1], area[p] += std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   }
+  std::vector<uint8_t> flip_patch(r.patches, 0), decided(r.patches, 0);
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    const uint32_t p = patch[f];
+    if (decided[p]) continue;
+    decided[p] = 1;
+    const ComponentSummary& component = c.components[c.face_component[f]];
+    if (!seen_alike(front[p], back[p])) {
+      flip_patch[p] = back[p] > front[p];
+      r.patches_flipped_by_view += flip_patch[p] && !(component.closed && component.signed_volume < 0);
+    } else if (component.closed) {
+      flip_patch[p] = component.signed_volume < 0;
+    } else {
+      ++r.patches_undecided;
+      flip_patch[p] = std::fabs(up[p]) >= 0.5 * area[p] ? up[p] < 0 : mirrored;
+    }
+  }
+  for (size_t f = 0; f < m.face_count(); ++f)
+    if (flip_patch[patch[f]]) flip_face(m, f);
+}
+
+// The outcome outward promises is what a viewer outside sees: a component whose faces the
+// outside now sees less of from the front than with the file's winding (by more than the kTie
+// share of its rays) goes back to the file's winding. It happens where the file's winding was right face by face but not consistent (a
+// sheet folded so that its halves face the outside from opposite sides: making it consistent
+// turns one half away), and for closed components whose volume sign disagrees with what is
+// seen (overlapping parts, a box with inverted boxes for holes). `seen` counts for `original`'s
+// winding.
+void keep_what_the_outside_saw_better(Mesh& m, const std::vector<uint32_t>& original, const MeshComponents& c,
+                                      const FaceVisibility& seen, OrientReport& r) {
+  const size_t K = c.components.size();
+  std::vector<uint64_t> front_before(K, 0), front_after(K, 0), rays(K, 0);
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    const bool reversed = m.faces[3 * f + 1] != original[3 * f + 1];
+    const size_t k = c.face_component[f];
+    front_before[k] += seen.front[f];
+    front_after[k] += reversed ? seen.back[f] : seen.front[f];
+    rays[k] += seen.front[f] + seen.back[f];
+  }
+  // Sheets seen alike from both sides may lose up to kTie of their rays to facing up.
+  std::vector<uint8_t> restore(K, 0);
+  for (size_t k = 0; k < K; ++k) {
+    restore[k] = double(front_after[k]) < double(front_before[k]) - kTie * double(rays[k]);
+    r.components_restored += restore[k];
+  }
+  for (size_t f = 0; f < m.face_count(); ++f)
+    if (restore[c.face_component[f]]) std::copy_n(&original[3 * f], 3, &m.faces[3 * f]);
 }
 
 }  // namespace
@@ -107,23 +185,62 @@ std::string_view orient_mode_name(OrientMode mode) {
   return mode == OrientMode::Keep ? "keep" : mode == OrientMode::Consistent ? "consistent" : "outward";
 }
 
-OrientReport orient_mesh(Mesh& mesh, OrientMode mode) {
+OrientReport orient_mesh(Mesh& mesh, OrientMode mode, const VisibilityOptions& visibility) {
   OrientReport r;
   MeshComponents c;
   r.before = r.after = mesh_quality(mesh, &c);
-  if (mode == OrientMode::Keep) return r;
+  FaceVisibility seen = outside_visibility(mesh, visibility);  // of the positions: computed once
+  r.front_share_before = r.front_share_after = front_facing_share(seen);
+  if (mode == OrientMode::Keep) {
+    consistent_patches(mesh, r.patches);
+    return r;
+  }
   const std::vector<uint32_t> original = mesh.faces;
+  auto reversed_faces = [&] {
+    std::vector<uint8_t> reversed(mesh.face_count());
+    for (size_t f = 0; f < mesh.face_count(); ++f) reversed[f] = mesh.faces[3 * f + 1] != original[3 * f + 1];
+    return reversed;
+  };
   if (r.before.inconsistent_edges > 0) {
     make_consistent(mesh, c, r.cut_by_cgal);
     r.used_cgal = true;
     r.after = mesh_quality(mesh, &c);
   }
-  if (mode == OrientMode::Outward && r.after.outward_closed_components < r.after.closed_components) {
-    make_outward(mesh, c);
+  if (mode == OrientMode::Outward) {
+    FaceVisibility now = seen;  // counts for the winding the faces have now
+    const std::vector<uint8_t> reversed = reversed_faces();
+    for (size_t f = 0; f < mesh.face_count(); ++f)
+      if (reversed[f]) std::swap(now.front[f], now.back[f]);
+    make_outward(mesh, c, now, r);
+    keep_what_the_outside_saw_better(mesh, original, c, seen, r);
     r.after = mesh_quality(mesh, &c);
+  } else {
+    consistent_patches(mesh, r.patches);
   }
-  for (size_t f = 0; f < mesh.face_count(); ++f) r.flipped_faces += mesh.faces[3 * f + 1] != original[3 * f + 1];
+  const std::vector<uint8_t> reversed = reversed_faces();
+  for (uint8_t f : reversed) r.flipped_faces += f;
+  r.front_share_after = front_facing_share(seen, reversed);
   return r;
+}
+
+size_t turn_closed_components_outward(QuantizedMesh& q, const VisibilityOptions& visibility) {
+  MeshComponents c;
+  const Mesh m = dequantize_mesh(q);
+  const MeshQuality quality = mesh_quality(m, &c);
+  if (quality.outward_closed_components == quality.closed_components) return 0;
+  // As orient_mesh decides closed components: by volume, unless the outside clearly sees the
+  // component's front more than its back.
+  const FaceVisibility seen = outside_visibility(m, visibility);
+  std::vector<uint64_t> front(c.components.size(), 0), back(c.components.size(), 0);
+  for (size_t f = 0; f < q.face_count(); ++f) front[c.face_component[f]] += seen.front[f], back[c.face_component[f]] += seen.back[f];
+  size_t flipped = 0;
+  for (size_t f = 0; f < q.face_count(); ++f) {
+    const size_t k = c.face_component[f];
+    const ComponentSummary& s = c.components[k];
+    if (s.closed && s.inconsistent_edges == 0 && s.signed_volume < 0 && (back[k] >= front[k] || seen_alike(front[k], back[k])))
+      std::swap(q.faces[3 * f + 1], q.faces[3 * f + 2]), ++flipped;
+  }
+  return flipped;
 }
 
 SelfIntersections count_self_intersections(const Mesh& m, size_t budget) {

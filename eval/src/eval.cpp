@@ -13,6 +13,7 @@
 
 #include "edgebench/core/clean.h"
 #include "edgebench/core/load.h"
+#include "edgebench/core/outside_visibility.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/random.h"
 #include "edgebench/core/sample.h"
@@ -128,6 +129,7 @@ json metrics_json(const GeometryScores& g, const MeshQuality& q, const Mesh& pre
           {"ecd", optional_json(g.ecd)}, {"ef1", optional_json(g.ef1)},
           {"orientation_consistency", optional_json(q.orientation_consistency)},
           {"outward_rate", q.closed_components ? json(double(q.outward_closed_components) / double(q.closed_components)) : json(nullptr)},
+          {"front_facing_share", optional_json(front_facing_share(outside_visibility(pred_scored)))},
           {"normal_agreement", optional_json(normal_agreement(pred_scored, m.samples_ref))},
           {"face_count_ratio", double(q.faces) / double(std::max<size_t>(1, ref_faces))},
           {"bucket_hit", face_count_bucket(q.faces) == face_count_bucket(ref_faces) ? 1.0 : 0.0}};
@@ -324,7 +326,7 @@ std::string summary_table(const json& summary, const EvalSummary& s, const std::
 const std::vector<std::string>& eval_metric_names() {
   static const std::vector<std::string> names = {
       "chamfer", "hausdorff", "fscore", "precision", "recall", "normal_consistency", "normal_consistency_signed",
-      "ecd", "ef1", "orientation_consistency", "outward_rate", "normal_agreement", "face_count_ratio", "bucket_hit"};
+      "ecd", "ef1", "orientation_consistency", "outward_rate", "front_facing_share", "normal_agreement", "face_count_ratio", "bucket_hit"};
   return names;
 }
 

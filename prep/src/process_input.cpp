@@ -26,6 +26,8 @@ std::string face_count_problem(const QuantizedMesh& m, const PrepConfig& c) {
   return {};
 }
 
+nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
 // What `orient` found and did, of the cleaned input before augmentation (docs/PREP.md).
 nlohmann::json surface_json(const OrientReport& r, const std::string& mode, const std::optional<SelfIntersections>& si) {
   const MeshQuality& b = r.before;
@@ -38,6 +40,9 @@ nlohmann::json surface_json(const OrientReport& r, const std::string& mode, cons
           {"inconsistent_manifold_components", a.inconsistent_manifold_components}, {"non_manifold_edges", a.non_manifold_edges},
           {"non_manifold_vertices", a.non_manifold_vertices}, {"boundary_loops", a.boundary_loops},
           {"signed_volume_before", b.signed_volume}, {"signed_volume", a.signed_volume},
+          {"front_facing_share_before", optional_number(r.front_share_before)},
+          {"front_facing_share", optional_number(r.front_share_after)}, {"patches", r.patches},
+          {"patches_flipped_by_view", r.patches_flipped_by_view}, {"patches_undecided", r.patches_undecided},
           {"self_intersections", si ? nlohmann::json(si->pairs) : nlohmann::json(nullptr)},
           {"self_intersections_capped", si ? si->capped : false}};
 }
@@ -76,6 +81,7 @@ Sample make_sample(size_t index, const InputItem& item, const PrepConfig& c, Tok
         {"note", a.decimate_note}}},
       {"content_hash", hex64(hash)},
       {"collapsed_by_quantization", prepared.requantize.degenerate_faces + prepared.requantize.duplicate_faces},
+      {"flipped_after_quantization", prepared.flipped_after_quantization},
   };
   j.update(input_facts);  // "surface", and "load_notes" when the loader converted or ignored something
   put_name_field(j, "uid", item.uid);
@@ -178,6 +184,7 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
       prepared.welded = mesh;
       prepared.normalization = normalize_mesh(mesh, a.bound);
       prepared.quantized = quantize_mesh(mesh, c.prepare.bins, &prepared.requantize);
+      if (c.orient == "outward") prepared.flipped_after_quantization = turn_closed_components_outward(prepared.quantized);
       const std::string problem = face_count_problem(prepared.quantized, c);
       if (!problem.empty()) {
         if (variant == 0) {

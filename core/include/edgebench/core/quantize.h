@@ -38,12 +38,14 @@ struct PreparedMesh {
   Normalization normalization;
   CleanReport clean;         // before quantization
   CleanReport requantize;    // what quantization collapsed
-  size_t flipped_by_orient = 0;
+  size_t flipped_by_orient = 0;          // faces orient reversed before normalization
+  size_t flipped_after_quantization = 0; // faces of closed parts quantization closed up, turned outward
 };
 
 // The reference preparation (SPEC 1): weld identical positions, drop degenerate and duplicate
 // faces, orient (options.orient; keep by default), normalize, quantize, merge equal bins, drop
-// collapsed and duplicate faces.
+// collapsed and duplicate faces; with outward, closed parts that quantization closed up are
+// turned outward too (turn_closed_components_outward).
 PreparedMesh prepare_mesh(Mesh mesh, const PrepareOptions& options = {});
 
 }  // namespace edgebench

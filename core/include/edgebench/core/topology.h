@@ -49,4 +49,10 @@ struct MeshComponents {
 // Cost: O(V + F log F).
 MeshQuality mesh_quality(const Mesh& mesh, MeshComponents* components = nullptr);
 
+// Consistently wound patches: faces joined across interior manifold edges whose two faces run
+// the edge in opposite directions, numbered by first face. Reversing a whole patch keeps it
+// consistent, so orientation decides per patch. Returns each face's patch; `count` receives the
+// number of patches. Cost: O(V + F log F).
+std::vector<uint32_t> consistent_patches(const Mesh& mesh, size_t& count);
+
 }  // namespace edgebench
