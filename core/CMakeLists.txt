@@ -20,6 +20,9 @@ add_library(edgebench_core
   src/orient_cgal.cpp
   src/outside_visibility.cpp
   src/embree_device.cpp
+  src/base64.cpp
+  src/quantized_mesh_codec.cpp
+  src/surface_hausdorff.cpp
 )
 target_include_directories(edgebench_core PUBLIC include)
 find_package(CGAL REQUIRED)

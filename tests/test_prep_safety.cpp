@@ -287,7 +287,8 @@ TEST(PrepSafety, NonUtf8FileNamesAreKeptExactly) {
     const auto j = nlohmann::json::parse(line);
     EXPECT_TRUE(fs::exists(name_field(j, "path"))) << "the failure log names a file that exists: " << line;
     if (j["stage"] == "dedupe") {
-      EXPECT_EQ(j["reason"], "duplicate of caf\\xe9_first.obj") << line;
+      EXPECT_EQ(j["reason"], "exact duplicate of caf\\xe9_first.obj") << line;
+      EXPECT_EQ(j["duplicate"], "exact") << line;
     }
   }
   const auto sample = nlohmann::json::parse(read_file(out + "/samples.jsonl"));

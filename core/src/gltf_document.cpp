@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "edgebench/core/base64.h"
 #include "edgebench/core/json_number.h"
 #include "edgebench/core/mesh.h"
 #include "edgebench/core/text_file.h"
@@ -23,27 +24,6 @@ namespace {
 
 constexpr uint64_t kMaxDecodedBytes = uint64_t(1) << 30;  // one view after meshopt decoding
 constexpr uint64_t kMaxDataless = uint64_t(1) << 24;      // elements of an accessor without a bufferView
-
-std::string decode_base64(const std::string& text, size_t from) {
-  static const auto table = [] {
-    std::array<int8_t, 256> t{};
-    t.fill(-1);
-    const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    for (int i = 0; i < 64; ++i) t[uint8_t(alphabet[i])] = int8_t(i);
-    return t;
-  }();
-  std::string out;
-  out.reserve((text.size() - from) / 4 * 3);
-  uint32_t bits = 0;
-  int held = 0;
-  for (size_t i = from; i < text.size() && text[i] != '='; ++i) {
-    const int v = table[uint8_t(text[i])];
-    if (v < 0) throw MeshError("a data: URI holds a character that is not base64");
-    bits = (bits << 6) | uint32_t(v), held += 6;
-    if (held >= 8) held -= 8, out.push_back(char((bits >> held) & 0xff));
-  }
-  return out;
-}
 
 std::string percent_decoded(const std::string& uri) {
   std::string out;
@@ -230,7 +210,9 @@ GltfDocument read_gltf_buffers(nlohmann::json json, const std::string& path, std
     else if (uri.rfind("data:", 0) == 0) {
       const size_t comma = uri.find(',');
       if (comma == std::string::npos || uri.find(";base64") > comma) throw MeshError("buffer " + std::to_string(i) + ": a data: URI that is not base64");
-      data = decode_base64(uri, comma + 1);
+      std::optional<std::string> decoded = base64_decode(std::string_view(uri).substr(comma + 1));
+      if (!decoded) throw MeshError("a data: URI holds a character that is not base64");
+      data = std::move(*decoded);
     } else {
       data = read_buffer_file(uri, path);
     }

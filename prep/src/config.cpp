@@ -30,6 +30,8 @@ nlohmann::json to_json(const PrepConfig& c) {
           {"max_self_intersections", c.max_self_intersections},
           {"dedupe", c.dedupe},
           {"near_duplicates", c.near_duplicates},
+          {"near_duplicate_bins", c.near_duplicate_bins},
+          {"dedupe_against", c.dedupe_against},
           {"write_mesh", c.write_mesh},
           {"shard_max_samples", c.shard_max_samples},
           {"shard_max_bytes", c.shard_max_bytes},
@@ -42,7 +44,8 @@ nlohmann::json to_json(const PrepConfig& c) {
 template <typename T>
 void take(const nlohmann::json& j, const char* key, T& field) {
   if (!j.contains(key)) return;
-  if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string>) field = j.at(key).get<T>();
+  if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string> || std::is_same_v<T, std::vector<std::string>>)
+    field = j.at(key).get<T>();
   else field = json_number<T>(j.at(key), std::string("config key '") + key + "'");
 }
 
@@ -74,6 +77,8 @@ void apply_prep_config_json(PrepConfig& c, const std::string& text, const std::s
     take(j, "max_self_intersections", c.max_self_intersections);
     take(j, "dedupe", c.dedupe);
     take(j, "near_duplicates", c.near_duplicates);
+    take(j, "near_duplicate_bins", c.near_duplicate_bins);
+    take(j, "dedupe_against", c.dedupe_against);
     take(j, "write_mesh", c.write_mesh);
     take(j, "shard_max_samples", c.shard_max_samples);
     take(j, "shard_max_bytes", c.shard_max_bytes);
@@ -121,6 +126,7 @@ void check_prep_config(const PrepConfig& c) {
   if (c.augment < 0) fail("augment must be >= 0");
   if (c.rotation_step_degrees <= 0 || c.rotation_step_degrees > 360) fail("rotation_step_degrees must lie in 1..360");
   if (c.shard_max_samples == 0 || c.shard_max_bytes == 0) fail("shard limits must be positive");
+  if (!(c.near_duplicate_bins >= 0 && c.near_duplicate_bins <= 64)) fail("near_duplicate_bins must lie in [0, 64]");
 }
 
 }  // namespace edgebench

@@ -24,7 +24,7 @@ Failure get_failure(wire::Reader& r) {
 
 std::string encode_processed_input(const ProcessedInput& p) {
   wire::Writer w;
-  w.put(uint8_t(p.accepted)), w.put(p.content_hash), w.put(p.shape);
+  w.put(uint8_t(p.accepted)), w.put(p.content_hash), w.put(p.shape), w.put(p.geometry);
   w.put(uint64_t(p.samples.size()));
   for (const Sample& s : p.samples) {
     w.put(int32_t(s.variant)), w.put(s.key), w.put(uint64_t(s.faces)), w.put(uint64_t(s.members.size()));
@@ -40,7 +40,7 @@ ProcessedInput decode_processed_input(const std::string& bytes, size_t index, co
   ProcessedInput p;
   p.index = index, p.item = item;
   uint8_t accepted = 0;
-  r.get(accepted), r.get(p.content_hash), r.get(p.shape);
+  r.get(accepted), r.get(p.content_hash), r.get(p.shape), r.get(p.geometry);
   p.accepted = accepted != 0;
   p.samples.resize(r.count());
   for (Sample& s : p.samples) {

@@ -3,19 +3,21 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "edgebench/core/base64.h"
 #include "edgebench/core/path_text.h"
 
 namespace edgebench::prep {
 namespace {
 
-// `with_shape`: the journal keeps the shape for dedupe on resume and merge; samples.jsonl,
-// which users read, does not need it.
+// `with_shape`: the journal keeps the shape and geometry for dedupe on resume, merge and
+// dedupe_against; samples.jsonl, which users read, does not need them.
 nlohmann::json record_json(const SampleRecord& r, bool with_shape) {
   nlohmann::json j = {{"key", r.key}};
   put_name_field(j, "uid", r.uid);
   put_name_field(j, "path", r.path);
   j.update({{"input", r.input}, {"variant", r.variant}, {"content_hash", r.content_hash}, {"faces", r.faces}});
   if (with_shape && !r.shape.empty()) j["shape"] = r.shape;
+  if (with_shape && !r.geometry.empty()) j["geometry"] = base64_encode(r.geometry);
   return j;
 }
 
@@ -61,9 +63,12 @@ std::vector<JournalEntry> read_journal(const std::string& path, uint64_t* valid_
       e.failure_bytes = j.at("failure_bytes").get<uint64_t>();
       e.failures = j.at("failures").get<size_t>();
       e.final = j.at("final").get<bool>();
-      for (const auto& r : j.at("records"))
+      for (const auto& r : j.at("records")) {
+        std::optional<std::string> geometry = base64_decode(r.value("geometry", ""));
+        if (!geometry) throw MeshError("a record's geometry is not base64");
         e.records.push_back({r.at("key"), name_field(r, "uid"), name_field(r, "path"), r.at("input"), r.at("variant"),
-                             r.at("content_hash"), r.at("faces"), r.value("shape", std::vector<double>())});
+                             r.at("content_hash"), r.at("faces"), r.value("shape", std::vector<double>()), std::move(*geometry)});
+      }
       e.line_bytes = line.size() + 1;
       entries.push_back(std::move(e));
     } catch (const std::exception&) {  // nlohmann's, or MeshError from a malformed name field

@@ -15,6 +15,8 @@ struct SampleRecord {
   std::string content_hash;  // of the input's original mesh (what dedupe compares)
   size_t faces = 0;
   std::vector<double> shape;  // variant 0: the original's shape_signature (empty in journals before 0.4)
+  std::string geometry;       // variant 0, near duplicates on: encode_quantized_mesh of the original
+                              // (base64 in the journal; empty in journals before 0.5)
 };
 
 struct JournalEntry {

@@ -1,5 +1,6 @@
 // `edgebench merge`: part runs of one input and config into one output.
 #include <algorithm>
+#include <deque>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -80,11 +81,11 @@ void place_shard(const fs::path& part, const JournalEntry& e, const fs::path& to
 }
 
 // A part's failure lines by input index. A dedupe line names the sample that kept its mesh in
-// that part, which may itself be a duplicate of an earlier part's: it is written anew with the
-// run's first copy (`first_copy`, filled in input order: its uid and hash), as one full run
-// writes it.
+// that part, which may itself be a duplicate of an earlier part's mesh (or, parts leaving near
+// duplicates to the merge, a near one): it is written anew with the run's first copy
+// (`first_copy`, filled in input order), as one full run writes it.
 std::vector<std::pair<size_t, std::string>> read_failures(const fs::path& file,
-                                                          const std::unordered_map<std::string, DuplicateIndex::Kept>& first_copy) {
+                                                          const std::unordered_map<std::string, DuplicateIndex::Match>& first_copy) {
   std::vector<std::pair<size_t, std::string>> lines;
   std::istringstream in(read_whole_file(file.string()));
   for (std::string line; std::getline(in, line);) {
@@ -92,8 +93,7 @@ std::vector<std::pair<size_t, std::string>> read_failures(const fs::path& file,
     const size_t input = j.at("input").get<size_t>();
     const auto kept = j.contains("content_hash") ? first_copy.find(j["content_hash"].get<std::string>()) : first_copy.end();
     if (j.value("stage", "") == "dedupe" && kept != first_copy.end())
-      lines.emplace_back(input, failure_json_line({input, name_field(j, "uid"), name_field(j, "path"), "dedupe",
-                                                   "duplicate of " + printable_name(kept->second.uid), -1, kept->second.content_hash}));
+      lines.emplace_back(input, failure_json_line(duplicate_failure(input, name_field(j, "uid"), name_field(j, "path"), kept->second)));
     else
       lines.emplace_back(input, line + "\n");
   }
@@ -101,9 +101,16 @@ std::vector<std::pair<size_t, std::string>> read_failures(const fs::path& file,
 }
 
 PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json description, const fs::path& out) {
-  std::unordered_map<std::string, DuplicateIndex::Kept> first_copy;  // content hash -> the run's first copy
+  // content hash -> the run's first copy: a part's kept mesh itself (an exact match with itself)
+  // or the mesh of an earlier part it duplicates
+  std::unordered_map<std::string, DuplicateIndex::Match> first_copy;
+  std::deque<DuplicateIndex::Kept> themselves;  // what first_copy's matches with themselves point to
   const nlohmann::json config = description.value("config", nlohmann::json::object());
-  DuplicateIndex kept(config.value("near_duplicates", true));
+  DuplicateIndex kept(config.value("near_duplicates", true), config.value("near_duplicate_bins", 1.5));
+  const bool dedupe = config.value("dedupe", true);  // off: a part keeps every copy, so does the merge
+  if (dedupe)
+    add_dedupe_against(kept, config.value("dedupe_against", std::vector<std::string>()), config.value("bins", 512),
+                       config.value("bound", 0.95));
   std::vector<std::pair<size_t, std::string>> failures;
   std::vector<JournalEntry> merged;
   PrepSummary summary;
@@ -113,15 +120,17 @@ PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json des
     std::set<size_t> dropped_inputs;
     for (const auto& e : entries)
       for (const auto& r : e.records) {
-        if (r.variant != 0) continue;
-        const DuplicateIndex::Kept* k = kept.find(r.content_hash, r.shape);
-        first_copy.emplace(r.content_hash, k ? *k : DuplicateIndex::Kept{r.uid, r.content_hash});
-        if (!k) {
-          kept.add(r.content_hash, r.shape, r.uid);
+        if (r.variant != 0 || !dedupe) continue;
+        const std::optional<DuplicateIndex::Match> m = kept.find(r.content_hash, r.shape, r.geometry);
+        if (!m) {
+          themselves.push_back({r.uid, r.content_hash, {}, {}});
+          first_copy.emplace(r.content_hash, DuplicateIndex::Match{&themselves.back(), true, {}});
+          kept.add(r.content_hash, r.shape, r.uid, r.geometry);
           continue;
         }
+        first_copy.emplace(r.content_hash, *m);
         dropped_inputs.insert(r.input);
-        failures.emplace_back(r.input, failure_json_line({r.input, r.uid, r.path, "dedupe", "duplicate of " + printable_name(k->uid), -1, k->content_hash}));
+        failures.emplace_back(r.input, failure_json_line(duplicate_failure(r.input, r.uid, r.path, *m)));
       }
     for (auto& f : read_failures(part / "failures.jsonl", first_copy))
       if (!dropped_inputs.count(f.first)) failures.push_back(std::move(f));

@@ -122,7 +122,7 @@ FailureCounts count_failures(const fs::path& out, const std::vector<JournalEntry
   std::error_code ec;
   c.reasons = count_failure_reasons(fs::exists(out / "failures.jsonl", ec) ? read_whole_file((out / "failures.jsonl").string()) : "");
   for (const auto& [reason, count] : c.reasons)  // a duplicate is dropped on purpose, not failed
-    if (reason == "dedupe: duplicate of") c.failed_inputs -= std::min(c.failed_inputs, count);
+    if (reason.rfind("dedupe: ", 0) == 0) c.failed_inputs -= std::min(c.failed_inputs, count);
   return c;
 }
 

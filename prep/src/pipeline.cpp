@@ -116,21 +116,24 @@ ResumeState recover(const fs::path& out, size_t begin) {
 
 class OrderedWriter {
  public:
-  OrderedWriter(const fs::path& out, const PrepConfig& config, const ResumeState& s)
+  // `split`: one part of several. Near duplicates are then left to the merge (the parts' kept
+  // meshes are recorded with their geometry), which decides them in input order over all parts
+  // as one run would: "near" is not transitive, so a part alone cannot know which of its meshes
+  // the run keeps.
+  // `kept`: the dedupe_against outputs' samples.
+  OrderedWriter(const fs::path& out, const PrepConfig& config, const ResumeState& s, DuplicateIndex kept, bool split)
       : out_(out), config_(config), failures_(out / "failures.jsonl", s.failure_bytes),
         journal_(out / "journal.jsonl", s.journal_bytes), entries_(s.entries), shards_(s.shards),
-        failure_lines_(s.failures), next_input_(s.next_input), kept_(config.near_duplicates) {
-    for (const auto& e : entries_)
-      for (const auto& r : e.records)
-        if (r.variant == 0) kept_.add(r.content_hash, r.shape, r.uid);
+        failure_lines_(s.failures), next_input_(s.next_input), kept_(std::move(kept)), split_(split) {
+    add_kept_samples(kept_, entries_);
   }
 
   void consume(const ProcessedInput& p) {
     const std::string hash = hex64(p.content_hash);
     if (p.accepted && config_.dedupe) {
       // The line carries the kept mesh's hash: a merge names the run's first copy by it.
-      if (const DuplicateIndex::Kept* k = kept_.find(hash, p.shape)) {
-        log({p.index, p.item.uid, p.item.path, "dedupe", "duplicate of " + printable_name(k->uid), -1, k->content_hash});
+      if (const auto m = kept_.find(hash, p.shape, split_ ? std::string() : p.geometry)) {
+        log(duplicate_failure(p.index, p.item.uid, p.item.path, *m));
         return advance(p.index);
       }
     }
@@ -140,11 +143,11 @@ class OrderedWriter {
       if (!shard_) shard_ = std::make_unique<ShardWriter>((out_ / shard_name(shards_)).string());
       for (const auto& [name, bytes] : s.members) shard_->add(name, bytes);
       records_.push_back({s.key, p.item.uid, p.item.path, p.index, s.variant, hash, s.faces,
-                          s.variant == 0 ? p.shape : std::vector<double>()});
+                          s.variant == 0 ? p.shape : std::vector<double>(), s.variant == 0 ? p.geometry : std::string()});
       original_written |= s.variant == 0;
     }
     // Only a mesh that is in a shard can be what later copies are duplicates of.
-    if (p.accepted && config_.dedupe && original_written) kept_.add(hash, p.shape, p.item.uid);
+    if (p.accepted && config_.dedupe && original_written) kept_.add(hash, p.shape, p.item.uid, p.geometry);
     advance(p.index);
     if (shard_ && (records_.size() >= config_.shard_max_samples || shard_->bytes() >= config_.shard_max_bytes))
       close_shard(false);
@@ -196,7 +199,8 @@ class OrderedWriter {
   size_t shards_, failure_lines_, next_input_;
   std::unique_ptr<ShardWriter> shard_;
   std::vector<SampleRecord> records_;
-  DuplicateIndex kept_;  // meshes in shards, what later copies are duplicates of
+  DuplicateIndex kept_;  // meshes in shards (and dedupe_against's), what later copies are duplicates of
+  bool split_;
 };
 
 std::string run_description(const PrepOptions& o, size_t begin, size_t end, size_t total) {
@@ -298,6 +302,9 @@ PrepSummary run_prep(const PrepOptions& o) {
   const auto range = part_range(inputs.size(), o.part);
   const size_t begin = range.first, end = range.second;  // plain names: lambdas below capture them
   const fs::path out(o.out);
+  // Before the folder is touched: a dedupe_against folder that cannot be used stops the run.
+  DuplicateIndex kept(o.config.near_duplicates, o.config.near_duplicate_bins);
+  if (o.config.dedupe) add_dedupe_against(kept, o.config.dedupe_against, o.config.prepare.bins, o.config.prepare.bound);
   const OutputLock lock(o.out, o.resume ? "prep --resume" : "prep");
   const Claim claim = claim_output(o, run_description(o, begin, end, inputs.size()));
   const std::string& description = claim.description;
@@ -306,7 +313,7 @@ PrepSummary run_prep(const PrepOptions& o) {
   PrepSummary summary;
   summary.inputs = end - begin;
   summary.resumed_inputs = state.next_input - begin;
-  OrderedWriter writer(out, claim.config, state);
+  OrderedWriter writer(out, claim.config, state, std::move(kept), o.part.count > 1);
   Progress progress("prep", "meshes", end - begin, state.next_input - begin, o.quiet);
   if (!state.finished) {
     size_t next = state.next_input;

@@ -8,6 +8,7 @@
 #include "edgebench/prep/config.h"
 #include "edgebench/prep/inputs.h"
 #include "edgebench/tokenizer/tokenizer.h"
+#include "duplicates.h"
 #include "journal.h"
 #include <filesystem>
 
@@ -17,7 +18,9 @@ struct Failure {
   size_t input = 0;  // global input index: failure logs are in input order
   std::string uid, path, stage, reason;
   int variant = -1;  // -1: the whole input
-  std::string content_hash;  // dedupe lines: the mesh's hash, so a merge can name the sample that kept it
+  std::string content_hash;  // dedupe lines: the kept mesh's hash, so a merge can name the run's first copy
+  std::string duplicate;     // dedupe lines: "exact" or "near"
+  double hausdorff_bins = 0; // near: the distance to the kept mesh is at most this
 };
 
 struct Sample {
@@ -34,6 +37,7 @@ struct ProcessedInput {
   bool accepted = false;    // the original passed every stage (variants may still fail)
   uint64_t content_hash = 0;
   std::vector<double> shape;  // shape_signature of the original, for near-duplicate dedupe
+  std::string geometry;       // encode_quantized_mesh of the original (near duplicates on), to measure them
   std::vector<Sample> samples;
   std::vector<Failure> failures;
 };
@@ -50,6 +54,8 @@ ProcessedInput process_input_in_helper(size_t index, const InputItem& item, cons
                                        const MeshLoader& helpers);
 
 std::string failure_json_line(const Failure& f);  // one JSON object and '\n'
+// The dedupe line of an input that `m` names (its kind and distance carried along).
+Failure duplicate_failure(size_t input, const std::string& uid, const std::string& path, const DuplicateIndex::Match& m);
 std::string hex64(uint64_t v);
 std::string shard_name(size_t n);  // shard-NNNNNN.tar
 // index.json and samples.jsonl from the journal entries; `description` is run.json's text.

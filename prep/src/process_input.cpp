@@ -7,6 +7,7 @@
 #include "edgebench/core/npy.h"
 #include "edgebench/core/orient.h"
 #include "edgebench/core/path_text.h"
+#include "edgebench/core/quantized_mesh_codec.h"
 #include "edgebench/core/random.h"
 #include "edgebench/core/sample.h"
 #include "edgebench/core/write.h"
@@ -121,13 +122,20 @@ std::string failure_json_line(const Failure& f) {
   put_name_field(j, "path", f.path);
   if (f.variant >= 0) j["variant"] = f.variant;
   if (!f.content_hash.empty()) j["content_hash"] = f.content_hash;
+  if (!f.duplicate.empty()) j["duplicate"] = f.duplicate;
+  if (f.duplicate == "near") j["hausdorff_bins"] = f.hausdorff_bins;
   return j.dump() + "\n";
+}
+
+Failure duplicate_failure(size_t input, const std::string& uid, const std::string& path, const DuplicateIndex::Match& m) {
+  return {input, uid, path, "dedupe", duplicate_reason(m), -1, m.kept->content_hash, m.exact ? "exact" : "near",
+          m.exact ? 0.0 : m.distance.upper};
 }
 
 ProcessedInput failed_input(size_t index, const InputItem& item, const std::string& stage, const std::string& reason) {
   ProcessedInput p;
   p.index = index, p.item = item;
-  p.failures.push_back({index, item.uid, item.path, stage, reason, -1, {}});
+  p.failures.push_back({index, item.uid, item.path, stage, reason, -1, {}, {}, 0});
   return p;
 }
 
@@ -136,7 +144,7 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
   out.index = index;
   out.item = item;
   auto fail = [&](const std::string& stage, const std::string& reason, int variant = -1) {
-    out.failures.push_back({index, item.uid, item.path, stage, reason, variant, {}});
+    out.failures.push_back({index, item.uid, item.path, stage, reason, variant, {}, {}, 0});
   };
   const TokenizerKind kind = *parse_tokenizer_name(c.tokenizer);
   Mesh welded;
@@ -198,6 +206,7 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
       if (variant == 0) {
         const ShapeSignature shape = shape_signature(prepared.quantized);
         out.content_hash = hash, out.accepted = true, out.shape.assign(shape.begin(), shape.end());
+        if (c.dedupe && c.near_duplicates) out.geometry = encode_quantized_mesh(prepared.quantized);
       }
       out.samples.push_back(make_sample(index, item, c, kind, prepared, mesh, a, hash, input_facts));
     } catch (const std::exception& e) {

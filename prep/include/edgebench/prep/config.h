@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "edgebench/core/quantize.h"
 
@@ -25,7 +26,9 @@ struct PrepConfig {
   size_t self_intersection_budget = 0; // > 0: count self-intersecting face pairs up to this (CGAL)
   int64_t max_self_intersections = -1; // >= 0: refuse inputs with more pairs (counts up to this + 1)
   bool dedupe = true;                  // drop later meshes with the same quantized triangles
-  bool near_duplicates = true;         // dedupe also drops the same shape within 2 bins (re-quantized copies)
+  bool near_duplicates = true;         // dedupe also drops meshes within near_duplicate_bins of a kept one
+  double near_duplicate_bins = 1.5;    // symmetric Hausdorff distance of the quantized surfaces, in bins
+  std::vector<std::string> dedupe_against;  // finished prep outputs whose samples count as kept (in this order)
   bool write_mesh = true;              // KEY.mesh.ply beside the tokens
   size_t shard_max_samples = 1000;     // a shard is closed after the input that reaches either limit
   uint64_t shard_max_bytes = 512ull << 20;
