@@ -132,7 +132,8 @@ PreparedMesh prepare(const py::array& vertices, const py::array& faces, int bins
   if (orient != OrientMode::Keep) p.flipped_by_orient = orient_mesh(m, orient).flipped_faces;
   p.welded = m;
   p.quantized = quantize_mesh(m, bins, &p.requantize);
-  if (orient == OrientMode::Outward) p.flipped_after_quantization = turn_closed_components_outward(p.quantized);
+  if (orient == OrientMode::Outward && quantization_merged(p.requantize))
+    p.flipped_after_quantization = turn_closed_components_outward(p.quantized);
   return p;
 }
 

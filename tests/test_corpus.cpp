@@ -156,8 +156,9 @@ TEST_F(DevelopmentCorpus, OrientOutwardLeavesNoClosedComponentInsideOut) { expec
 QuantizedMesh written_mesh(Mesh m, OrientMode mode) {
   if (mode != OrientMode::Keep) orient_mesh(m, mode);
   normalize_mesh(m, 0.95);
-  QuantizedMesh q = quantize_mesh(m, 512);
-  if (mode == OrientMode::Outward) turn_closed_components_outward(q);
+  CleanReport merged;
+  QuantizedMesh q = quantize_mesh(m, 512, &merged);
+  if (mode == OrientMode::Outward && quantization_merged(merged)) turn_closed_components_outward(q);
   return q;
 }
 

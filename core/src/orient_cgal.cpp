@@ -114,7 +114,8 @@ void make_outward(Mesh& m, const MeshComponents& c, const FaceVisibility& seen, 
   for (const ComponentSummary& s : c.components)
     if (s.closed) (s.signed_volume < 0 ? inside_out : outward) += s.faces;
   const bool mirrored = inside_out > outward;
-  const std::vector<uint32_t> patch = consistent_patches(m, r.patches);
+  const std::vector<uint32_t>& patch = c.face_patch;
+  r.patches = c.patches;
   std::vector<uint64_t> front(r.patches, 0), back(r.patches, 0);
   std::vector<double> up(r.patches, 0), area(r.patches, 0);  // twice the area: sum of n.y and of |n|
   for (size_t f = 0; f < m.face_count(); ++f) {
@@ -191,10 +192,8 @@ OrientReport orient_mesh(Mesh& mesh, OrientMode mode, const VisibilityOptions& v
   r.before = r.after = mesh_quality(mesh, &c);
   FaceVisibility seen = outside_visibility(mesh, visibility);  // of the positions: computed once
   r.front_share_before = r.front_share_after = front_facing_share(seen);
-  if (mode == OrientMode::Keep) {
-    consistent_patches(mesh, r.patches);
-    return r;
-  }
+  r.patches = c.patches;
+  if (mode == OrientMode::Keep) return r;
   const std::vector<uint32_t> original = mesh.faces;
   auto reversed_faces = [&] {
     std::vector<uint8_t> reversed(mesh.face_count());
@@ -214,9 +213,8 @@ OrientReport orient_mesh(Mesh& mesh, OrientMode mode, const VisibilityOptions& v
     make_outward(mesh, c, now, r);
     keep_what_the_outside_saw_better(mesh, original, c, seen, r);
     r.after = mesh_quality(mesh, &c);
-  } else {
-    consistent_patches(mesh, r.patches);
   }
+  r.patches = c.patches;
   const std::vector<uint8_t> reversed = reversed_faces();
   for (uint8_t f : reversed) r.flipped_faces += f;
   r.front_share_after = front_facing_share(seen, reversed);

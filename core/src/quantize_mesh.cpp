@@ -67,7 +67,7 @@ PreparedMesh prepare_mesh(Mesh mesh, const PrepareOptions& options) {
   out.welded = mesh;
   out.normalization = normalize_mesh(mesh, options.bound);
   out.quantized = quantize_mesh(mesh, options.bins, &out.requantize);
-  if (options.orient == OrientMode::Outward) out.flipped_after_quantization = turn_closed_components_outward(out.quantized);
+  if (options.orient == OrientMode::Outward && quantization_merged(out.requantize)) out.flipped_after_quantization = turn_closed_components_outward(out.quantized);
   return out;
 }
 

@@ -88,6 +88,23 @@ void for_each_edge(const std::vector<DirectedEdge>& edges, Visit visit) {
   }
 }
 
+// Patches: faces joined across interior manifold edges their two faces run oppositely.
+void label_patches(const std::vector<DirectedEdge>& edges, size_t faces, MeshComponents& c) {
+  std::vector<uint32_t> parent(faces);
+  std::iota(parent.begin(), parent.end(), 0u);
+  for_each_edge(edges, [&](size_t i, size_t n) {
+    if (n == 2 && edges[i].forward != edges[i + 1].forward) parent[find(parent, edges[i + 1].face)] = find(parent, edges[i].face);
+  });
+  std::vector<uint32_t> label(faces, UINT32_MAX);
+  c.face_patch.assign(faces, 0);
+  c.patches = 0;
+  for (uint32_t f = 0; f < faces; ++f) {
+    uint32_t& l = label[find(parent, f)];
+    if (l == UINT32_MAX) l = uint32_t(c.patches++);
+    c.face_patch[f] = l;
+  }
+}
+
 // Components through shared edges, numbered in order of their first face.
 void label_components(const std::vector<DirectedEdge>& edges, size_t faces, MeshComponents& c) {
   std::vector<uint32_t> parent(faces);
@@ -117,25 +134,6 @@ double face_signed_volume(const Mesh& m, size_t f) {
 
 }  // namespace
 
-std::vector<uint32_t> consistent_patches(const Mesh& m, size_t& count) {
-  size_t degenerate = 0;
-  const std::vector<DirectedEdge> edges = directed_edges(m, degenerate);
-  const size_t faces = m.face_count();
-  std::vector<uint32_t> parent(faces);
-  std::iota(parent.begin(), parent.end(), 0u);
-  for_each_edge(edges, [&](size_t i, size_t n) {
-    if (n == 2 && edges[i].forward != edges[i + 1].forward) parent[find(parent, edges[i + 1].face)] = find(parent, edges[i].face);
-  });
-  std::vector<uint32_t> label(faces, UINT32_MAX), patch(faces);
-  count = 0;
-  for (uint32_t f = 0; f < faces; ++f) {
-    uint32_t& l = label[find(parent, f)];
-    if (l == UINT32_MAX) l = uint32_t(count++);
-    patch[f] = l;
-  }
-  return patch;
-}
-
 MeshQuality mesh_quality(const Mesh& m, MeshComponents* components) {
   MeshQuality q;
   q.faces = m.face_count();
@@ -144,6 +142,7 @@ MeshQuality mesh_quality(const Mesh& m, MeshComponents* components) {
   MeshComponents local;
   MeshComponents& c = components ? *components : local;
   label_components(edges, q.faces, c);
+  if (components) label_patches(edges, q.faces, c);
   std::vector<uint32_t> rim(m.vertex_count());  // vertices joined by boundary edges
   std::iota(rim.begin(), rim.end(), 0u);
   std::vector<uint8_t> on_rim(m.vertex_count(), 0);

@@ -192,7 +192,8 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
       prepared.welded = mesh;
       prepared.normalization = normalize_mesh(mesh, a.bound);
       prepared.quantized = quantize_mesh(mesh, c.prepare.bins, &prepared.requantize);
-      if (c.orient == "outward") prepared.flipped_after_quantization = turn_closed_components_outward(prepared.quantized);
+      if (c.orient == "outward" && quantization_merged(prepared.requantize))
+        prepared.flipped_after_quantization = turn_closed_components_outward(prepared.quantized);
       const std::string problem = face_count_problem(prepared.quantized, c);
       if (!problem.empty()) {
         if (variant == 0) {

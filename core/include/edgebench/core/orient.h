@@ -31,7 +31,7 @@ struct OrientReport {
   // The front-facing share of the outside-visible area (outside_visibility.h) with the file's
   // winding and after orient; nullopt when no ray hit the mesh.
   std::optional<double> front_share_before, front_share_after;
-  size_t patches = 0;               // consistently wound patches (consistent_patches) after orient
+  size_t patches = 0;               // consistently wound patches (MeshComponents::face_patch) after orient
   size_t patches_flipped_by_view = 0;  // patches reversed because the outside saw mostly their back
                                        // (closed ones of negative volume not counted)
   size_t patches_undecided = 0;     // open patches seen about as much from the front as from the back

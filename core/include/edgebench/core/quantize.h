@@ -23,6 +23,12 @@ float dequantize_coordinate(int q, int bins);
 // and faces that become duplicates, and unreferenced vertices. Vertex order is first occurrence.
 QuantizedMesh quantize_mesh(const Mesh& mesh, int bins, CleanReport* report = nullptr);
 
+// Quantization merged vertices or dropped faces (so components may have closed up); false: the
+// quantized mesh has the float mesh's topology, vertex for vertex.
+inline bool quantization_merged(const CleanReport& r) {
+  return r.welded_vertices + r.degenerate_faces + r.duplicate_faces + r.unreferenced_vertices > 0;
+}
+
 // Bin centres back to float positions.
 Mesh dequantize_mesh(const QuantizedMesh& mesh);
 

@@ -42,17 +42,17 @@ struct ComponentSummary {
 struct MeshComponents {
   std::vector<uint32_t> face_component;       // per face: its component, numbered by first face
   std::vector<ComponentSummary> components;
+  // Consistently wound patches: faces joined across interior manifold edges whose two faces run
+  // the edge in opposite directions, numbered by first face. Reversing a whole patch keeps it
+  // consistent, so orientation decides per patch; a patch lies within one component.
+  std::vector<uint32_t> face_patch;
+  size_t patches = 0;
 };
 
 // Vertices are identified by index: weld first (weld_positions) to measure the surface.
-// `components`, when given, receives each face's component and each component's summary.
+// `components`, when given, receives each face's component and patch and each component's
+// summary.
 // Cost: O(V + F log F).
 MeshQuality mesh_quality(const Mesh& mesh, MeshComponents* components = nullptr);
-
-// Consistently wound patches: faces joined across interior manifold edges whose two faces run
-// the edge in opposite directions, numbered by first face. Reversing a whole patch keeps it
-// consistent, so orientation decides per patch. Returns each face's patch; `count` receives the
-// number of patches. Cost: O(V + F log F).
-std::vector<uint32_t> consistent_patches(const Mesh& mesh, size_t& count);
 
 }  // namespace edgebench
