@@ -44,8 +44,9 @@ Soup soup_of(const Mesh& m) {
 bool orient_soup(const Mesh& m, Soup& s) {
   const size_t n = s.points.size();
   const bool whole = PMP::orient_polygon_soup(s.points, s.polygons);
-  std::map<std::array<double, 3>, uint32_t> by_position;
-  for (uint32_t v = 0; v < n; ++v) by_position.emplace(std::array<double, 3>{s.points[v].x(), s.points[v].y(), s.points[v].z()}, v);
+  std::map<std::array<double, 3>, uint32_t> by_position;  // only when CGAL appended copies
+  if (s.points.size() > n)
+    for (uint32_t v = 0; v < n; ++v) by_position.emplace(std::array<double, 3>{s.points[v].x(), s.points[v].y(), s.points[v].z()}, v);
   s.source.resize(s.points.size());
   for (size_t v = 0; v < s.points.size(); ++v)
     s.source[v] = v < n ? uint32_t(v) : by_position.at({s.points[v].x(), s.points[v].y(), s.points[v].z()});

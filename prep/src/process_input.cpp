@@ -169,6 +169,18 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
     return out;
   }
   clean_mesh(welded);
+  {
+    // The original's face-count filter first: it is what variant 0 meets after quantization
+    // (orient reverses faces, which changes no face count; variant 0's augmentation is none),
+    // and orient and the self-intersection count cost far more than this one quantization on
+    // the large meshes the filter refuses.
+    Mesh copy = welded;
+    normalize_mesh(copy, c.prepare.bound);
+    if (const std::string problem = face_count_problem(quantize_mesh(copy, c.prepare.bins), c); !problem.empty()) {
+      fail("filter", problem);
+      return out;
+    }
+  }
   nlohmann::json surface;
   try {
     surface = orient_stage(welded, c);
