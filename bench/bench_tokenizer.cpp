@@ -1,5 +1,6 @@
-// Tokenizer speed (docs/BENCHMARKS.md). Corpus benchmarks encode or decode every development
-// corpus mesh once per iteration on one thread, meshes already loaded and quantized.
+// Tokenizer and preparation speed (docs/BENCHMARKS.md). Corpus benchmarks encode or decode every
+// development corpus mesh once per iteration on one thread, meshes already loaded and quantized
+// (the orientation ones: cleaned, before orient).
 // Run: build/bin/bench_tokenizer [--benchmark_filter=...]   (EDGEBENCH_CORPUS overrides the corpus)
 #include <benchmark/benchmark.h>
 
@@ -8,6 +9,9 @@
 #include <filesystem>
 
 #include "edgebench/core/load.h"
+#include "edgebench/core/orient.h"
+#include "edgebench/core/outside_visibility.h"
+#include "edgebench/core/surface_hausdorff.h"
 #include "edgebench/metrics/corpus.h"
 #include "edgebench/tokenizer/tokenizer.h"
 #include "test_meshes.h"
@@ -147,6 +151,47 @@ void BM_MetoEncodeSmallGrid(benchmark::State& state) {
   set_rates(state, 1, m.face_count());
 }
 
+// prep's orient stage: the outside visibility alone, and orient_mesh under each mode (keep
+// measures the visibility only; outward also acts on it).
+void BM_OutsideVisibilityCorpus(benchmark::State& state) {
+  for (auto _ : state)
+    for (const auto& m : corpus().meshes) benchmark::DoNotOptimize(outside_visibility(m.mesh.welded).rays);
+  set_rates(state, corpus().meshes.size(), corpus_faces());
+}
+
+void BM_OrientCorpus(benchmark::State& state) {
+  const OrientMode mode = OrientMode(state.range(0));
+  for (auto _ : state)
+    for (const auto& m : corpus().meshes) {
+      Mesh copy = m.mesh.welded;
+      benchmark::DoNotOptimize(orient_mesh(copy, mode).flipped_faces);
+    }
+  set_rates(state, corpus().meshes.size(), corpus_faces());
+  state.SetLabel(std::string(orient_mode_name(mode)));
+}
+
+// The near-duplicate distance on what dedupe compares: each corpus mesh against itself moved by
+// 0.4 bins along x (in bins: quantized coordinates), the threshold of prep's dedupe.
+void BM_SurfaceHausdorffCorpus(benchmark::State& state) {
+  std::vector<std::pair<Mesh, Mesh>> pairs;
+  for (const auto& m : corpus().meshes) {
+    Mesh a;
+    a.positions.assign(m.mesh.quantized.coords.begin(), m.mesh.quantized.coords.end());
+    a.faces = m.mesh.quantized.faces;
+    Mesh b = a;
+    for (size_t i = 0; i < b.positions.size(); i += 3) b.positions[i] += 0.4f;
+    pairs.emplace_back(std::move(a), std::move(b));
+  }
+  HausdorffOptions o;
+  o.stop_above = 1.5, o.good_enough = 0.75;
+  for (auto _ : state)
+    for (const auto& [a, b] : pairs) benchmark::DoNotOptimize(surface_hausdorff(a, b, o).upper);
+  set_rates(state, corpus().meshes.size(), corpus_faces());
+}
+
+BENCHMARK(BM_OutsideVisibilityCorpus)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OrientCorpus)->Arg(int(OrientMode::Keep))->Arg(int(OrientMode::Outward))->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SurfaceHausdorffCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdgeRunnerEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MetoEncodeCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdgeRunnerOptEncodeCorpus)->Unit(benchmark::kMillisecond);

@@ -169,14 +169,13 @@ Mesh mirrored_x(Mesh m) {
 
 // The outcome `orient = "outward"` promises (issue 34), measured on what prep writes with a
 // denser ray set than orient's own (96 directions x 48^2 rays): at most 1% of the samples are
-// seen mostly from behind from outside (front-facing share < 0.5 - kSampling), and no sample's share drops
+// seen mostly from behind from outside (front-facing share < kMostlyBackFacingBelow), and no sample's share drops
 // by more than 0.2 from what `keep` writes. On the corpus as it is and on its mirror image
 // (x -> -x: every winding reversed, the common handedness slip of a converter).
 // A sheet seen as much from the front as from the back (a billboard tree, a flat track) has a
-// share of 0.5 give or take the sampling of the rays (a few rays in ten thousand), so only a
-// share below 0.5 - kSampling counts as mostly back-facing; the samples in between are listed,
-// and the largest difference between orient's own ray set and the dense one is printed.
-constexpr double kSampling = 0.01;
+// share of 0.5 give or take the sampling of the rays, so only a share below
+// kMostlyBackFacingBelow (0.49) counts as mostly back-facing; the samples in between are
+// listed, and the largest difference between orient's own ray set and the dense one is printed.
 
 void expect_outward_faces_the_outside(const Corpus& corpus, const char* name) {
   const VisibilityOptions dense{96, 48};
@@ -196,8 +195,8 @@ void expect_outward_faces_the_outside(const Corpus& corpus, const char* name) {
     for (size_t i = 0; i < corpus.meshes.size(); ++i) {
       if (!keep[i] || !outward[i]) continue;
       ++samples;
-      back_keep += *keep[i] < 0.5 - kSampling;
-      back_outward += *outward[i] < 0.5 - kSampling;
+      back_keep += *keep[i] < kMostlyBackFacingBelow;
+      back_outward += *outward[i] < kMostlyBackFacingBelow;
       below_half += *outward[i] < 0.5;
       sampling = std::max(sampling, std::fabs(*coarse[i] - *outward[i]));
       if (*outward[i] < 0.5)
@@ -212,8 +211,8 @@ void expect_outward_faces_the_outside(const Corpus& corpus, const char* name) {
     ASSERT_GT(samples, 100u);
     EXPECT_LE(double(back_outward), 0.01 * double(samples)) << name << (mirror ? " mirrored" : "");
     std::printf("%s%s: %zu samples; mostly back-facing (share < %.2f): keep %zu, outward %zu (below 0.5: %zu); worse "
-                "than keep by > 0.2: %zu; largest drop %.3f (%s); lowest share %.3f (%s); ray sets differ by <= %.4f\n",
-                name, mirror ? " (mirrored)" : "", samples, 0.5 - kSampling, back_keep, back_outward, below_half, worse,
+                "than keep by > 0.2: %zu; largest drop %.3f (%s); lowest share %.4f (%s); ray sets differ by <= %.4f\n",
+                name, mirror ? " (mirrored)" : "", samples, kMostlyBackFacingBelow, back_keep, back_outward, below_half, worse,
                 worst_drop, worst_drop_path.c_str(), lowest, lowest_path.c_str(), sampling);
   }
 }

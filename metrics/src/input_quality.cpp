@@ -20,7 +20,7 @@ InputQuality input_quality(const Corpus& corpus) {
   for (const std::optional<double>& share : front) {
     if (!share) continue;
     ++q.seen;
-    q.mostly_back_facing += *share < 0.5;
+    q.mostly_back_facing += *share < kMostlyBackFacingBelow;
     q.front_share_sum += *share;
   }
   for (const CorpusMesh& m : corpus.meshes) {

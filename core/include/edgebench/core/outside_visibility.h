@@ -33,6 +33,11 @@ struct FaceVisibility {
 // (48 x 24^2 = 27,648 by default, about 2 ms for a few thousand faces).
 FaceVisibility outside_visibility(const Mesh& mesh, const VisibilityOptions& options = {});
 
+// A mesh "mostly back-facing from outside" has a front-facing share below this: a sheet seen
+// alike from both sides sits at 0.5 give or take the rays' sampling (a few rays in ten
+// thousand), which says nothing about its winding.
+inline constexpr double kMostlyBackFacingBelow = 0.49;
+
 // front / (front + back) over all faces, the faces with reversed[f] != 0 counted the other way
 // round (`reversed` empty: none); nullopt when no ray hit the mesh.
 std::optional<double> front_facing_share(const FaceVisibility& visibility, const std::vector<uint8_t>& reversed = {});

@@ -17,7 +17,7 @@ struct InputQuality {
   size_t consistent = 0;       // no interior edge whose two faces run the same way
   size_t non_manifold = 0;     // a non-manifold edge or vertex
   size_t seen = 0;             // meshes some outside ray hits (outside_visibility)
-  size_t mostly_back_facing = 0;  // seen, and front-facing share of the outside-visible area < 0.5
+  size_t mostly_back_facing = 0;  // seen, and front-facing share of the outside-visible area < kMostlyBackFacingBelow (0.49)
   double front_share_sum = 0;  // over the seen meshes (their mean: front_share_sum / seen)
 };
 
