@@ -436,6 +436,9 @@ TEST(Eval, TokenPredictionsScoreInTheReferencesFrameAndPartialScoresUnfinishedOn
     EXPECT_EQ(s["metric_order"][0], "chamfer");
     // A closed sphere decoded with its winding: every closed component bounds its volume outward.
     EXPECT_EQ(rows["tokens"]["metrics"]["outward_rate"], 1.0) << preset;
+    // ... and the outside sees the front of its faces (issue 34: the measure open meshes need).
+    EXPECT_GT(rows["tokens"]["metrics"]["front_facing_share"].get<double>(), 0.99) << preset;
+    EXPECT_TRUE(s["metrics"].contains("front_facing_share")) << s["metrics"].dump();
   }
   const std::string out = scratch("eval_frame_partial");
   ASSERT_EQ(run_cli("eval --pred " + pred + " --ref " + ref + " --out " + out + " --preset mav2 --points 4000 --partial").code, 0);

@@ -352,6 +352,34 @@ TEST(PrepOrient, InsideOutInputsComeOutOutwardAndSelfIntersectingOnesCanBeRefuse
   const std::string failures = read_file(out + "/failures.jsonl");
   EXPECT_NE(failures.find("overlapping.obj"), std::string::npos);
   EXPECT_NE(failures.find("self-intersecting face pairs > max_self_intersections 0"), std::string::npos) << failures;
+  // The front-facing share of the outside-visible area, before and after (issue 34).
+  EXPECT_LT(repaired["front_facing_share_before"].get<double>(), 0.01);
+  EXPECT_GT(repaired["front_facing_share"].get<double>(), 0.99);
+  EXPECT_EQ(keep["inside_out.obj"]["surface"]["front_facing_share"], keep["inside_out.obj"]["surface"]["front_facing_share_before"]);
+}
+
+// An open mesh with no closed part, inside-out (a building of a mirrored export): outward turns
+// it to the side the outside sees, and KEY.json says so (issue 34).
+TEST(PrepOrient, AnInsideOutOpenMeshComesOutFacingTheOutside) {
+  const std::string in = scratch("orient_open_in");
+  Mesh box = testing::unit_cube();  // wound inward; without its y = 1 top it is an open box
+  std::vector<uint32_t> faces;
+  for (size_t f = 0; f < box.face_count(); ++f) {
+    const uint32_t* t = &box.faces[3 * f];
+    if (box.positions[3 * t[0] + 1] == 1 && box.positions[3 * t[1] + 1] == 1 && box.positions[3 * t[2] + 1] == 1) continue;
+    faces.insert(faces.end(), t, t + 3);
+  }
+  box.faces = faces;
+  write_obj(in + "/open_box.obj", box);
+  const std::string out = scratch("orient_open_out");
+  ASSERT_EQ(run_cli("prep --quiet --points 64 --input " + in + " --out " + out).code, 0);
+  auto samples = sample_metadata(out);
+  const auto& s = samples["open_box.obj"]["surface"];
+  EXPECT_EQ(s["closed_components"], 0);
+  EXPECT_EQ(s["flipped_faces"], box.face_count());
+  EXPECT_EQ(s["patches_flipped_by_view"], 1);
+  EXPECT_LT(s["front_facing_share_before"].get<double>(), 0.4);
+  EXPECT_GT(s["front_facing_share"].get<double>(), 0.6);
 }
 
 TEST(PrepHostile, BadFilesAreLoggedAndTheRunGoesOn) {
