@@ -93,12 +93,10 @@ bool seen_alike(uint64_t front, uint64_t back) {
   return double(larger - smaller) <= kTie * double(front + back);
 }
 
-void face_normal(const Mesh& m, size_t f, double n[3]) {
-  const float* p[3];
-  for (int k = 0; k < 3; ++k) p[k] = &m.positions[3 * size_t(m.faces[3 * f + k])];
-  const double u[3] = {double(p[1][0]) - p[0][0], double(p[1][1]) - p[0][1], double(p[1][2]) - p[0][2]};
-  const double v[3] = {double(p[2][0]) - p[0][0], double(p[2][1]) - p[0][1], double(p[2][2]) - p[0][2]};
-  n[0] = u[1] * v[2] - u[2] * v[1], n[1] = u[2] * v[0] - u[0] * v[2], n[2] = u[0] * v[1] - u[1] * v[0];
+// A closed component (or patch of one) with these counts for the winding it has now is
+// reversed: by what is seen, or by its volume where that is undecided.
+bool reverse_closed(uint64_t front, uint64_t back, double signed_volume) {
+  return seen_alike(front, back) ? signed_volume < 0 : back > front;
 }
 
 // A patch turns to the side the outside sees more of (`seen`: rays on each face's front and
@@ -132,11 +130,12 @@ void make_outward(Mesh& m, const MeshComponents& c, const FaceVisibility& seen, 
     if (decided[p]) continue;
     decided[p] = 1;
     const ComponentSummary& component = c.components[c.face_component[f]];
-    if (!seen_alike(front[p], back[p])) {
+    if (component.closed) {
+      flip_patch[p] = reverse_closed(front[p], back[p], component.signed_volume);
+      r.patches_flipped_by_view += flip_patch[p] && component.signed_volume >= 0;
+    } else if (!seen_alike(front[p], back[p])) {
       flip_patch[p] = back[p] > front[p];
-      r.patches_flipped_by_view += flip_patch[p] && !(component.closed && component.signed_volume < 0);
-    } else if (component.closed) {
-      flip_patch[p] = component.signed_volume < 0;
+      r.patches_flipped_by_view += flip_patch[p];
     } else {
       ++r.patches_undecided;
       flip_patch[p] = std::fabs(up[p]) >= 0.5 * area[p] ? up[p] < 0 : mirrored;
@@ -148,11 +147,10 @@ void make_outward(Mesh& m, const MeshComponents& c, const FaceVisibility& seen, 
 
 // The outcome outward promises is what a viewer outside sees: a component whose faces the
 // outside now sees less of from the front than with the file's winding (by more than the kTie
-// share of its rays) goes back to the file's winding. It happens where the file's winding was right face by face but not consistent (a
-// sheet folded so that its halves face the outside from opposite sides: making it consistent
-// turns one half away), and for closed components whose volume sign disagrees with what is
-// seen (overlapping parts, a box with inverted boxes for holes). `seen` counts for `original`'s
-// winding.
+// share of its rays) goes back to the file's winding. It happens where the file's winding was
+// right face by face but not consistent (a sheet folded so that its halves face the outside
+// from opposite sides: making it consistent turns one half away). `seen` counts for
+// `original`'s winding.
 void keep_what_the_outside_saw_better(Mesh& m, const std::vector<uint32_t>& original, const MeshComponents& c,
                                       const FaceVisibility& seen, OrientReport& r) {
   const size_t K = c.components.size();
@@ -236,7 +234,7 @@ size_t turn_closed_components_outward(QuantizedMesh& q, const VisibilityOptions&
   for (size_t f = 0; f < q.face_count(); ++f) {
     const size_t k = c.face_component[f];
     const ComponentSummary& s = c.components[k];
-    if (s.closed && s.inconsistent_edges == 0 && s.signed_volume < 0 && (back[k] >= front[k] || seen_alike(front[k], back[k])))
+    if (s.closed && s.inconsistent_edges == 0 && s.signed_volume < 0 && reverse_closed(front[k], back[k], s.signed_volume))
       std::swap(q.faces[3 * f + 1], q.faces[3 * f + 2]), ++flipped;
   }
   return flipped;

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "edgebench/core/similarity.h"
+#include "edgebench/core/topology.h"
 #include "embree_device.h"
 
 namespace edgebench {
@@ -56,14 +57,12 @@ FaceVisibility outside_visibility(const Mesh& mesh, const VisibilityOptions& opt
   std::vector<float> positions = mesh.positions;
   apply_map(to_unit, positions, 3);
 
-  // Face normals by the winding, from the positions Embree intersects.
+  // Face normals by the winding (which side a ray sees needs only their direction).
   std::vector<Vec3> normal(F);
   for (size_t f = 0; f < F; ++f) {
-    const float* p[3];
-    for (int k = 0; k < 3; ++k) p[k] = &positions[3 * size_t(mesh.faces[3 * f + k])];
-    const Vec3 u{double(p[1][0]) - p[0][0], double(p[1][1]) - p[0][1], double(p[1][2]) - p[0][2]};
-    const Vec3 v{double(p[2][0]) - p[0][0], double(p[2][1]) - p[0][1], double(p[2][2]) - p[0][2]};
-    normal[f] = cross(u, v);
+    double n[3];
+    face_normal(mesh, f, n);
+    normal[f] = {n[0], n[1], n[2]};
   }
   const EmbreeTriangles scene(positions, mesh.faces);
   RTCIntersectContext context;

@@ -21,13 +21,18 @@ uint32_t find(std::vector<uint32_t>& parent, uint32_t x) {
 
 }  // namespace
 
-bool is_zero_area_face(const Mesh& m, size_t f) {
+void face_normal(const Mesh& m, size_t f, double n[3]) {
   const float* p[3];
   for (int k = 0; k < 3; ++k) p[k] = &m.positions[3 * size_t(m.faces[3 * f + k])];
   const double u[3] = {double(p[1][0]) - p[0][0], double(p[1][1]) - p[0][1], double(p[1][2]) - p[0][2]};
   const double v[3] = {double(p[2][0]) - p[0][0], double(p[2][1]) - p[0][1], double(p[2][2]) - p[0][2]};
-  const double c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  return c[0] == 0 && c[1] == 0 && c[2] == 0;
+  n[0] = u[1] * v[2] - u[2] * v[1], n[1] = u[2] * v[0] - u[0] * v[2], n[2] = u[0] * v[1] - u[1] * v[0];
+}
+
+bool is_zero_area_face(const Mesh& m, size_t f) {
+  double n[3];
+  face_normal(m, f, n);
+  return n[0] == 0 && n[1] == 0 && n[2] == 0;
 }
 
 namespace {
