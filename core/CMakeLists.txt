@@ -19,7 +19,7 @@ add_library(edgebench_core
   src/similarity.cpp
   src/orient_cgal.cpp
   src/outside_visibility.cpp
-  src/embree_device.cpp
+  src/embree_triangles.cpp
   src/base64.cpp
   src/quantized_mesh_codec.cpp
   src/surface_hausdorff.cpp

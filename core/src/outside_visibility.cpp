@@ -7,7 +7,7 @@
 
 #include "edgebench/core/similarity.h"
 #include "edgebench/core/topology.h"
-#include "embree_device.h"
+#include "edgebench/core/embree_triangles.h"
 
 namespace edgebench {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "embree_device.h"
+#include "edgebench/core/embree_triangles.h"
 
 namespace edgebench {
 namespace {

@@ -1,7 +1,6 @@
-// One Embree 3 triangle scene (RAII). The device is shared by the process.
+// One Embree 3 triangle scene for a view's rays (core's EmbreeTriangles, built at high quality).
 #pragma once
-#include <embree3/rtcore.h>
-
+#include "edgebench/core/embree_triangles.h"
 #include "edgebench/core/mesh.h"
 
 namespace edgebench::render {
@@ -10,10 +9,7 @@ class EmbreeScene {
  public:
   // Copies positions and faces into Embree's buffers and builds the BVH (high quality:
   // every object is traced by (spp + 1) x 40 x 512^2 rays, so build time is paid back).
-  explicit EmbreeScene(const Mesh& mesh);
-  ~EmbreeScene();
-  EmbreeScene(const EmbreeScene&) = delete;
-  EmbreeScene& operator=(const EmbreeScene&) = delete;
+  explicit EmbreeScene(const Mesh& mesh) : triangles_(mesh.positions, mesh.faces, RTC_BUILD_QUALITY_HIGH) {}
 
   // Sixteen rays from one origin, lanes 0..count-1 (coherent camera rays: packets of 8 trace
   // about twice as fast as single rays, 16 another ~10% on AVX-512). The caller fills the
@@ -27,7 +23,7 @@ class EmbreeScene {
   void intersect16(const float org[3], Packet& p, int count) const;
 
  private:
-  RTCScene scene_ = nullptr;
+  EmbreeTriangles triangles_;
 };
 
 }  // namespace edgebench::render

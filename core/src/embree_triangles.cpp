@@ -1,4 +1,4 @@
-#include "embree_device.h"
+#include "edgebench/core/embree_triangles.h"
 
 #include <cstring>
 #include <string>
@@ -14,14 +14,15 @@ RTCDevice embree_device() {
   return device;
 }
 
-EmbreeTriangles::EmbreeTriangles(const std::vector<float>& positions, const std::vector<uint32_t>& faces) {
+EmbreeTriangles::EmbreeTriangles(const std::vector<float>& positions, const std::vector<uint32_t>& faces,
+                                 RTCBuildQuality quality) {
   RTCDevice device = embree_device();
   scene_ = rtcNewScene(device);
+  rtcSetSceneBuildQuality(scene_, quality);
   // Robust: a ray through an edge two faces share hits one of them, never neither.
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   const size_t vertices = positions.size() / 3, triangles = faces.size() / 3;
-  // Embree may read 16 bytes past a vertex: the buffer it allocates has that slack.
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                         3 * sizeof(float), vertices));
   auto* f = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
