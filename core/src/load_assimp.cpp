@@ -122,6 +122,7 @@ struct Flattener {
   }
 
   void visit(const aiNode* node, const aiMatrix4x4& parent) {
+    if (!node) return;  // some importers leave empty child slots (an OpenGEX test file of the second corpus)
     const aiMatrix4x4 transform = parent * node->mTransformation;
     for (unsigned i = 0; i < node->mNumMeshes; ++i) {
       unsigned index = node->mMeshes[i];
