@@ -302,13 +302,20 @@ PrepSummary run_prep(const PrepOptions& o) {
   const auto range = part_range(inputs.size(), o.part);
   const size_t begin = range.first, end = range.second;  // plain names: lambdas below capture them
   const fs::path out(o.out);
-  // Before the folder is touched: a dedupe_against folder that cannot be used stops the run.
-  DuplicateIndex kept(o.config.near_duplicates, o.config.near_duplicate_bins);
-  if (o.config.dedupe) add_dedupe_against(kept, o.config.dedupe_against, o.config.prepare.bins, o.config.prepare.bound);
+  // The dedupe_against outputs' samples. Read before the folder is touched (a folder that
+  // cannot be used stops the run), again if a resumed earlier-version run dedupes otherwise.
+  auto kept_before = [](const PrepConfig& c) {
+    DuplicateIndex kept(c.near_duplicates, c.near_duplicate_bins);
+    if (c.dedupe) add_dedupe_against(kept, c.dedupe_against, c.prepare.bins, c.prepare.bound);
+    return kept;
+  };
+  DuplicateIndex kept = kept_before(o.config);
   const OutputLock lock(o.out, o.resume ? "prep --resume" : "prep");
   const Claim claim = claim_output(o, run_description(o, begin, end, inputs.size()));
   const std::string& description = claim.description;
   const ResumeState state = recover(out, begin);
+  if (claim.config.near_duplicates != o.config.near_duplicates || claim.config.near_duplicate_bins != o.config.near_duplicate_bins)
+    kept = kept_before(claim.config);
 
   PrepSummary summary;
   summary.inputs = end - begin;
