@@ -114,9 +114,9 @@ void make_outward(Mesh& m, const MeshComponents& c, const FaceVisibility& seen, 
     if (s.closed) (s.signed_volume < 0 ? inside_out : outward) += s.faces;
   const bool mirrored = inside_out > outward;
   const std::vector<uint32_t>& patch = c.face_patch;
-  r.patches = c.patches;
-  std::vector<uint64_t> front(r.patches, 0), back(r.patches, 0);
-  std::vector<double> up(r.patches, 0), area(r.patches, 0);  // twice the area: sum of n.y and of |n|
+  const size_t patches = c.patches;
+  std::vector<uint64_t> front(patches, 0), back(patches, 0);
+  std::vector<double> up(patches, 0), area(patches, 0);  // twice the area: sum of n.y and of |n|
   for (size_t f = 0; f < m.face_count(); ++f) {
     const uint32_t p = patch[f];
     front[p] += seen.front[f], back[p] += seen.back[f];
@@ -124,7 +124,7 @@ void make_outward(Mesh& m, const MeshComponents& c, const FaceVisibility& seen, 
     face_normal(m, f, n);
     up[p] += n[1], area[p] += std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   }
-  std::vector<uint8_t> flip_patch(r.patches, 0), decided(r.patches, 0);
+  std::vector<uint8_t> flip_patch(patches, 0), decided(patches, 0);
   for (size_t f = 0; f < m.face_count(); ++f) {
     const uint32_t p = patch[f];
     if (decided[p]) continue;
