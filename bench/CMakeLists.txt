@@ -7,7 +7,7 @@ add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE edgebench_render edgebench_metrics benchmark::benchmark)
 target_compile_definitions(bench_render PRIVATE EDGEBENCH_CORPUS="${PROJECT_SOURCE_DIR}/.cache/corpus")
 add_executable(bench_loader bench_loader.cpp)
-target_link_libraries(bench_loader PRIVATE edgebench_core benchmark::benchmark)
+target_link_libraries(bench_loader PRIVATE edgebench_batch benchmark::benchmark)
 target_compile_definitions(bench_loader PRIVATE EDGEBENCH_CORPUS="${PROJECT_SOURCE_DIR}/.cache/corpus")
 add_dependencies(bench_loader edgebench-load-worker)
 # Side by side with the public EdgeRunner release's C++ engine, from a checkout the user names

@@ -5,8 +5,9 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "edgebench/core/load.h"
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/batch/inputs.h"
+#include "edgebench/load/load.h"
+#include "edgebench/load/load_isolated.h"
 
 namespace {
 using namespace edgebench;

@@ -35,15 +35,15 @@ void BM_Render40Views(benchmark::State& state) {
   o.input = path;
   o.out = (std::filesystem::temp_directory_path() / "edgebench-bench-render").string();
   o.quiet = true;
-  double trace = 0, shade = 0, encode = 0;
+  double visibility = 0, shade = 0, encode = 0;
   for (auto _ : state) {
     const render::RenderBatchSummary s = render::render_batch(o);
     if (s.objects != 1 || s.views != 40) return state.SkipWithError(("cannot render " + path).c_str());
-    trace += s.trace_s, shade += s.shade_s, encode += s.encode_s;
+    visibility += s.visibility_s, shade += s.shade_s, encode += s.encode_s;
   }
   const double n = double(state.iterations());
   state.counters["faces"] = double(faces);
-  state.counters["trace_cpu_s"] = trace / n;
+  state.counters["visibility_cpu_s"] = visibility / n;
   state.counters["shade_cpu_s"] = shade / n;
   state.counters["encode_cpu_s"] = encode / n;
   state.SetLabel(std::filesystem::path(path).filename().string());

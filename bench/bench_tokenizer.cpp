@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "edgebench/core/load.h"
+#include "edgebench/load/load.h"
 #include "edgebench/core/orient.h"
 #include "edgebench/core/outside_visibility.h"
 #include "edgebench/core/surface_hausdorff.h"

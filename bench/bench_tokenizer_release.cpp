@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/load/load_isolated.h"
 #include "edgebench/metrics/corpus.h"
 #include "edgebench/tokenizer/token_file.h"
 #include "edgebench/tokenizer/tokenizer.h"

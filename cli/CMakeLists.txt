@@ -10,11 +10,11 @@ add_executable(edgebench
   run_app.cpp
   tokenizer_options.cpp
 )
-target_link_libraries(edgebench PRIVATE edgebench_reports edgebench_eval edgebench_prep edgebench_metrics edgebench_tokenizer edgebench_core
+target_link_libraries(edgebench PRIVATE edgebench_reports edgebench_eval edgebench_prep edgebench_metrics edgebench_tokenizer edgebench_batch edgebench_load edgebench_core
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(edgebench-load-worker load_worker_main.cpp)
-target_link_libraries(edgebench-load-worker PRIVATE edgebench_prep edgebench_core)
+target_link_libraries(edgebench-load-worker PRIVATE edgebench_prep edgebench_load)
 add_dependencies(edgebench edgebench-load-worker)
 
 # `edgebench render` runs this binary: OpenImageIO's ~200 shared libraries stay out of the others' start-up.

@@ -3,7 +3,7 @@
 
 #include "commands.h"
 #include "tokenizer_options.h"
-#include "edgebench/core/write.h"
+#include "edgebench/load/write.h"
 #include "edgebench/tokenizer/token_file.h"
 
 namespace edgebench::cli {

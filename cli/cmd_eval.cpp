@@ -5,7 +5,7 @@
 
 #include "commands.h"
 #include "edgebench/core/clean.h"
-#include "edgebench/core/load.h"
+#include "edgebench/load/load.h"
 #include "edgebench/eval/eval.h"
 #include "edgebench/metrics/geometry.h"
 
@@ -80,6 +80,10 @@ void add_metrics(CLI::App& app) {
                         {"fscore", g.fscore}, {"fscore_tau", p.fscore_tau}, {"normal_consistency", g.normal_consistency},
                         {"normal_consistency_signed", g.normal_consistency_signed}};
     if (g.ecd) j["ecd"] = *g.ecd, j["ef1"] = *g.ef1;
+    if (m.warning) {
+      j["warning"] = *m.warning;
+      std::fprintf(stderr, "warning: %s: %s\n", args->a.c_str(), m.warning->c_str());
+    }
     std::printf("%s\n", j.dump(2).c_str());
   });
 }

@@ -57,7 +57,7 @@ void add_render(CLI::App& app) {
     const render::RenderBatchSummary s = render::render_batch(o);
     std::printf("render: %zu inputs -> %zu objects (%zu views), %zu kept from an earlier run, %zu failures (%s/failures.jsonl), %.2f s\n",
                 s.inputs, s.objects - s.skipped, s.views, s.skipped, s.failures, o.out.c_str(), s.seconds);
-    std::printf("render: time summed over threads: visibility %.2f s (%.1f M samples), shade %.2f s, encode %.2f s\n", s.trace_s, s.rays * 1e-6,
+    std::printf("render: time summed over threads: visibility %.2f s (%.1f M samples), shade %.2f s, encode %.2f s\n", s.visibility_s, s.samples * 1e-6,
                 s.shade_s, s.encode_s);
     print_failure_reasons(s.failure_reasons);
     exit_on_failure_rate(s.failures, s.inputs, a->max_failure_rate);

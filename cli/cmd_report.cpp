@@ -91,7 +91,8 @@ void add_report(CLI::App& app) {
   eval->add_option("--out", e->out, "report folder (index.html, previews/)")->required();
   eval->add_option("--previews", e->previews, "preview pairs of the N worst and N best samples (0: none)")->capture_default_str();
   eval->callback([e] {
-    EvalReportOptions options{.previews = e->previews};
+    EvalReportOptions options;
+    options.previews = e->previews;
     if (e->previews) options.render_previews = render_preview_batch;
     write_eval_report(e->eval, e->out, options);
     std::printf("wrote %s/index.html\n", e->out.c_str());

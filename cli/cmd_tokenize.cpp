@@ -3,7 +3,7 @@
 
 #include "commands.h"
 #include "tokenizer_options.h"
-#include "edgebench/core/load.h"
+#include "edgebench/load/load.h"
 #include "edgebench/tokenizer/token_file.h"
 
 namespace edgebench::cli {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/load/load_isolated.h"
 
 namespace edgebench::cli {
 

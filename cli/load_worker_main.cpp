@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "edgebench/core/load_isolated.h"
-#include "edgebench/core/malloc_tuning.h"
+#include "edgebench/load/load_isolated.h"
+#include "edgebench/batch/malloc_tuning.h"
 #include "edgebench/prep/pipeline.h"
 
 int main(int argc, char** argv) {

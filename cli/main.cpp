@@ -1,5 +1,5 @@
 #include "commands.h"
-#include "edgebench/core/malloc_tuning.h"
+#include "edgebench/batch/malloc_tuning.h"
 
 int main(int argc, char** argv) {
   edgebench::keep_freed_memory();

@@ -1,6 +1,6 @@
 // edgebench-render: the `render` subcommand's own binary (see cmd_render_forward.cpp).
 #include "commands.h"
-#include "edgebench/core/malloc_tuning.h"
+#include "edgebench/batch/malloc_tuning.h"
 
 int main(int argc, char** argv) {
   edgebench::keep_freed_memory();  // 6 MB of images per view: kept for the next view, not re-faulted

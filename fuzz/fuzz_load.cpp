@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <string>
 
-#include "edgebench/core/load.h"
+#include "edgebench/load/load.h"
 #include "edgebench/core/quantize.h"
 #include "fuzz_support.h"
 

@@ -6,4 +6,4 @@ add_library(edgebench_metrics
   src/input_quality.cpp
 )
 target_include_directories(edgebench_metrics PUBLIC include)
-target_link_libraries(edgebench_metrics PUBLIC edgebench_tokenizer edgebench_core nlohmann_json::nlohmann_json PRIVATE TBB::tbb)
+target_link_libraries(edgebench_metrics PUBLIC edgebench_tokenizer edgebench_batch nlohmann_json::nlohmann_json PRIVATE TBB::tbb)

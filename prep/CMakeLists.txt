@@ -19,7 +19,7 @@ add_library(edgebench_prep
   src/duplicates.cpp
 )
 target_include_directories(edgebench_prep PUBLIC include PRIVATE src)
-target_link_libraries(edgebench_prep PUBLIC edgebench_tokenizer edgebench_core
+target_link_libraries(edgebench_prep PUBLIC edgebench_tokenizer edgebench_batch
   PRIVATE TBB::tbb nlohmann_json::nlohmann_json LibArchive::LibArchive OpenMeshCore OpenMeshTools tomlplusplus::tomlplusplus ${XXHASH_LIBRARY})
 # OpenMesh's headers warn on GCC 12; the one file that includes them is ours to keep clean.
 set_source_files_properties(src/decimate_openmesh.cpp PROPERTIES COMPILE_OPTIONS "-Wno-deprecated-copy;-Wno-unused-variable")

@@ -12,8 +12,8 @@
 #include <optional>
 
 #include "edgebench/core/clean.h"
-#include "edgebench/core/load.h"
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/load/load.h"
+#include "edgebench/load/load_isolated.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/sample.h"
 #include "edgebench/metrics/geometry.h"
@@ -373,6 +373,10 @@ py::dict chamfer_py(const py::object& a, const py::object& b, const std::string&
   out["normal_consistency"] = g.normal_consistency;
   out["normal_consistency_signed"] = g.normal_consistency_signed;
   out["ecd"] = g.ecd ? py::object(py::float_(*g.ecd)) : py::object(py::none());
+  // The prediction (a) probably lies in another frame than the preset scores it in: also a
+  // Python warning, as `metrics chamfer` prints one.
+  out["warning"] = m.warning ? py::object(py::str(*m.warning)) : py::object(py::none());
+  if (m.warning) py::module_::import("warnings").attr("warn")("edgebench.chamfer: " + *m.warning, py::module_::import("builtins").attr("UserWarning"), 2);
   out["ef1"] = g.ef1 ? py::object(py::float_(*g.ef1)) : py::object(py::none());
   return out;
 }

@@ -17,12 +17,13 @@ add_library(edgebench_render
   src/textures.cpp
   src/raster_visibility.cpp
   src/render_view.cpp
+  src/sample_visibility.cpp
   src/label_text.cpp
   src/write_view.cpp
   src/render_batch.cpp
 )
 target_include_directories(edgebench_render PUBLIC include PRIVATE src)
-target_link_libraries(edgebench_render PUBLIC edgebench_core
+target_link_libraries(edgebench_render PUBLIC edgebench_batch
   PRIVATE embree PkgConfig::SPNG PkgConfig::TURBOJPEG PkgConfig::OPENEXR PkgConfig::DEFLATE PkgConfig::WEBP TBB::tbb nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 # OpenImageIO pulls in some 260 shared libraries (0.45 s of dynamic linking per process): it

@@ -1,3 +1,5 @@
+# The tokenizer tests (test_tokenizer, test_grammar, test_properties, test_golden, test_orient) link
+# edgebench_testing alone: tokenizer + core. scripts/check-layers.py reads their link lines.
 find_package(GTest REQUIRED)
 find_package(rapidcheck REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -17,7 +19,7 @@ function(edgebench_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT "RC_PARAMS=max_success=500")
 endfunction()
 
-edgebench_test(test_core)
+edgebench_test(test_core edgebench_load)
 edgebench_test(test_orient)
 edgebench_test(test_tokenizer)
 edgebench_test(test_grammar)
@@ -27,7 +29,7 @@ edgebench_test(test_corpus edgebench_metrics TBB::tbb)
 edgebench_test(test_tokenizer_table)
 target_compile_definitions(test_tokenizer_table PRIVATE EDGEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_tokenizer_table edgebench)
-edgebench_test(test_cli nlohmann_json::nlohmann_json)
+edgebench_test(test_cli edgebench_load nlohmann_json::nlohmann_json)
 add_dependencies(test_cli edgebench)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 edgebench_test(test_prep edgebench_prep nlohmann_json::nlohmann_json)
@@ -51,6 +53,13 @@ if(Python3_FOUND AND TARGET edgebench_python)
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EDGEBENCH_CORPUS=${EDGEBENCH_CORPUS}")
 endif()
 if(Python3_FOUND)
+  # No upward include; the tokenizer-only tests link no assimp, meshoptimizer or Eigen.
+  add_test(NAME structure.layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers.py --build ${CMAKE_BINARY_DIR})
+  # README's example block and PREP.md's development figures are what this code prints.
+  add_test(NAME docs.figures_match_the_code
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/update-doc-figures.py --check
+                   --cli $<TARGET_FILE:edgebench> --corpus ${EDGEBENCH_CORPUS})
+  set_tests_properties(docs.figures_match_the_code PROPERTIES TIMEOUT 600)
   add_test(NAME python.shards_read_with_tarfile_and_numpy
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_shards.py)
   set_tests_properties(python.shards_read_with_tarfile_and_numpy PROPERTIES TIMEOUT 600 ENVIRONMENT

@@ -7,10 +7,10 @@
 #include <fstream>
 
 #include "edgebench/core/clean.h"
-#include "edgebench/core/load.h"
+#include "edgebench/load/load.h"
 #include "edgebench/core/npy.h"
 #include "edgebench/core/quantize.h"
-#include "edgebench/core/write.h"
+#include "edgebench/load/write.h"
 #include "edgebench/tokenizer/tokenizer.h"
 #include "test_meshes.h"
 

@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "edgebench/core/load.h"
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/load/load.h"
+#include "edgebench/load/load_isolated.h"
 #include "edgebench/core/orient.h"
 #include "edgebench/core/outside_visibility.h"
 #include "edgebench/core/quantize.h"

@@ -14,13 +14,13 @@
 #include <set>
 
 #include "cli_runner.h"
-#include "edgebench/core/base64.h"
-#include "edgebench/core/load.h"
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/load/base64.h"
+#include "edgebench/load/load.h"
+#include "edgebench/load/load_isolated.h"
 #include "edgebench/core/quantize.h"
-#include "edgebench/core/quantized_mesh_codec.h"
+#include "edgebench/load/quantized_mesh_codec.h"
 #include "edgebench/core/surface_hausdorff.h"
-#include "edgebench/core/write.h"
+#include "edgebench/load/write.h"
 #include "edgebench/tokenizer/tokenizer.h"
 #include "test_meshes.h"
 

@@ -18,7 +18,8 @@
 #include <unistd.h>
 
 #include "cli_runner.h"
-#include "edgebench/core/load.h"
+#include "edgebench/batch/inputs.h"
+#include "edgebench/load/load.h"
 #include "edgebench/core/text_file.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/similarity.h"

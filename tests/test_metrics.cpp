@@ -11,7 +11,7 @@
 #include "cli_runner.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/sample.h"
-#include "edgebench/core/write.h"
+#include "edgebench/load/write.h"
 #include "edgebench/metrics/geometry.h"
 #include "edgebench/metrics/mesh_quality.h"
 #include "edgebench/tokenizer/token_file.h"
@@ -267,6 +267,24 @@ TEST(Metrics, TheChamferCommandRefusesAMeshWithoutFaces) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("mesh a has no area"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("flat.obj"), std::string::npos) << r.output;
+}
+
+// `metrics chamfer A A` under mav2 with A beyond the unit box: scored as given (not 0), and said so,
+// as eval says it; inside the box, or under a preset that normalizes both, nothing is said.
+TEST(Metrics, TheChamferCommandWarnsWhenThePredictionLiesOutsideThePresetsFrame) {
+  const std::filesystem::path dir = scratch("metrics-frame");
+  std::ofstream(dir / "big.obj") << "v 0 0 0\nv 2 0 0\nv 0 2 0\nv 0 0 2\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  std::ofstream(dir / "small.obj") << "v 0 0 0\nv 0.4 0 0\nv 0 0.4 0\nv 0 0 0.4\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  const std::string big = (dir / "big.obj").string(), small = (dir / "small.obj").string();
+  const auto far = run_cli("metrics chamfer " + big + " " + big);
+  ASSERT_EQ(far.code, 0) << far.output;
+  EXPECT_NE(far.output.find("\"warning\": \"prediction reaches |2| outside mav2's frame"), std::string::npos) << far.output;
+  EXPECT_NE(far.output.find("warning: " + big), std::string::npos) << far.output;  // on stderr too
+  for (const std::string& args : {small + " " + big, big + " " + big + " --preset ndc100k", big + " " + big + " --align bbox"}) {
+    const auto r = run_cli("metrics chamfer " + args);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("warning"), std::string::npos) << args << "\n" << r.output;
+  }
 }
 
 TEST(Metrics, SignedConsistencyAndOrientationSeeAFlippedHalf) {

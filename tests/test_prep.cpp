@@ -14,10 +14,10 @@
 #include <thread>
 
 #include "cli_runner.h"
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/load/load_isolated.h"
 #include "edgebench/core/npy.h"
 #include "edgebench/core/quantize.h"
-#include "edgebench/core/write.h"
+#include "edgebench/load/write.h"
 #include "edgebench/prep/config.h"
 #include "edgebench/prep/inputs.h"
 #include "edgebench/prep/shard.h"

@@ -15,11 +15,11 @@
 #include <thread>
 
 #include "cli_runner.h"
-#include "edgebench/core/inputs.h"
-#include "edgebench/core/load.h"
+#include "edgebench/batch/inputs.h"
+#include "edgebench/load/load.h"
 #include "edgebench/core/npy.h"
-#include "edgebench/core/output_lock.h"
-#include "edgebench/core/path_text.h"
+#include "edgebench/batch/output_lock.h"
+#include "edgebench/batch/path_text.h"
 #include "edgebench/prep/pipeline.h"
 #include "edgebench/prep/shard.h"
 

@@ -15,8 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
-#include "edgebench/core/load.h"
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/batch/inputs.h"
+#include "edgebench/load/load.h"
+#include "edgebench/load/load_isolated.h"
 #include "edgebench/core/orient.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/render/batch.h"
@@ -1030,8 +1031,8 @@ TEST(RenderTiles, SkippedPacketsChangeNoPixel) {
     for (int spp : {1, 3, 4, 16}) {
       RenderTimes skipped, traced;
       const ViewImages a = skipping.render(c, {spp, false, 3, true}, &skipped), f = full.render(c, {spp, false, 3, true}, &traced);
-      EXPECT_EQ(traced.rays, int64_t(c.width) * c.height * (spp + 1));
-      EXPECT_LT(skipped.rays, traced.rays / 4) << "most packets are out of the objects' reach";
+      EXPECT_EQ(traced.samples, int64_t(c.width) * c.height * (spp + 1));
+      EXPECT_LT(skipped.samples, traced.samples / 4) << "most packets are out of the objects' reach";
       EXPECT_EQ(a.color, f.color);
       EXPECT_EQ(a.albedo, f.albedo);
       EXPECT_EQ(a.normal_depth, f.normal_depth);

@@ -44,13 +44,16 @@ TEST(TokenizerTable, EveryHelpTextAndErrorNamesEveryTokenizer) {
 TEST(TokenizerTable, DocsHoldEveryRow) {
   const std::string table = read_source("docs/TOKENIZERS.md");
   for (const TokenizerInfo& t : tokenizer_table()) {
-    const std::string row = "| `" + std::string(t.name) + "` | " + std::string(t.summary) + " | " +
+    std::string row = "| `";  // appended, not "| `" + ...: GCC 12's -Wrestrict misreads that insert
+    row += std::string(t.name) + "` | " + std::string(t.summary) + " | " +
                             (t.fixed_bins ? std::to_string(t.fixed_bins) : std::string("the quantization's")) +
                             " | " + (t.keeps_orientation ? "yes" : "no") + " | " + std::string(t.encoder) + " | " +
                             std::string(t.decoder) + " | " + std::string(t.raw_ids) + " |";
     EXPECT_NE(table.find(row), std::string::npos) << "docs/TOKENIZERS.md lacks the row\n" << row;
+    std::string quoted = "`";
+    quoted += std::string(t.name) + "`";
     for (const char* doc : {"README.md", "docs/PREP.md", "docs/ARCHITECTURE.md"})
-      EXPECT_NE(read_source(doc).find("`" + std::string(t.name) + "`"), std::string::npos) << doc << " lacks " << t.name;
+      EXPECT_NE(read_source(doc).find(quoted), std::string::npos) << doc << " lacks " << t.name;
   }
 }
 

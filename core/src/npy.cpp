@@ -27,13 +27,17 @@ std::string header(const std::string& descr, const std::string& shape) {
 }  // namespace
 
 std::string npy_bytes_int16(const std::vector<int16_t>& values) {
-  std::string out = header("<i2", "(" + std::to_string(values.size()) + ",)");
+  std::string shape = "(";  // appended, not "(" + ...: GCC 12's -Wrestrict misreads that insert
+  shape += std::to_string(values.size()) + ",)";
+  std::string out = header("<i2", shape);
   out.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(int16_t));
   return out;
 }
 
 std::string npy_bytes_float32(const std::vector<float>& values, size_t rows, size_t cols) {
-  std::string out = header("<f4", "(" + std::to_string(rows) + ", " + std::to_string(cols) + ")");
+  std::string shape = "(";
+  shape += std::to_string(rows) + ", " + std::to_string(cols) + ")";
+  std::string out = header("<f4", shape);
   out.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
   return out;
 }

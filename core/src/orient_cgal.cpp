@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "edgebench/core/orient.h"
+#include "edgebench/core/face_normals.h"
 #include "edgebench/core/quantize.h"
 
 namespace edgebench {
@@ -121,7 +122,7 @@ void make_outward(Mesh& m, const MeshComponents& c, const FaceVisibility& seen, 
     const uint32_t p = patch[f];
     front[p] += seen.front[f], back[p] += seen.back[f];
     double n[3];
-    face_normal(m, f, n);
+    face_cross(m.positions.data(), &m.faces[3 * f], n);
     up[p] += n[1], area[p] += std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   }
   std::vector<uint8_t> flip_patch(patches, 0), decided(patches, 0);

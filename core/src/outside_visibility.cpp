@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "edgebench/core/face_normals.h"
 #include "edgebench/core/similarity.h"
 #include "edgebench/core/topology.h"
 #include "edgebench/core/embree_triangles.h"
@@ -61,7 +62,7 @@ FaceVisibility outside_visibility(const Mesh& mesh, const VisibilityOptions& opt
   std::vector<Vec3> normal(F);
   for (size_t f = 0; f < F; ++f) {
     double n[3];
-    face_normal(mesh, f, n);
+    face_cross(mesh.positions.data(), &mesh.faces[3 * f], n);
     normal[f] = {n[0], n[1], n[2]};
   }
   const EmbreeTriangles scene(positions, mesh.faces);

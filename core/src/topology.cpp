@@ -5,40 +5,54 @@
 #include <numeric>
 #include <vector>
 
+#include "edgebench/core/edge_groups.h"
+#include "edgebench/core/face_normals.h"
+
 namespace edgebench {
 namespace {
-
-struct DirectedEdge {
-  uint32_t lo, hi, face;
-  bool forward;  // runs lo -> hi
-  bool operator<(const DirectedEdge& o) const { return lo != o.lo ? lo < o.lo : hi != o.hi ? hi < o.hi : face < o.face; }
-};
 
 uint32_t find(std::vector<uint32_t>& parent, uint32_t x) {
   while (parent[x] != x) x = parent[x] = parent[parent[x]];
   return x;
 }
 
-}  // namespace
+// The mesh's edges between two different vertices (edge_groups without the half-edges of faces
+// that repeat a vertex), with what the counts below read of each half-edge.
+struct Edges {
+  EdgeGroups groups;
+  const Mesh& m;
+  explicit Edges(const Mesh& mesh) : m(mesh) {
+    edge_groups(m.faces, m.vertex_count(), groups);
+    size_t kept = 0;
+    for (size_t i = 0; i < groups.edge.size(); ++i)
+      if (edge_lower(groups.edge[i]) != edge_higher(groups.edge[i]))
+        groups.halfedges[kept] = groups.halfedges[i], groups.edge[kept++] = groups.edge[i];
+    groups.halfedges.resize(kept), groups.edge.resize(kept);
+  }
+  uint32_t face(size_t i) const { return groups.halfedges[i] / 3; }
+  uint32_t lo(size_t i) const { return edge_lower(groups.edge[i]); }
+  uint32_t hi(size_t i) const { return edge_higher(groups.edge[i]); }
+  // The half-edge runs lo -> hi (its start, the corner after the one it faces, is lo).
+  bool forward(size_t i) const {
+    const uint32_t h = groups.halfedges[i];
+    return m.faces[h - h % 3 + (h % 3 + 1) % 3] == lo(i);
+  }
+  template <class Visit>
+  void for_each(Visit visit) const { for_each_edge_group(groups, visit); }
+};
 
-void face_normal(const Mesh& m, size_t f, double n[3]) {
-  const float* p[3];
-  for (int k = 0; k < 3; ++k) p[k] = &m.positions[3 * size_t(m.faces[3 * f + k])];
-  const double u[3] = {double(p[1][0]) - p[0][0], double(p[1][1]) - p[0][1], double(p[1][2]) - p[0][2]};
-  const double v[3] = {double(p[2][0]) - p[0][0], double(p[2][1]) - p[0][1], double(p[2][2]) - p[0][2]};
-  n[0] = u[1] * v[2] - u[2] * v[1], n[1] = u[2] * v[0] - u[0] * v[2], n[2] = u[0] * v[1] - u[1] * v[0];
-}
+}  // namespace
 
 bool is_zero_area_face(const Mesh& m, size_t f) {
   double n[3];
-  face_normal(m, f, n);
+  face_cross(m.positions.data(), &m.faces[3 * f], n);
   return n[0] == 0 && n[1] == 0 && n[2] == 0;
 }
 
 namespace {
 
 // Vertices whose incident faces split into more than one fan (faces joined across edges at that vertex).
-size_t count_non_manifold_vertices(const Mesh& m, const std::vector<DirectedEdge>& edges) {
+size_t count_non_manifold_vertices(const Mesh& m, const Edges& edges) {
   const size_t F = m.face_count();
   std::vector<uint32_t> corner_parent(3 * F);  // corner (f, k): union corners sharing an edge at one vertex
   std::iota(corner_parent.begin(), corner_parent.end(), 0u);
@@ -47,58 +61,34 @@ size_t count_non_manifold_vertices(const Mesh& m, const std::vector<DirectedEdge
       if (m.faces[3 * f + k] == v) return 3 * f + k;
     return 3 * f;
   };
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) ++j;
-    if (j - i == 2)  // a manifold edge joins the fans of both its vertices
-      for (uint32_t v : {edges[i].lo, edges[i].hi}) {
-        const uint32_t a = find(corner_parent, corner(edges[i].face, v)), b = find(corner_parent, corner(edges[i + 1].face, v));
-        corner_parent[a] = b;
-      }
-    i = j;
-  }
+  edges.for_each([&](size_t i, size_t n) {
+    if (n != 2) return;  // a manifold edge joins the fans of both its vertices
+    for (uint32_t v : {edges.lo(i), edges.hi(i)}) {
+      const uint32_t a = find(corner_parent, corner(edges.face(i), v)), b = find(corner_parent, corner(edges.face(i + 1), v));
+      corner_parent[a] = b;
+    }
+  });
   std::vector<uint32_t> fans(m.vertex_count(), 0);
   for (uint32_t c = 0; c < 3 * F; ++c)
     if (find(corner_parent, c) == c) ++fans[m.faces[c]];
   return size_t(std::count_if(fans.begin(), fans.end(), [](uint32_t n) { return n > 1; }));
 }
 
-}  // namespace
-
-namespace {
-
-std::vector<DirectedEdge> directed_edges(const Mesh& m, size_t& degenerate_faces) {
-  std::vector<DirectedEdge> edges;
-  edges.reserve(3 * m.face_count());
-  for (uint32_t f = 0; f < m.face_count(); ++f) {
-    const uint32_t* t = &m.faces[3 * size_t(f)];
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || is_zero_area_face(m, f)) ++degenerate_faces;
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t s = t[k], e = t[(k + 1) % 3];
-      if (s != e) edges.push_back({std::min(s, e), std::max(s, e), f, s < e});
-    }
+size_t count_degenerate_faces(const Mesh& m) {
+  size_t n = 0;
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    const uint32_t* t = &m.faces[3 * f];
+    n += t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || is_zero_area_face(m, f);
   }
-  std::sort(edges.begin(), edges.end());
-  return edges;
-}
-
-// Calls visit(first, count) for each run of edges between the same two vertices.
-template <class Visit>
-void for_each_edge(const std::vector<DirectedEdge>& edges, Visit visit) {
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) ++j;
-    visit(i, j - i);
-    i = j;
-  }
+  return n;
 }
 
 // Patches: faces joined across interior manifold edges their two faces run oppositely.
-void label_patches(const std::vector<DirectedEdge>& edges, size_t faces, MeshComponents& c) {
+void label_patches(const Edges& edges, size_t faces, MeshComponents& c) {
   std::vector<uint32_t> parent(faces);
   std::iota(parent.begin(), parent.end(), 0u);
-  for_each_edge(edges, [&](size_t i, size_t n) {
-    if (n == 2 && edges[i].forward != edges[i + 1].forward) parent[find(parent, edges[i + 1].face)] = find(parent, edges[i].face);
+  edges.for_each([&](size_t i, size_t n) {
+    if (n == 2 && edges.forward(i) != edges.forward(i + 1)) parent[find(parent, edges.face(i + 1))] = find(parent, edges.face(i));
   });
   std::vector<uint32_t> label(faces, UINT32_MAX);
   c.face_patch.assign(faces, 0);
@@ -111,11 +101,11 @@ void label_patches(const std::vector<DirectedEdge>& edges, size_t faces, MeshCom
 }
 
 // Components through shared edges, numbered in order of their first face.
-void label_components(const std::vector<DirectedEdge>& edges, size_t faces, MeshComponents& c) {
+void label_components(const Edges& edges, size_t faces, MeshComponents& c) {
   std::vector<uint32_t> parent(faces);
   std::iota(parent.begin(), parent.end(), 0u);
-  for_each_edge(edges, [&](size_t i, size_t n) {
-    for (size_t k = i + 1; k < i + n; ++k) parent[find(parent, edges[k].face)] = find(parent, edges[i].face);
+  edges.for_each([&](size_t i, size_t n) {
+    for (size_t k = 1; k < n; ++k) parent[find(parent, edges.face(i + k))] = find(parent, edges.face(i));
   });
   std::vector<uint32_t> label(faces, UINT32_MAX);
   c.face_component.assign(faces, 0);
@@ -143,7 +133,8 @@ MeshQuality mesh_quality(const Mesh& m, MeshComponents* components) {
   MeshQuality q;
   q.faces = m.face_count();
   q.vertices = m.vertex_count();
-  const std::vector<DirectedEdge> edges = directed_edges(m, q.degenerate_faces);
+  q.degenerate_faces = count_degenerate_faces(m);
+  const Edges edges(m);
   MeshComponents local;
   MeshComponents& c = components ? *components : local;
   label_components(edges, q.faces, c);
@@ -152,18 +143,18 @@ MeshQuality mesh_quality(const Mesh& m, MeshComponents* components) {
   std::iota(rim.begin(), rim.end(), 0u);
   std::vector<uint8_t> on_rim(m.vertex_count(), 0);
   size_t interior = 0, consistent = 0;
-  for_each_edge(edges, [&](size_t i, size_t n) {
-    ComponentSummary& owner = c.components[c.face_component[edges[i].face]];
+  edges.for_each([&](size_t i, size_t n) {
+    ComponentSummary& owner = c.components[c.face_component[edges.face(i)]];
     if (n != 2) owner.closed = false;
     if (n == 1) {
       ++q.boundary_edges;
-      rim[find(rim, edges[i].lo)] = find(rim, edges[i].hi);
-      on_rim[edges[i].lo] = on_rim[edges[i].hi] = 1;
+      rim[find(rim, edges.lo(i))] = find(rim, edges.hi(i));
+      on_rim[edges.lo(i)] = on_rim[edges.hi(i)] = 1;
     }
     if (n >= 3) ++q.non_manifold_edges, ++owner.non_manifold_edges;
     if (n == 2) {
       ++interior;
-      const bool opposite = edges[i].forward != edges[i + 1].forward;
+      const bool opposite = edges.forward(i) != edges.forward(i + 1);
       consistent += opposite;
       owner.inconsistent_edges += !opposite;
     }

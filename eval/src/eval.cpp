@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "edgebench/core/clean.h"
-#include "edgebench/core/load.h"
+#include "edgebench/load/load.h"
 #include "edgebench/core/outside_visibility.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/random.h"
@@ -107,19 +107,6 @@ json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(
 json failed(json r, const std::string& reason) {
   r["status"] = "failed", r["reason"] = reason;
   return r;
-}
-
-// A mesh prediction far outside the frame a preset takes it in is almost surely in another one.
-std::optional<std::string> frame_warning(const Mesh& pred, const ChamferPreset& p, const ScoreOptions& so) {
-  if (p.normalization != NormalizationMode::ReferenceUnitBox || so.align != Align::None || so.prediction_in_reference_frame)
-    return std::nullopt;
-  double lo[3], hi[3], far = 0;
-  bounding_box(pred, lo, hi);
-  for (int k = 0; k < 3; ++k) far = std::max({far, std::fabs(lo[k]), std::fabs(hi[k])});
-  if (far <= 0.55) return std::nullopt;
-  char b[200];
-  std::snprintf(b, sizeof b, "prediction reaches |%g| outside %s's frame [-0.5, 0.5]: scored as given (--align bbox maps it onto the reference)", far, p.name.c_str());
-  return std::string(b);
 }
 
 json metrics_json(const GeometryScores& g, const MeshQuality& q, const Mesh& pred_scored, const MeshScores& m, size_t ref_faces) {

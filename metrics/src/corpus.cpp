@@ -8,7 +8,8 @@
 #include <memory>
 #include <optional>
 
-#include "edgebench/core/load.h"
+#include "edgebench/batch/inputs.h"
+#include "edgebench/load/load.h"
 
 namespace edgebench {
 namespace fs = std::filesystem;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <limits>
@@ -213,10 +214,23 @@ ScoringMaps scoring_maps(const Mesh& pred, const Mesh& ref, NormalizationMode n,
   return m;
 }
 
+std::optional<std::string> frame_warning(const Mesh& pred, const ChamferPreset& p, const ScoreOptions& so) {
+  if (p.normalization != NormalizationMode::ReferenceUnitBox || so.align != Align::None || so.prediction_in_reference_frame)
+    return std::nullopt;
+  double lo[3], hi[3], far = 0;
+  bounding_box(pred, lo, hi);
+  for (int k = 0; k < 3; ++k) far = std::max({far, std::fabs(lo[k]), std::fabs(hi[k])});
+  if (far <= 0.55) return std::nullopt;
+  char b[200];
+  std::snprintf(b, sizeof b, "prediction reaches |%g| outside %s's frame [-0.5, 0.5]: scored as given (--align bbox maps it onto the reference)", far, p.name.c_str());
+  return std::string(b);
+}
+
 MeshScores score_meshes(const Mesh& pred, const Mesh& ref, const ChamferPreset& p, uint64_t seed, const ScoreOptions& o) {
   check_surface(pred, "a");
   check_surface(ref, "b");
   MeshScores out;
+  out.warning = frame_warning(pred, p, o);
   out.maps = scoring_maps(pred, ref, p.normalization, o);
   tbb::parallel_invoke([&] { out.samples_pred = sample_surface(pred, p.points, seed); },
                        [&] { out.samples_ref = sample_surface(ref, p.points, seed + 1); });

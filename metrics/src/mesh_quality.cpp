@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "edgebench/core/face_normals.h"
 #include "edgebench/metrics/geometry.h"
 #include "edgebench/tokenizer/grammar.h"
 
@@ -13,16 +14,15 @@ namespace edgebench {
 
 std::optional<double> normal_agreement(const Mesh& m, const std::vector<float>& reference) {
   std::vector<float> centroids;  // n x 6: centroid and unit face normal
+  std::vector<double> normals, twice_area;
+  const double zero[3] = {0, 0, 0};
+  face_normals(m, zero, normals, &twice_area);
   for (size_t f = 0; f < m.face_count(); ++f) {
+    if (twice_area[f] == 0) continue;  // no direction: not compared
     const float* p[3];
     for (int k = 0; k < 3; ++k) p[k] = &m.positions[3 * size_t(m.faces[3 * f + k])];
-    const double u[3] = {double(p[1][0]) - p[0][0], double(p[1][1]) - p[0][1], double(p[1][2]) - p[0][2]};
-    const double v[3] = {double(p[2][0]) - p[0][0], double(p[2][1]) - p[0][1], double(p[2][2]) - p[0][2]};
-    const double c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    const double len = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    if (len == 0) continue;
     for (int a = 0; a < 3; ++a) centroids.push_back(float((p[0][a] + p[1][a] + p[2][a]) / 3.0));
-    for (int a = 0; a < 3; ++a) centroids.push_back(float(c[a] / len));
+    for (int a = 0; a < 3; ++a) centroids.push_back(float(normals[3 * f + a]));
   }
   if (centroids.empty() || reference.empty()) return std::nullopt;
   std::vector<size_t> index;

@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "edgebench/core/path_text.h"
+#include "edgebench/batch/path_text.h"
 #include "edgebench/core/text_file.h"
 #include "journal.h"
-#include "edgebench/core/quantized_mesh_codec.h"
+#include "edgebench/load/quantized_mesh_codec.h"
 
 namespace edgebench::prep {
 namespace {

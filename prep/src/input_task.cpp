@@ -2,7 +2,7 @@
 // the pipeline thread only sends the task and decodes the reply. Loading alone in the helper
 // left the helper idle while the thread processed and the thread idle while the helper loaded;
 // on 2 cores the hand-offs left 14% of the CPU time idle (perf sched timehist).
-#include "edgebench/core/wire.h"
+#include "edgebench/load/wire.h"
 #include "edgebench/prep/pipeline.h"
 #include "prep_internal.h"
 

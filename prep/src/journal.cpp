@@ -3,8 +3,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "edgebench/core/base64.h"
-#include "edgebench/core/path_text.h"
+#include "edgebench/load/base64.h"
+#include "edgebench/batch/path_text.h"
 
 namespace edgebench::prep {
 namespace {

@@ -9,8 +9,8 @@
 
 #include <unistd.h>
 
-#include "edgebench/core/output_lock.h"
-#include "edgebench/core/path_text.h"
+#include "edgebench/batch/output_lock.h"
+#include "edgebench/batch/path_text.h"
 #include "edgebench/prep/pipeline.h"
 #include "edgebench/prep/shard.h"
 #include "duplicates.h"

@@ -6,11 +6,11 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "edgebench/core/failure_reasons.h"
+#include "edgebench/batch/failure_reasons.h"
 #include "edgebench/core/mesh.h"
 #include "edgebench/core/text_file.h"
-#include "edgebench/core/output_lock.h"
-#include "edgebench/core/path_text.h"
+#include "edgebench/batch/output_lock.h"
+#include "edgebench/batch/path_text.h"
 #include "edgebench/prep/config.h"
 
 namespace edgebench::prep {

@@ -15,14 +15,14 @@
 #include <set>
 #include <unordered_map>
 
-#include "edgebench/core/output_lock.h"
-#include "edgebench/core/path_text.h"
+#include "edgebench/batch/output_lock.h"
+#include "edgebench/batch/path_text.h"
 #include "edgebench/prep/shard.h"
 #include "duplicates.h"
 #include "journal.h"
 #include "output_folder.h"
 #include "prep_internal.h"
-#include "edgebench/core/progress.h"
+#include "edgebench/batch/progress.h"
 
 namespace edgebench {
 namespace fs = std::filesystem;

@@ -1,6 +1,6 @@
 // Pieces of the prep pipeline shared by pipeline.cpp and merge.cpp.
 #pragma once
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/load/load_isolated.h"
 #include "edgebench/core/text_file.h"
 #include <string>
 #include <vector>

@@ -3,14 +3,14 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "edgebench/core/load.h"
+#include "edgebench/load/load.h"
 #include "edgebench/core/npy.h"
 #include "edgebench/core/orient.h"
-#include "edgebench/core/path_text.h"
-#include "edgebench/core/quantized_mesh_codec.h"
+#include "edgebench/batch/path_text.h"
+#include "edgebench/load/quantized_mesh_codec.h"
 #include "edgebench/core/random.h"
 #include "edgebench/core/sample.h"
-#include "edgebench/core/write.h"
+#include "edgebench/load/write.h"
 #include "edgebench/prep/augment.h"
 #include "prep_internal.h"
 

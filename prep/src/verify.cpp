@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "edgebench/core/npy.h"
-#include "edgebench/core/output_lock.h"
-#include "edgebench/core/path_text.h"
+#include "edgebench/batch/output_lock.h"
+#include "edgebench/batch/path_text.h"
 #include "edgebench/prep/pipeline.h"
 #include "edgebench/prep/shard.h"
 #include "output_folder.h"

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "edgebench/core/face_normals.h"
 #include "edgebench/core/random.h"
 
 namespace edgebench::render {
@@ -13,11 +14,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kFixedElevationA = 20.0, kFixedElevationB = 0.0;
 
-void cross(const double a[3], const double b[3], double out[3]) {
-  out[0] = a[1] * b[2] - a[2] * b[1];
-  out[1] = a[2] * b[0] - a[0] * b[2];
-  out[2] = a[0] * b[1] - a[1] * b[0];
-}
 double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 bool normalize(double v[3]) {
   const double n = std::sqrt(dot(v, v));

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "edgebench/core/face_normals.h"
+
 namespace edgebench::render {
 namespace {
 
@@ -47,9 +49,8 @@ bool ScreenMesh::build(const Mesh& mesh, const Camera& c, int x0, int y0, int x1
     const double area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
     Face& face = faces_[f];
     const double* q[3] = {&camera_xyz[3 * tri[0]], &camera_xyz[3 * tri[1]], &camera_xyz[3 * tri[2]]};
-    const double e1[3] = {q[1][0] - q[0][0], q[1][1] - q[0][1], q[1][2] - q[0][2]};
-    const double e2[3] = {q[2][0] - q[0][0], q[2][1] - q[0][1], q[2][2] - q[0][2]};
-    const double nrm[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    double nrm[3];
+    face_cross(camera_xyz.data(), tri, nrm);
     const double h = nrm[0] * q[0][0] + nrm[1] * q[0][1] + nrm[2] * q[0][2];
     if (!(area != 0) || !(h != 0) || !std::isfinite(area)) continue;  // edge-on: no sample lies inside
     back[f] = h > 0, volume += h;

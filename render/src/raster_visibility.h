@@ -1,7 +1,7 @@
 // The nearest face under each sample of a view, found by rasterizing the faces' projections
 // instead of tracing one ray per sample. It applies where every vertex lies in front of the
 // camera (so each face projects to a triangle over which 1 / planar depth is linear): the
-// default cameras always, a `--distance` inside the object's sphere not (render_view.cpp then
+// default cameras always, a `--distance` inside the object's sphere not (sample_visibility.cpp then
 // traces rays with Embree).
 //
 // Watertight: a sample exactly on an edge two faces share is inside exactly one of them (the

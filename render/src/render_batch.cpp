@@ -17,12 +17,12 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "edgebench/core/failure_reasons.h"
-#include "edgebench/core/inputs.h"
-#include "edgebench/core/output_lock.h"
-#include "edgebench/core/path_text.h"
-#include "edgebench/core/load.h"
-#include "edgebench/core/progress.h"
+#include "edgebench/batch/failure_reasons.h"
+#include "edgebench/batch/inputs.h"
+#include "edgebench/batch/output_lock.h"
+#include "edgebench/batch/path_text.h"
+#include "edgebench/load/load.h"
+#include "edgebench/batch/progress.h"
 #include "edgebench/core/random.h"
 #include "edgebench/core/text_file.h"
 #include "edgebench/render/batch.h"
@@ -280,8 +280,8 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
     write_png(o.contact_sheet, w, h, pixels);
   }
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  summary.trace_s = times.trace_ns * 1e-9, summary.shade_s = times.shade_ns * 1e-9, summary.encode_s = times.encode_ns * 1e-9;
-  summary.rays = times.rays;
+  summary.visibility_s = times.visibility_ns * 1e-9, summary.shade_s = times.shade_ns * 1e-9, summary.encode_s = times.encode_ns * 1e-9;
+  summary.samples = times.samples;
   return summary;
 }
 

@@ -1,5 +1,4 @@
 #include <algorithm>
-#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
@@ -10,10 +9,10 @@
 namespace edgebench::render {
 namespace {
 
+// "00007" for view 7 (G-Objaverse's five digits; indices are never negative).
 std::string view_name(int index) {
-  char name[16];
-  std::snprintf(name, sizeof name, "%05d", index);
-  return name;
+  const std::string digits = std::to_string(index);
+  return std::string(digits.size() < 5 ? 5 - digits.size() : 0, '0') + digits;
 }
 
 }  // namespace

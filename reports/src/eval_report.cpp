@@ -8,7 +8,7 @@
 
 #include "edgebench/core/mesh.h"
 #include "edgebench/core/quantize.h"
-#include "edgebench/core/write.h"
+#include "edgebench/load/write.h"
 #include "edgebench/tokenizer/token_file.h"
 #include "svg.h"
 

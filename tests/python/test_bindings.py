@@ -4,6 +4,8 @@ import os
 import subprocess
 from pathlib import Path
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -199,6 +201,22 @@ def test_chamfer_presets_from_python():
         eb.chamfer(a, (v, f))
     with pytest.raises(TypeError):
         eb.chamfer(np.zeros((3, 3), np.float32), b)
+
+
+def test_chamfer_warns_when_the_prediction_lies_outside_the_presets_frame():
+    # mav2 takes the prediction as given in the reference's unit box: the same mesh in file
+    # coordinates (0..10) is scored far off, with the warning eval and `metrics chamfer` give.
+    v, f = grid(10)
+    with pytest.warns(UserWarning, match="outside mav2-custom's frame"):   # custom: points given
+        far = eb.chamfer((v, f), (v, f), preset="mav2", points=2000)
+    assert far["warning"] and "reaches |10|" in far["warning"]
+    inside = (v - 5) / 20   # within [-0.25, 0.25]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        near = eb.chamfer((inside, f), (v, f), preset="mav2", points=2000)
+        aligned = eb.chamfer((v, f), (v, f), preset="mav2", points=2000, align="bbox")
+        joint = eb.chamfer((v, f), (v, f), preset="ndc100k", points=2000)   # normalizes both: no frame to miss
+    assert near["warning"] is None and aligned["warning"] is None and joint["warning"] is None
 
 
 def test_chamfer_refuses_what_it_cannot_score():

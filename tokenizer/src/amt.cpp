@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "edgebench/core/clean.h"
+#include "edgebench/core/edge_groups.h"
 #include "edgebench/tokenizer/tokenizer.h"
 #include "halfedge_mesh.h"
 #include "vertex_merger.h"
@@ -46,9 +47,6 @@ std::vector<std::array<int32_t, 3>> amt_quantize(std::span<const double> p, std:
   return q;
 }
 
-
-// Half-edge h = 3f + k of a sorted face (a < b < c) stands for edge k: {a, b}, {a, c}, {b, c}.
-constexpr int kEdgeLo[3] = {0, 0, 1}, kEdgeHi[3] = {1, 2, 2}, kEdgeThird[3] = {2, 1, 0};
 
 }  // namespace
 
@@ -109,21 +107,25 @@ size_t amt_encode(const QuantizedMesh& m, Tokens& out) {
   out.clear();
   const uint32_t F = uint32_t(m.face_count());
   if (F == 0) return 0;
-  // Every edge (lo < hi) with the faces on it by third vertex: three stable counting sorts
-  // (by third, then hi, then lo) give the order (lo, hi, third) in linear time.
+  // Every edge (lo < hi) with the faces on it by third vertex: edge_groups orders the edges,
+  // then each edge's few half-edges are sorted by the corner they do not touch (stable: h
+  // breaks ties, as in first sight).
   const uint32_t* tri = m.faces.data();
-  auto lo_of = [tri](uint32_t h) { return tri[h - h % 3 + kEdgeLo[h % 3]]; };
-  auto hi_of = [tri](uint32_t h) { return tri[h - h % 3 + kEdgeHi[h % 3]]; };
-  auto third_of = [tri](uint32_t h) { return tri[h - h % 3 + kEdgeThird[h % 3]]; };
   const size_t V = m.vertex_count();
-  std::vector<uint32_t> edges(3 * size_t(F)), tmp, count;
-  for (uint32_t h = 0; h < edges.size(); ++h) edges[h] = h;
-  detail::counting_sort(edges, tmp, count, V, third_of);
-  detail::counting_sort(tmp, edges, count, V, hi_of);
-  detail::counting_sort(edges, tmp, count, V, lo_of);
-  edges.swap(tmp);
-  std::vector<uint32_t> first_edge(V + 1, 0);  // edges of lo = v: [first_edge[v], first_edge[v + 1])
-  for (uint32_t h : edges) ++first_edge[lo_of(h) + 1];
+  EdgeGroups groups;
+  edge_groups(m.faces, V, groups);
+  std::vector<uint32_t>& edges = groups.halfedges;
+  auto third_of = [tri](uint32_t h) { return tri[h]; };
+  for_each_edge_group(groups, [&](size_t first, size_t count) {
+    uint32_t* begin = edges.data() + first;
+    auto by_third = [&](uint32_t a, uint32_t b) { return third_of(a) < third_of(b); };
+    if (count > 16) return std::stable_sort(begin, begin + count, by_third);
+    for (uint32_t* i = begin + 1; i < begin + count; ++i)  // insertion sort: a manifold edge has two
+      for (uint32_t* j = i; j > begin && by_third(*j, *(j - 1)); --j) std::swap(*j, *(j - 1));
+  });
+  auto hi_at = [&](size_t i) { return edge_higher(groups.edge[i]); };
+  std::vector<uint32_t> first_edge(V + 1, 0);  // edges of lo = v: positions [first_edge[v], first_edge[v + 1])
+  for (uint64_t e : groups.edge) ++first_edge[edge_lower(e) + 1];
   std::partial_sum(first_edge.begin(), first_edge.end(), first_edge.begin());
 
   std::vector<uint8_t> visited(F, 0);
@@ -133,10 +135,14 @@ size_t amt_encode(const QuantizedMesh& m, Tokens& out) {
   // The unvisited face on edge {x, y} with the lowest third vertex; F when there is none.
   auto next_face = [&](uint32_t x, uint32_t y, uint32_t& third) -> uint32_t {
     const uint32_t lo = std::min(x, y), hi = std::max(x, y);
-    auto begin = edges.begin() + first_edge[lo], end = edges.begin() + first_edge[lo + 1];
-    auto it = std::partition_point(begin, end, [&](uint32_t h) { return hi_of(h) < hi; });
-    for (; it != end && hi_of(*it) == hi; ++it)
-      if (!visited[*it / 3]) return third = third_of(*it), *it / 3;
+    size_t i = first_edge[lo], end = first_edge[lo + 1];
+    for (size_t n = end - i; n > 0;) {  // the first position of lo's bucket whose edge ends at hi or beyond
+      const size_t half = n / 2;
+      if (hi_at(i + half) < hi) i += half + 1, n -= half + 1;
+      else n = half;
+    }
+    for (; i < end && hi_at(i) == hi; ++i)
+      if (!visited[edges[i] / 3]) return third = third_of(edges[i]), edges[i] / 3;
     return F;
   };
 

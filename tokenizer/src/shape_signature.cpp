@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "edgebench/core/face_normals.h"
 #include "edgebench/tokenizer/tokenizer.h"
 
 namespace edgebench {
@@ -24,9 +25,8 @@ ShapeSignature shape_signature(const QuantizedMesh& m) {
     double p[3][3];
     for (int k = 0; k < 3; ++k)
       for (int c = 0; c < 3; ++c) p[k][c] = m.coords[3 * size_t(m.faces[3 * f + k]) + c];
-    const double u[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
-    const double v[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
-    const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    double n[3];
+    face_cross(m.coords.data(), &m.faces[3 * f], n);
     const double a = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     area += a;
     // Exact area-weighted moments of a triangle: E[x] = mean of corners, E[xy] = (sum_k x_k y_k

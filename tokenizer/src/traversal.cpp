@@ -353,7 +353,7 @@ size_t HalfEdgeEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
   TraversalScratch& s = *scratch_;
   s.flipped.clear();
   if (mesh.face_count() == 0) return 0;
-  build_twins(mesh.faces, mesh.vertex_count(), policy_.twins, s.twin, s.order, s.keys, s.count);
+  build_twins(mesh.faces, mesh.vertex_count(), policy_.twins, s.twin, s.edges);
   order_faces(policy_.face_order, mesh, s.twin.data(), s);
   return Walk(mesh, policy_, s, out).run();
 }

@@ -21,8 +21,8 @@ constexpr int kBuckets = 4;  // degrees 0, 1, 2, 3 or more
 
 namespace detail {
 struct StripScratch {
-  std::vector<uint32_t> order, count, group, group_begin, degree;
-  std::vector<uint64_t> keys;
+  EdgeGroups edges;
+  std::vector<uint32_t> group, group_begin, degree;
   std::vector<uint8_t> visited, flipped;
   std::array<std::vector<uint32_t>, kBuckets> buckets;
 };
@@ -80,7 +80,7 @@ class StripWalk {
   void for_each_partner(uint32_t h, Fn&& fn) const {
     const uint32_t g = s_.group[h];
     for (uint32_t k = s_.group_begin[g]; k < s_.group_begin[g + 1]; ++k) {
-      const uint32_t p = s_.order[k];
+      const uint32_t p = s_.edges.halfedges[k];
       if (face_of(p) != face_of(h) && (allow_flips_ || (start(p) == end(h) && end(p) == start(h)))) fn(p);
     }
   }
@@ -105,20 +105,18 @@ class StripWalk {
   bool allow_flips_;
 };
 
-// s.group[h] = h's edge; the half-edges of edge g are s.order[s.group_begin[g] ...
+// s.group[h] = h's edge; the half-edges of edge g are s.edges.halfedges[s.group_begin[g] ...
 // s.group_begin[g + 1]).
 void StripWalk::group_halfedges_by_edge() {
-  sort_halfedges_by_edge(mesh_.faces, mesh_.vertex_count(), s_.order, s_.keys, s_.count);
-  s_.group.assign(s_.order.size(), 0);
+  edge_groups(mesh_.faces, mesh_.vertex_count(), s_.edges);
+  const std::vector<uint32_t>& order = s_.edges.halfedges;
+  s_.group.assign(order.size(), 0);
   s_.group_begin.clear();
-  for (uint32_t i = 0; i < s_.order.size();) {
-    uint32_t j = i + 1;
-    while (j < s_.order.size() && s_.keys[j] == s_.keys[i]) ++j;
-    for (uint32_t k = i; k < j; ++k) s_.group[s_.order[k]] = uint32_t(s_.group_begin.size());
-    s_.group_begin.push_back(i);
-    i = j;
-  }
-  s_.group_begin.push_back(uint32_t(s_.order.size()));
+  for_each_edge_group(s_.edges, [&](size_t first, size_t count) {
+    for (size_t k = first; k < first + count; ++k) s_.group[order[k]] = uint32_t(s_.group_begin.size());
+    s_.group_begin.push_back(uint32_t(first));
+  });
+  s_.group_begin.push_back(uint32_t(order.size()));
 }
 
 // s.degree[f] = f's partners; every face filed in the bucket of its degree.

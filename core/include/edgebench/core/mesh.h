@@ -25,7 +25,7 @@ struct EncodedImage {
 // Triangle mesh with float positions. Attribute arrays are either empty or sized per vertex.
 struct Mesh {
   std::vector<float> positions;      // 3 per vertex
-  std::vector<uint32_t> faces;       // 3 per triangle, counter-clockwise
+  std::vector<uint32_t> faces;       // 3 per triangle, in the file's winding (the front is where they run counter-clockwise)
   std::vector<float> normals;        // 3 per vertex, or empty
   std::vector<float> uvs;            // 2 per vertex, or empty
   std::vector<float> colors;         // 4 per vertex (RGBA), or empty

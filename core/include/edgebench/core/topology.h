@@ -28,11 +28,7 @@ struct MeshQuality {
   double signed_volume = 0;          // sum of the faces' signed tetrahedra from the origin (closed: the volume, negative inside-out)
 };
 
-// Face f's normal by its winding, (p1 - p0) x (p2 - p0) in double from the float positions:
-// not normalized, its length twice the face's area (zero for collinear corners).
-void face_normal(const Mesh& mesh, size_t f, double n[3]);
-
-// Face f's corners are collinear (exactly: face_normal is zero).
+// Face f's corners are collinear (exactly: face_cross in double is zero; face_normals.h).
 bool is_zero_area_face(const Mesh& mesh, size_t f);
 
 struct ComponentSummary {

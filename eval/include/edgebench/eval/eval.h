@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 #include <vector>
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/load/load_isolated.h"
 
 namespace edgebench {
 

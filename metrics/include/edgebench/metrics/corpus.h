@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/load/load_isolated.h"
 #include "edgebench/core/quantize.h"
 
 namespace edgebench {

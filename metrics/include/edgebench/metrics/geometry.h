@@ -74,10 +74,17 @@ struct ScoringMaps {
 };
 ScoringMaps scoring_maps(const Mesh& pred, const Mesh& ref, NormalizationMode normalization, const ScoreOptions& options);
 
+// Why the prediction is probably in another frame than the one the preset scores it in, or
+// nullopt: a preset that takes the prediction as given in the reference's unit box
+// (ReferenceUnitBox, without alignment) sees a prediction reaching beyond |0.55|. Eval, `metrics
+// chamfer` and Python's chamfer report it alike. Cost: O(V).
+std::optional<std::string> frame_warning(const Mesh& pred, const ChamferPreset& preset, const ScoreOptions& options);
+
 struct MeshScores {
   GeometryScores scores;
   ScoringMaps maps;
   std::vector<float> samples_pred, samples_ref;  // as scored: sampled in the file frame, then mapped
+  std::optional<std::string> warning;            // frame_warning of the prediction as given
 };
 
 // Samples preset.points per mesh in its own frame (seeded; the reference with seed + 1), maps the

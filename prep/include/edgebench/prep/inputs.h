@@ -1,10 +1,10 @@
-// How `prep` splits its inputs (edgebench/core/inputs.h) into parts for cluster job arrays.
+// How `prep` splits its inputs (edgebench/batch/inputs.h) into parts for cluster job arrays.
 #pragma once
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "edgebench/core/inputs.h"
+#include "edgebench/batch/inputs.h"
 
 namespace edgebench {
 

@@ -7,7 +7,7 @@
 #include <set>
 #include <string>
 
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/load/load_isolated.h"
 #include "edgebench/prep/config.h"
 #include "edgebench/prep/inputs.h"
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "edgebench/core/load_isolated.h"
+#include "edgebench/load/load_isolated.h"
 #include "edgebench/render/camera.h"
 #include "edgebench/render/render.h"
 
@@ -31,8 +31,8 @@ struct RenderBatchSummary {
   size_t inputs = 0, objects = 0, skipped = 0, views = 0, failures = 0;  // failures: failed inputs
   std::vector<std::pair<std::string, size_t>> failure_reasons;  // "stage: reason" (numbers as N), most first
   double seconds = 0;
-  double trace_s = 0, shade_s = 0, encode_s = 0;  // summed over threads
-  int64_t rays = 0;                               // samples resolved (traced or rasterized)
+  double visibility_s = 0, shade_s = 0, encode_s = 0;  // summed over threads
+  int64_t samples = 0;                                 // samples resolved (traced or rasterized)
 };
 
 // Each object is rendered into OUT/<folder>.partial and renamed when complete, so a folder

@@ -41,8 +41,8 @@ struct ViewImages {
 
 // Time spent per phase in nanoseconds, summed over threads (so it can exceed wall time).
 struct RenderTimes {
-  std::atomic<int64_t> trace_ns{0}, shade_ns{0}, encode_ns{0};
-  std::atomic<int64_t> rays{0};  // samples resolved, traced or rasterized (pixels no triangle can reach have none)
+  std::atomic<int64_t> visibility_ns{0}, shade_ns{0}, encode_ns{0};  // visibility: the face under each sample
+  std::atomic<int64_t> samples{0};  // samples resolved, traced or rasterized (pixels no triangle can reach have none)
 };
 
 // One object ready to render: its BVH and textures. Thread-safe: render views concurrently.

@@ -1,5 +1,5 @@
-#include "edgebench/core/load_isolated.h"
-#include "edgebench/core/wire.h"
+#include "edgebench/load/load_isolated.h"
+#include "edgebench/load/wire.h"
 
 #include <fcntl.h>
 #include <poll.h>

@@ -1,10 +1,10 @@
-#include "edgebench/core/inputs.h"
+#include "edgebench/batch/inputs.h"
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "edgebench/core/load.h"
+#include "edgebench/load/load.h"
 #include "edgebench/core/mesh.h"
 
 namespace edgebench {

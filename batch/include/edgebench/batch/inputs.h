@@ -6,6 +6,9 @@
 
 namespace edgebench {
 
+// Every file below `folder` that is_mesh_file_for_scan (load.h) accepts, sorted by path.
+std::vector<std::string> list_mesh_files(const std::string& folder);
+
 struct InputItem {
   std::string uid;   // stable name of the input (folder: path below it; file: its name; manifest: below)
   std::string path;

@@ -3,7 +3,8 @@
 // pid, host, start time) so a refused second writer can name the holder. The kernel drops the
 // lock when the holder exits, also on kill -9, so a stale file never blocks: only a live
 // holder does. The file is removed when the lock is released normally, so finished outputs
-// hold only what the run wrote. Cost: four system calls to take, two to release.
+// hold only what the run wrote. Cost: about six system calls to take (open, flock, two stats,
+// truncate, write), two to release.
 #pragma once
 #include <string>
 

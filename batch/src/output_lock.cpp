@@ -1,4 +1,4 @@
-#include "edgebench/core/output_lock.h"
+#include "edgebench/batch/output_lock.h"
 
 #include <fcntl.h>
 #include <sys/file.h>

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "edgebench/core/load.h"
+#include "edgebench/load/load.h"
 
 namespace edgebench {
 

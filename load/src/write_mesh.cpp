@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "edgebench/core/write.h"
+#include "edgebench/load/write.h"
 
 namespace edgebench {
 namespace {

@@ -1,4 +1,4 @@
-#include "edgebench/core/progress.h"
+#include "edgebench/batch/progress.h"
 
 #include <unistd.h>
 

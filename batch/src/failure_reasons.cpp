@@ -1,4 +1,4 @@
-#include "edgebench/core/failure_reasons.h"
+#include "edgebench/batch/failure_reasons.h"
 
 #include <algorithm>
 #include <cctype>

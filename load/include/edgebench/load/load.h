@@ -28,7 +28,4 @@ bool is_supported_mesh_file(const std::string& path);
 // claims for Ogre and Irrlicht scenes but which game folders use for configuration).
 bool is_mesh_file_for_scan(const std::string& path);
 
-// Every file below `folder` that is_mesh_file_for_scan accepts, sorted by path.
-std::vector<std::string> list_mesh_files(const std::string& folder);
-
 }  // namespace edgebench

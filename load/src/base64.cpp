@@ -1,4 +1,4 @@
-#include "edgebench/core/base64.h"
+#include "edgebench/load/base64.h"
 
 #include <array>
 #include <cstdint>

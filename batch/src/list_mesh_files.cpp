@@ -9,7 +9,8 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "edgebench/core/load.h"
+#include "edgebench/batch/inputs.h"
+#include "edgebench/load/load.h"
 
 namespace edgebench {
 namespace fs = std::filesystem;

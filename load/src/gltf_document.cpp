@@ -13,7 +13,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "edgebench/core/base64.h"
+#include "edgebench/load/base64.h"
 #include "edgebench/core/json_number.h"
 #include "edgebench/core/mesh.h"
 #include "edgebench/core/text_file.h"

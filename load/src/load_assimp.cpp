@@ -14,7 +14,7 @@
 #include <filesystem>
 
 #include "edgebench/core/clean.h"
-#include "edgebench/core/load.h"
+#include "edgebench/load/load.h"
 #include "load_checks.h"
 #include "edgebench/core/text_file.h"
 

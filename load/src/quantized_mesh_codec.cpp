@@ -1,4 +1,4 @@
-#include "edgebench/core/quantized_mesh_codec.h"
+#include "edgebench/load/quantized_mesh_codec.h"
 
 #include <meshoptimizer.h>
 
