@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.22)
-project(edgebench VERSION 0.1.0 LANGUAGES CXX)
+# The one version string: `edgebench --version`, index.json, eval summaries, Python's
+# edgebench.__version__; pyproject.toml repeats it (test Version.IsOneStringEverywhere).
+project(edgebench VERSION 0.2.0 LANGUAGES CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

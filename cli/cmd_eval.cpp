@@ -10,6 +10,16 @@
 #include "edgebench/metrics/geometry.h"
 
 namespace edgebench::cli {
+namespace {
+
+// A --preset that names no Chamfer preset is a usage error (exit 2), named with the choices.
+CLI::Validator known_preset() {
+  return CLI::Validator(
+      [](std::string& name) { return find_chamfer_preset(name) ? std::string() : "unknown preset '" + name + "' (ndc100k, mav2, bpt)"; },
+      "PRESET");
+}
+
+}  // namespace
 
 void add_eval(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
@@ -17,7 +27,7 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--pred", o->pred_dir, "folder of predictions: meshes, or token files (.npy, .json)")->required();
   cmd->add_option("--ref", o->ref_dir, "folder of reference meshes")->required();
   cmd->add_option("--out", o->out_dir, "output folder (per_sample.jsonl, per_sample.csv, summary.json)")->required();
-  cmd->add_option("--preset", o->preset, "ndc100k, mav2 or bpt (docs/METRICS.md)")->capture_default_str();
+  cmd->add_option("--preset", o->preset, "ndc100k, mav2 or bpt (docs/METRICS.md)")->capture_default_str()->check(known_preset());
   cmd->add_option("--match", o->match, "uid (file name up to its first dot) or name (without the last extension)")
       ->capture_default_str();
   cmd->add_option("--tokenizer", o->tokenizer, "tokenizer of .npy predictions")->capture_default_str();
@@ -49,7 +59,7 @@ void add_metrics(CLI::App& app) {
   auto* chamfer = metrics->add_subcommand("chamfer", "Chamfer, F-score and normal consistency of one pair (JSON)");
   chamfer->add_option("a", args->a, "predicted mesh")->required();
   chamfer->add_option("b", args->b, "reference mesh")->required();
-  chamfer->add_option("--preset", args->preset, "ndc100k, mav2 or bpt")->capture_default_str();
+  chamfer->add_option("--preset", args->preset, "ndc100k, mav2 or bpt")->capture_default_str()->check(known_preset());
   chamfer->add_option("--points", args->points, "override the preset's sample count (a custom preset)");
   chamfer->add_option("--seed", args->seed, "sampling seed")->capture_default_str();
   chamfer->add_option("--align", args->align, "none (the preset's rule) or bbox (a's box onto b's first)")

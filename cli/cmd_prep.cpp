@@ -65,7 +65,11 @@ void add_prep(CLI::App& app) {
     if (a->max_faces) o.config.max_faces = *a->max_faces, given.insert("max_faces");
     if (a->points) o.config.points = *a->points, given.insert("points");
     if (a->follow_symlinks) o.config.follow_symlinks = true, given.insert("follow_symlinks");
-    o.part = resolve_part(a->part_index, a->part_count);
+    try {
+      o.part = resolve_part(a->part_index, a->part_count);
+    } catch (const MeshError& e) {  // a usage error: exit 2
+      throw CLI::ValidationError(e.what());
+    }
     if (!a->in_process) o.isolation.worker_command = load_worker_command();
     const PrepSummary summary = run_prep(o);
     print_summary("prep", summary, o.out);

@@ -47,8 +47,8 @@ void add_render(CLI::App& app) {
     render::RenderBatchOptions o = a->options;
     try {
       if (o.camera_files.empty()) o.views = render::parse_views(a->views);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(std::string("--") + e.what());
+    } catch (const std::invalid_argument& e) {  // a usage error: exit 2
+      throw CLI::ValidationError(std::string("--") + e.what());
     }
     if (a->distance) o.layout.distance_min = o.layout.distance_max = *a->distance;
     if (!a->distance_range.empty()) o.layout.distance_min = a->distance_range[0], o.layout.distance_max = a->distance_range[1];

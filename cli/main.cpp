@@ -1,9 +1,11 @@
 #include "commands.h"
 #include "edgebench/batch/malloc_tuning.h"
+#include "edgebench/core/version.h"
 
 int main(int argc, char** argv) {
   edgebench::keep_freed_memory();
   CLI::App app{"edgebench: tokenize, prepare and evaluate artistic meshes (EdgeRunner family)"};
+  app.set_version_flag("--version", std::string("edgebench ") + edgebench::kVersion);
   app.require_subcommand(1);
   edgebench::cli::add_tokenize(app);
   edgebench::cli::add_detokenize(app);

@@ -15,7 +15,8 @@ add_library(edgebench_core
   src/embree_triangles.cpp
   src/surface_hausdorff.cpp
 )
-target_include_directories(edgebench_core PUBLIC include)
+target_include_directories(edgebench_core PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/edgebench/core/version.h @ONLY)
 find_package(CGAL REQUIRED)
 find_package(embree 3 REQUIRED)
 # nlohmann is header-only and public: json_number.h reads numbers from nlohmann::json values.

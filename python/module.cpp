@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "edgebench/core/clean.h"
+#include "edgebench/core/version.h"
 #include "edgebench/load/load.h"
 #include "edgebench/load/load_isolated.h"
 #include "edgebench/core/quantize.h"
@@ -385,6 +386,7 @@ py::dict chamfer_py(const py::object& a, const py::object& b, const std::string&
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "edgebench: EdgeRunner-family mesh tokenizers (C++), see help(edgebench)";
+  m.attr("__version__") = kVersion;
   m.attr("PAD") = token::kPad;
   m.attr("BOS") = token::kBos;
   m.attr("EOS") = token::kEos;

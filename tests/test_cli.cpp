@@ -10,6 +10,7 @@
 #include "edgebench/load/load.h"
 #include "edgebench/core/npy.h"
 #include "edgebench/core/quantize.h"
+#include "edgebench/core/version.h"
 #include "edgebench/load/write.h"
 #include "cli_runner.h"
 #include "test_meshes.h"
@@ -39,6 +40,49 @@ std::string cube_obj() {
   const std::string path = tmp("cube.obj");
   write_obj(path, testing::unit_cube());
   return path;
+}
+
+// One version string: `edgebench --version`, `edgebench render --version` (its own binary),
+// pyproject.toml and the version prep writes into index.json (Python's __version__: pytest).
+TEST(Version, IsOneStringEverywhere) {
+  const std::string want = std::string("edgebench ") + kVersion;
+  for (const char* args : {"--version", "render --version"}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, 0) << args;
+    EXPECT_EQ(r.output, want + "\n") << args;
+  }
+  std::ifstream pyproject(std::string(EDGEBENCH_SOURCE_DIR) + "/pyproject.toml");
+  std::string line, python_version;
+  while (std::getline(pyproject, line))
+    if (line.rfind("version = \"", 0) == 0) python_version = line.substr(11, line.size() - 12);
+  EXPECT_EQ(python_version, kVersion) << "pyproject.toml";
+  const std::string out = tmp("version-prep");
+  fs::remove_all(out);
+  ASSERT_EQ(run("prep --quiet --input " + cube_obj() + " --out " + out).code, 0);
+  EXPECT_EQ(read_json(out + "/index.json").at("version"), want);
+}
+
+// Usage errors exit 2 (README, "Exit codes"); an input that lists nothing is an error (exit 1)
+// in every command that reads one, not a run that did nothing and exits 0.
+TEST(Cli, UsageErrorsExitTwoAndAnEmptyInputIsAnError) {
+  const std::string cube = cube_obj(), out = tmp("exit-codes");
+  for (const std::string& args : {"render --input " + cube + " --out " + out + "-r --views 99",
+                                  "prep --input " + cube + " --out " + out + "-p --shard-index 1",
+                                  "eval --pred " + tmp("") + " --ref " + tmp("") + " --out " + out + "-e --preset chamfer",
+                                  "metrics chamfer " + cube + " " + cube + " --preset chamfer"}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+  }
+  const std::string empty = tmp("empty-folder"), manifest = tmp("empty-manifest.txt");
+  fs::create_directories(empty);
+  std::ofstream(manifest) << "# nothing listed\n";
+  for (const std::string& args : {"prep --input " + empty + " --out " + out + "-p2", "prep --input " + manifest + " --out " + out + "-p3",
+                                  "render --input " + empty + " --out " + out + "-r2", "stats --input " + empty,
+                                  "report table1 --input " + empty + " --out " + out + "-t"}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("nothing to do"), std::string::npos) << args << "\n" << r.output;
+  }
 }
 
 TEST(Cli, TokenizeMetoCubeGivesTheSpecVector) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -521,6 +522,71 @@ TEST(GltfFeatures, SkinnedMeshLoadsInItsJointsRestPose) {
   const auto c = corners(load_mesh(g.write("skin.gltf")));
   EXPECT_EQ(c.front(), (std::array<float, 3>{3, 0, 0}));
   EXPECT_EQ(c.back(), (std::array<float, 3>{4, 1, 0}));
+}
+
+// A file the plain-glTF pass converts (here: GPU instances of the quad).
+GltfBuilder instanced_quad(const std::vector<float>& translations) {
+  GltfBuilder g = quad();
+  const size_t t = g.accessor(translations, 5126, "VEC3", 3);
+  g.j["nodes"] = {{{"mesh", 0}, {"extensions", {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", t}}}}}}}}};
+  g.j["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+  return g;
+}
+
+// load_mesh's message for `path`, or "" when it loads.
+std::string load_error(const std::string& path) {
+  try {
+    load_mesh(path);
+  } catch (const MeshError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Hostile files the red team and the fuzzer found (issue 28): each is a MeshError naming the file
+// and the reason, never a crash, undefined behaviour (the suite runs under UBSan too) or a
+// std::out_of_range from our code.
+TEST(GltfHostile, AnUnusedViewNamingNoBufferIsRefusedNotRead) {
+  for (const json& buffer : {json(1000000), json(-1), json(1e300), json("0")}) {
+    GltfBuilder g = instanced_quad({0, 0, 0, 5, 0, 0});
+    g.j["bufferViews"].push_back({{"buffer", buffer}, {"byteLength", 4}});  // no accessor reads it
+    const std::string path = g.write("unused-view.gltf"), error = load_error(path);
+    EXPECT_EQ(error.rfind(path + ": ", 0), 0u) << buffer << ": " << error;
+    EXPECT_NE(error.find("bufferViews[" + std::to_string(g.j["bufferViews"].size() - 1) + "]"), std::string::npos) << error;
+  }
+  GltfBuilder g = instanced_quad({0, 0, 0, 5, 0, 0});
+  g.j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 1u << 30}, {"byteLength", 4}});
+  EXPECT_NE(load_error(g.write("far-view.gltf")).find("starts at byte 1073741824"), std::string::npos);
+}
+
+TEST(GltfHostile, NonFiniteInstanceTranslationsAreRefusedAsVertexCoordinatesAre) {
+  for (float bad : {std::nanf(""), std::numeric_limits<float>::infinity()}) {
+    const std::string path = instanced_quad({0, 0, 0, 5, bad, 0}).write("nan-instance.gltf"), error = load_error(path);
+    EXPECT_EQ(error.rfind(path + ": ", 0), 0u) << error;
+    EXPECT_NE(error.find("TRANSLATION of instance 1 is not finite"), std::string::npos) << error;
+  }
+  EXPECT_EQ(load_error(instanced_quad({0, 0, 0, 5, 0, 0}).write("finite-instance.gltf")), "");
+}
+
+TEST(GltfHostile, SkinJointsOutOfRangeAreRefusedOrIgnoredWithoutUndefinedBehaviour) {
+  GltfBuilder g = quad();
+  // Float joint indices (glTF allows only unsigned types; exporters write floats anyway): -1,
+  // NaN and 7 name no joint, so those vertices keep their place; vertex 3 follows joint 0.
+  const float nan = std::nanf("");
+  const size_t joints = g.accessor(std::vector<float>{-1, 0, 0, 0, nan, 0, 0, 0, 7, 0, 0, 0, 0, 0, 0, 0}, 5126, "VEC4", 4);
+  const size_t weights = g.accessor(std::vector<float>{1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, 5126, "VEC4", 4);
+  g.j["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = joints;
+  g.j["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = weights;
+  g.j["nodes"] = {{{"mesh", 0}, {"skin", 0}}, {{"translation", {3, 0, 0}}}};
+  g.j["skins"] = {{{"joints", {1}}}};
+  g.j["scenes"] = {{{"nodes", {0, 1}}}};
+  const auto c = corners(load_mesh(g.write("float-joints.gltf")));
+  EXPECT_EQ(c.front(), (std::array<float, 3>{0, 0, 0})) << "joint -1: not moved";
+  EXPECT_EQ(c.back(), (std::array<float, 3>{3, 1, 0})) << "vertex 3 moved by joint 0";
+  g.j["skins"] = {{{"joints", {999}}}};
+  const std::string path = g.write("joint-999.gltf"), error = load_error(path);
+  EXPECT_EQ(error.rfind(path + ": ", 0), 0u) << error;
+  EXPECT_NE(error.find("skin joint names node 999 of 2"), std::string::npos) << error;
 }
 
 TEST(GltfFeatures, NormalizedIntegerColoursAndTransformedUvsReachTheMesh) {

@@ -78,12 +78,17 @@ std::vector<InputItem> list_inputs(const std::string& input, const ListOptions& 
   std::error_code ec;
   if (fs::is_directory(input, ec)) {
     std::vector<InputItem> items = scan_folder(input);
+    if (items.empty()) throw MeshError(input + ": no mesh file in this folder (nothing to do)");
     if (!options.follow_symlinks) refuse_symlinks_leaving(input, items);
     return items;
   }
   if (fs::is_regular_file(input, ec) && is_mesh_file_for_scan(input))
     return {{fs::path(input).filename().string(), input, {}}};
-  if (fs::is_regular_file(input, ec)) return read_manifest(input);
+  if (fs::is_regular_file(input, ec)) {
+    std::vector<InputItem> items = read_manifest(input);
+    if (items.empty()) throw MeshError(input + ": the manifest lists no input (nothing to do)");
+    return items;
+  }
   throw MeshError(input + ": no such folder, manifest or mesh file");
 }
 

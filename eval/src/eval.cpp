@@ -15,6 +15,7 @@
 #include "edgebench/load/load.h"
 #include "edgebench/core/outside_visibility.h"
 #include "edgebench/core/quantize.h"
+#include "edgebench/core/version.h"
 #include "edgebench/core/random.h"
 #include "edgebench/core/sample.h"
 #include "edgebench/metrics/geometry.h"
@@ -355,7 +356,7 @@ EvalSummary run_eval(const EvalOptions& o) {
                               {"truncated", s.truncated}, {"failures", s.failures}, {"warnings", s.warnings},
                               {"unmatched_predictions", rows.size() - references}}},
                   {"failures", failures}, {"failures_by_reason", reasons}, {"metric_order", eval_metric_names()},
-                  {"versions", {{"edgebench", "0.1.0"}}}};
+                  {"versions", {{"edgebench", kVersion}}}};
   summary["metrics"] = metric_table(values.all);
   if (o.partial) summary["metrics_complete"] = metric_table(values.complete), summary["metrics_truncated"] = metric_table(values.truncated);
   if (preset.large_reference_faces) summary["metrics_large_references"] = metric_table(values.large);

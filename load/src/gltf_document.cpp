@@ -298,12 +298,24 @@ std::string write_glb(const GltfDocument& doc) {
     base[b] = bin.size();
     bin += doc.buffers[b];
   }
-  if (json.contains("bufferViews"))
-    for (auto& view : json["bufferViews"]) {
-      const size_t b = view.at("buffer");
+  // Every view is re-pointed, also those no accessor reads: each index is checked here (an
+  // unused view naming buffer 1000000 read before the vector, a crash found by fuzzing).
+  if (json.contains("bufferViews")) {
+    nlohmann::json& views = json["bufferViews"];
+    if (!views.is_array()) throw MeshError("bufferViews is not an array");
+    for (size_t i = 0; i < views.size(); ++i) {
+      nlohmann::json& view = views[i];
+      const std::string what = "bufferViews[" + std::to_string(i) + "]";
+      if (!view.is_object() || !view.contains("buffer")) throw MeshError(what + " names no buffer");
+      const size_t b = json_number<size_t>(view["buffer"], what + " buffer");
+      if (b >= base.size()) throw MeshError(what + " names buffer " + std::to_string(b) + " of " + std::to_string(base.size()));
+      const uint64_t offset = view.contains("byteOffset") ? json_number<uint64_t>(view["byteOffset"], what + " byteOffset") : 0;
+      if (offset > doc.buffers[b].size()) throw MeshError(what + " starts at byte " + std::to_string(offset) + " of buffer " +
+                                                          std::to_string(b) + ", which has " + std::to_string(doc.buffers[b].size()));
       view["buffer"] = 0;
-      view["byteOffset"] = base[b] + view.value("byteOffset", uint64_t(0));
+      view["byteOffset"] = base[b] + offset;
     }
+  }
   bin.resize((bin.size() + 3) / 4 * 4, '\0');
   json["buffers"] = nlohmann::json::array({{{"byteLength", bin.size()}}});
   std::string text = json.dump();

@@ -239,6 +239,11 @@ void expand_instances(GltfDocument& doc) {
     for (const char* key : {"TRANSLATION", "ROTATION", "SCALE"})
       if (attributes.contains(key)) {
         trs[key] = read_accessor(doc, json_number<size_t>(attributes[key], "instance accessor"));
+        // Refused as a vertex coordinate is: a NaN or infinite value would reach assimp as null.
+        for (size_t e = 0; e < trs[key].size(); ++e)
+          if (!std::isfinite(trs[key][e]))
+            throw MeshError(std::string("EXT_mesh_gpu_instancing ") + key + " of instance " +
+                            std::to_string(e / (std::string(key) == "ROTATION" ? 4 : 3)) + " is not finite");
         count = std::max(count, trs[key].size() / (std::string(key) == "ROTATION" ? 4 : 3));
       }
     if (count > kMaxInstances) throw MeshError("EXT_mesh_gpu_instancing: " + std::to_string(count) + " instances, more than 2^20");
@@ -279,7 +284,8 @@ void pose_primitive(GltfDocument& doc, json& p, const std::vector<Eigen::Matrix4
       double total = 0;
       for (const auto& [j, w] : influences)
         for (size_t k = 4 * i; k < 4 * i + 4 && k < j.size() && k < w.size(); ++k)
-          if (w[k] > 0.0f && size_t(j[k]) < joints.size()) m += double(w[k]) * joints[size_t(j[k])], total += w[k];
+          if (w[k] > 0.0f && j[k] >= 0.0f && j[k] < float(joints.size()))  // NaN and -1 fail too (a float cast would be UB)
+            m += double(w[k]) * joints[size_t(j[k])], total += w[k];
       if (total <= 0) continue;  // no influence: left where it is
       m /= total;
       const Eigen::Vector3d x(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
@@ -311,7 +317,9 @@ void pose_skins(GltfDocument& doc) {
       const size_t k = joints.size();
       if (ibm.size() >= 16 * (k + 1))
         for (int e = 0; e < 16; ++e) inverse_bind(e % 4, e / 4) = ibm[16 * k + e];
-      joints.push_back(world.at(json_number<size_t>(j, "joint")) * inverse_bind);
+      const size_t node = json_number<size_t>(j, "skin joint");
+      if (node >= world.size()) throw MeshError("skin joint names node " + std::to_string(node) + " of " + std::to_string(world.size()));
+      joints.push_back(world[node] * inverse_bind);
     }
     json mesh = doc.json["meshes"].at(json_number<size_t>(nodes[i]["mesh"], "node mesh"));
     for (auto& p : mesh["primitives"])

@@ -27,6 +27,11 @@ std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inpu
       throw MeshError(input + ": no such file or directory");
     }
   }
+  if (files.empty()) {
+    std::string named;
+    for (const std::string& input : inputs) named += (named.empty() ? "" : ", ") + input;
+    throw MeshError(named + ": no mesh file (nothing to do)");
+  }
   return files;
 }
 

@@ -16,6 +16,7 @@
 #include <unordered_map>
 
 #include "edgebench/batch/output_lock.h"
+#include "edgebench/core/version.h"
 #include "edgebench/batch/path_text.h"
 #include "edgebench/prep/shard.h"
 #include "duplicates.h"
@@ -212,6 +213,12 @@ std::string run_description(const PrepOptions& o, size_t begin, size_t end, size
              .dump(2);
 }
 
+// The input a run.json records ("" when it records none as text).
+std::string recorded_input(const std::string& description) {
+  const nlohmann::json j = nlohmann::json::parse(description, nullptr, false);
+  return j.is_object() && j.contains("input") && j["input"].is_string() ? j["input"].get<std::string>() : "";
+}
+
 struct Claim {
   std::string description;  // run.json of the run that owns OUT from now on
   PrepConfig config;        // what this run does
@@ -270,7 +277,7 @@ namespace prep {
 void write_prep_index(const fs::path& out, const std::string& description, const std::vector<JournalEntry>& entries,
                       size_t inputs) {
   nlohmann::json index = nlohmann::json::parse(description);
-  index["version"] = "edgebench 0.2.0";
+  index["version"] = std::string("edgebench ") + kVersion;
   index["format"] = "webdataset: KEY.tokens.npy (int16 model ids, no BOS/EOS), KEY.points.npy (float32 N x 6), "
                     "KEY.json, KEY.mesh.ply (quantized mesh, uint16 bins)";
   index["inputs"] = inputs;
@@ -298,7 +305,7 @@ PrepSummary run_prep(const PrepOptions& o) {
   const MeshLoader loader(o.isolation);
   loader.start_helpers(size_t(threads));  // they start while the inputs are listed
   tbb::task_arena arena(threads);
-  const std::vector<InputItem> inputs = arena.execute([&] { return list_inputs(o.input, {o.config.follow_symlinks}); });
+  std::vector<InputItem> inputs = arena.execute([&] { return list_inputs(o.input, {o.config.follow_symlinks}); });
   const auto range = part_range(inputs.size(), o.part);
   const size_t begin = range.first, end = range.second;  // plain names: lambdas below capture them
   const fs::path out(o.out);
@@ -313,6 +320,11 @@ PrepSummary run_prep(const PrepOptions& o) {
   const OutputLock lock(o.out, o.resume ? "prep --resume" : "prep");
   const Claim claim = claim_output(o, run_description(o, begin, end, inputs.size()));
   const std::string& description = claim.description;
+  // A resumed run goes on with the input as the folder spells it ("in", "in/", "in/./" and a
+  // relative or absolute path are one input): the paths its samples record stay those of the
+  // run it continues.
+  if (const std::string spelled = recorded_input(description); !spelled.empty() && spelled != o.input)
+    inputs = arena.execute([&] { return list_inputs(spelled, {o.config.follow_symlinks}); });
   const ResumeState state = recover(out, begin);
   if (claim.config.near_duplicates != o.config.near_duplicates || claim.config.near_duplicate_bins != o.config.near_duplicate_bins)
     kept = kept_before(claim.config);

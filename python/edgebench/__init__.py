@@ -18,10 +18,11 @@ import tarfile
 
 import numpy as np
 
+from ._core import __version__
 from ._core import (B, BOS, COORD0, EOS, N, P, PAD, VOCABULARY_SIZE, Grammar, batch_allowed, chamfer, detokenize,
                     face_count_bucket, face_count_bucket_range, load_mesh, sample_points, stats, tokenize, validate)
 
-__all__ = ["B", "BOS", "COORD0", "EOS", "N", "P", "PAD", "VOCABULARY_SIZE", "Grammar", "batch_allowed", "chamfer",
+__all__ = ["__version__", "B", "BOS", "COORD0", "EOS", "N", "P", "PAD", "VOCABULARY_SIZE", "Grammar", "batch_allowed", "chamfer",
            "detokenize", "face_count_bucket", "face_count_bucket_range", "load_mesh", "sample_points", "stats", "tokenize", "validate", "EdgeRunnerLogitsProcessor",
            "read_shards"]
 

@@ -203,6 +203,14 @@ def test_chamfer_presets_from_python():
         eb.chamfer(np.zeros((3, 3), np.float32), b)
 
 
+def test_version_is_the_cli_version():
+    cli = os.environ.get("EDGEBENCH_CLI")
+    if not cli:
+        pytest.skip("EDGEBENCH_CLI not set")
+    out = subprocess.run([cli, "--version"], stdout=subprocess.PIPE, text=True, check=True).stdout
+    assert out == f"edgebench {eb.__version__}\n"
+
+
 def test_chamfer_warns_when_the_prediction_lies_outside_the_presets_frame():
     # mav2 takes the prediction as given in the reference's unit box: the same mesh in file
     # coordinates (0..10) is scored far off, with the warning eval and `metrics chamfer` give.

@@ -27,7 +27,9 @@ struct ListOptions {
 // comments; or JSON Lines `{"uid": ..., "path": ...}` (.jsonl). Relative manifest paths are
 // relative to the manifest's folder. Without a uid, a relative PATH is its own uid and an
 // absolute one gives its file name (so /a/x.obj has the uid x.obj listed alone or in a manifest).
-// Throws MeshError for a missing input or a malformed manifest line (naming the line).
+// Throws MeshError for a missing input, a malformed manifest line (naming the line), or an
+// input that lists nothing (a folder without mesh files, an empty manifest: exit 1, not a run
+// that did nothing and says it succeeded).
 std::vector<InputItem> list_inputs(const std::string& folder_manifest_or_mesh, const ListOptions& options = {});
 
 }  // namespace edgebench

@@ -9,7 +9,7 @@
 namespace edgebench {
 
 // Expands directories (recursively, files assimp can read, sorted by path) and keeps files
-// as given. Throws MeshError for an input that does not exist.
+// as given. Throws MeshError for an input that does not exist, or when no file is found.
 std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inputs);
 
 struct CorpusOptions {
