@@ -568,6 +568,45 @@ TEST(GltfHostile, NonFiniteInstanceTranslationsAreRefusedAsVertexCoordinatesAre)
   EXPECT_EQ(load_error(instanced_quad({0, 0, 0, 5, 0, 0}).write("finite-instance.gltf")), "");
 }
 
+// Counts that no bytes of the file stand for are bounded before the allocation (docs/SECURITY.md):
+// a meshopt view decoding to 128 MiB from 4 bytes, 2^24 instances of zeros without a bufferView.
+TEST(GltfHostile, AllocationsNoBytesStandForAreCappedBeforeTheyHappen) {
+  GltfBuilder g = instanced_quad({0, 0, 0, 5, 0, 0});
+  g.j["bufferViews"].push_back({{"buffer", 0}, {"byteLength", 4},
+                                {"extensions", {{"EXT_meshopt_compression", {{"buffer", 0}, {"byteLength", 4}, {"byteStride", 16},
+                                                                             {"count", 1 << 23}, {"mode", "ATTRIBUTES"}}}}}});
+  g.j["extensionsUsed"].push_back("EXT_meshopt_compression");
+  std::string path = g.write("meshopt-bomb.gltf"), error = load_error(path);
+  EXPECT_EQ(error.rfind(path + ": ", 0), 0u) << error;
+  EXPECT_NE(error.find("beyond the glTF conversion's cap of 256 MiB"), std::string::npos) << error;
+  GltfBuilder d = instanced_quad({0, 0, 0});
+  d.j["accessors"].push_back({{"componentType", 5126}, {"count", 1 << 24}, {"type", "VEC3"}});  // no bufferView: zeros
+  d.j["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["TRANSLATION"] = d.j["accessors"].size() - 1;
+  path = d.write("dataless.gltf"), error = load_error(path);
+  EXPECT_NE(error.find("count out of range (no bufferView"), std::string::npos) << error;
+}
+
+// A buffer file is read up to its byteLength: one 8 GiB file (sparse) behind a 72-byte buffer
+// loads in a command limited to 2 GB of address space (it was read whole: 4.1 GB).
+TEST(GltfHostile, ABufferFileIsReadUpToItsByteLengthOnly) {
+  GltfBuilder g = instanced_quad({0, 0, 0, 5, 0, 0});
+  const std::string bin_path = GltfBuilder::dir() + "/huge.bin";
+  {
+    std::ofstream(bin_path, std::ios::binary) << g.bin;
+  }
+  std::filesystem::resize_file(bin_path, uint64_t(8) << 30);
+  g.j["buffers"] = {{{"byteLength", g.bin.size()}, {"uri", "huge.bin"}}};
+  const std::string path = GltfBuilder::dir() + "/huge-buffer.gltf";
+  std::ofstream(path) << g.j.dump();
+  EXPECT_EQ(load_mesh(path).face_count(), 4u);
+#if !defined(__SANITIZE_ADDRESS__)  // its shadow memory alone is terabytes of address space
+  const auto r = testing::run_cli("stats --tokenizers edgerunner --input " + path, "prlimit --as=2000000000 ");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 meshes tokenized"), std::string::npos) << r.output;
+#endif
+  std::filesystem::remove(bin_path);
+}
+
 TEST(GltfHostile, SkinJointsOutOfRangeAreRefusedOrIgnoredWithoutUndefinedBehaviour) {
   GltfBuilder g = quad();
   // Float joint indices (glTF allows only unsigned types; exporters write floats anyway): -1,

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "edgebench/load/base64.h"
 #include "edgebench/core/json_number.h"
@@ -22,8 +23,26 @@ namespace edgebench {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr uint64_t kMaxDecodedBytes = uint64_t(1) << 30;  // one view after meshopt decoding
-constexpr uint64_t kMaxDataless = uint64_t(1) << 24;      // elements of an accessor without a bufferView
+// Documented caps (docs/SECURITY.md) on what no bytes of the file stand for: an accessor without a
+// bufferView is zeros, a meshopt view decodes to count x byteStride bytes, converted attributes
+// are appended. Each is refused before the allocation, so a small file cannot ask for gigabytes
+// (a 16 MB meshopt stream decoded until 4.1 GB; a dataless MAT4 accessor took 3 GB).
+constexpr uint64_t kMaxDocumentBytes = uint64_t(256) << 20;  // every buffer of the document together, as read and as converted
+constexpr uint64_t kMaxDatalessValues = uint64_t(1) << 24;   // floats of an accessor without a bufferView (64 MiB)
+
+uint64_t document_bytes(const GltfDocument& doc) {
+  uint64_t total = 0;
+  for (const std::string& b : doc.buffers) total += b.size();
+  return total;
+}
+
+// Refuses `more` bytes when the document would then hold more than kMaxDocumentBytes.
+void check_document_room(const GltfDocument& doc, uint64_t more, const std::string& what) {
+  const uint64_t held = document_bytes(doc);
+  if (more > kMaxDocumentBytes || held > kMaxDocumentBytes - more)
+    throw MeshError(what + " needs " + std::to_string(more) + " bytes, beyond the glTF conversion's cap of " +
+                    std::to_string(kMaxDocumentBytes >> 20) + " MiB (" + std::to_string(held) + " held)");
+}
 
 std::string percent_decoded(const std::string& uri) {
   std::string out;
@@ -38,8 +57,9 @@ std::string percent_decoded(const std::string& uri) {
   return out;
 }
 
-// A buffer file named by a relative URI, read only when it resolves inside the input's folder.
-std::string read_buffer_file(const std::string& uri, const std::string& path) {
+// The first `declared` bytes of a buffer file named by a relative URI, read only when it resolves
+// inside the input's folder and holds them (a 72-byte buffer that is an 8 GiB file was read whole).
+std::string read_buffer_file(const std::string& uri, const std::string& path, uint64_t declared) {
   const fs::path folder = fs::weakly_canonical(fs::absolute(path)).parent_path();
   const fs::path relative = percent_decoded(uri);
   std::error_code ec;
@@ -48,7 +68,16 @@ std::string read_buffer_file(const std::string& uri, const std::string& path) {
   if (ec || relative.is_absolute() || f != folder.end() || q == file.end())
     throw MeshError("buffer '" + uri + "' is outside the input's folder (refused)");
   if (!fs::is_regular_file(file, ec)) throw MeshError("buffer file '" + uri + "' does not exist");
-  return read_whole_file(file.string());
+  const uintmax_t size = fs::file_size(file, ec);
+  if (ec || size < declared)
+    throw MeshError("buffer file '" + uri + "' has " + std::to_string(ec ? 0 : size) + " bytes, fewer than its byteLength " + std::to_string(declared));
+  if (declared > kMaxDocumentBytes)
+    throw MeshError("buffer file '" + uri + "': byteLength " + std::to_string(declared) + " is beyond the glTF conversion's cap of " +
+                    std::to_string(kMaxDocumentBytes >> 20) + " MiB");
+  std::ifstream in(file, std::ios::binary);
+  std::string data(declared, '\0');
+  if (!in.read(data.data(), std::streamsize(declared))) throw MeshError("buffer file '" + uri + "': cannot read " + std::to_string(declared) + " bytes");
+  return data;
 }
 
 // [offset, offset + bytes) of buffer `index`, or MeshError naming `what`.
@@ -141,6 +170,7 @@ void apply_sparse(const GltfDocument& doc, const nlohmann::json& sparse, int com
 // Appends bytes to the last buffer, which add_float_accessor and the meshopt decoder own
 // (created on first use): {buffer, byteOffset} of them.
 std::pair<size_t, uint64_t> append_bytes(GltfDocument& doc, const std::string& bytes) {
+  check_document_room(doc, bytes.size() + 8, "a converted glTF view");
   if (!doc.json.contains("x_edgebench_buffer")) {
     doc.json["x_edgebench_buffer"] = doc.buffers.size();
     doc.buffers.emplace_back();
@@ -161,7 +191,8 @@ void decode_meshopt_view(GltfDocument& doc, size_t v, const nlohmann::json& m) {
   const uint64_t stride = json_number<uint64_t>(m.at("byteStride"), what + " byteStride");
   const uint64_t count = json_number<uint64_t>(m.at("count"), what + " count");
   const auto* src = reinterpret_cast<const unsigned char*>(buffer_range(doc, m.at("buffer"), offset, size, what));
-  if (stride == 0 || stride > 256 || count > kMaxDecodedBytes / stride) throw MeshError(what + ": count x byteStride out of range");
+  if (stride == 0 || stride > 256 || count > kMaxDocumentBytes / stride) throw MeshError(what + ": count x byteStride out of range");
+  check_document_room(doc, 2 * count * stride, what);  // the decoded bytes, then their copy in the document
   std::string out(count * stride, '\0');
   const std::string mode = m.value("mode", std::string("ATTRIBUTES")), filter = m.value("filter", std::string("NONE"));
   // The decoders assert what the extension requires (stride a multiple of 4 for attributes,
@@ -214,7 +245,7 @@ GltfDocument read_gltf_buffers(nlohmann::json json, const std::string& path, std
       if (!decoded) throw MeshError("a data: URI holds a character that is not base64");
       data = std::move(*decoded);
     } else {
-      data = read_buffer_file(uri, path);
+      data = read_buffer_file(uri, path, json_number<uint64_t>(b.value("byteLength", nlohmann::json(0)), "buffer byteLength"));
     }
     const uint64_t declared = json_number<uint64_t>(b.value("byteLength", nlohmann::json(0)), "buffer byteLength");
     if (!is_meshopt_fallback(b) && data.size() < declared)
@@ -222,6 +253,7 @@ GltfDocument read_gltf_buffers(nlohmann::json json, const std::string& path, std
     doc.buffers.push_back(std::move(data));
     ++i;
   }
+  check_document_room(doc, 0, "the glTF's buffers");
   return doc;
 }
 
@@ -255,7 +287,9 @@ std::vector<float> read_accessor(const GltfDocument& doc, size_t index) {
   const int components = accessor_components(a.at("type").get<std::string>());
   const int type = json_number<int>(a.at("componentType"), what + " componentType");
   const bool normalized = a.value("normalized", false);
-  if (!a.contains("bufferView") && count > kMaxDataless) throw MeshError(what + " count out of range (no bufferView, " + std::to_string(count) + " elements)");
+  if (!a.contains("bufferView") && (count > kMaxDatalessValues / uint64_t(components)))
+    throw MeshError(what + " count out of range (no bufferView: " + std::to_string(count) + " elements of zeros, more than " +
+                    std::to_string(kMaxDatalessValues) + " values)");
   std::vector<float> out;
   if (a.contains("bufferView")) {
     const ViewBytes view = view_bytes(doc, a["bufferView"]);
