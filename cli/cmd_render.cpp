@@ -39,6 +39,11 @@ void add_render(CLI::App& app) {
   cmd->add_option("--sheet-res", a->options.sheet_resolution, "tile size of the contact sheet (default 256)");
   cmd->add_flag("--resume", a->options.resume, "keep objects whose folder is complete");
   cmd->add_option("--load-timeout", a->options.isolation.time_budget_s, "seconds one file may take to load before it is skipped (default 60)");
+  cmd->add_option("--max-faces", a->options.max_faces, "objects with more faces (after loading) are failure lines, not rendered")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--object-timeout", a->options.object_time_budget_s,
+                  "seconds one object's views may take; views not begun by then are not rendered and the object is a failure line")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_flag("--no-isolation", a->in_process, "load in this process (a crashing importer then ends the run)");
   cmd->add_flag("--quiet", a->options.quiet, "no progress output");
   cmd->add_flag("--follow-symlinks", a->options.follow_symlinks, "read symlinks in the input folder that lead out of it (refused by default)");

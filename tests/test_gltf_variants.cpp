@@ -586,6 +586,25 @@ TEST(GltfHostile, AllocationsNoBytesStandForAreCappedBeforeTheyHappen) {
   EXPECT_NE(error.find("count out of range (no bufferView"), std::string::npos) << error;
 }
 
+// Instancing that stands for too much: 2^16 + 1 instances, or 2^22 + faces in all instances
+// (the quad's 2 faces x 2^21 + 2 instances would pass the instance cap were it higher).
+TEST(GltfHostile, InstancingIsCappedInInstancesAndFaces) {
+  GltfBuilder g = instanced_quad({0, 0, 0});
+  g.j["accessors"].push_back({{"componentType", 5126}, {"count", (1 << 16) + 1}, {"type", "VEC3"}});  // zeros
+  g.j["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["TRANSLATION"] = g.j["accessors"].size() - 1;
+  EXPECT_NE(load_error(g.write("many-instances.gltf")).find("65537 instances in the file, more than 2^16"), std::string::npos);
+  GltfBuilder big = quad();
+  std::vector<float> grid;
+  std::vector<uint32_t> indices;
+  for (uint32_t i = 0; i < 40000; ++i) grid.insert(grid.end(), {float(i), 0, 0, float(i), 1, 0, float(i) + 1, 0, 0}), indices.insert(indices.end(), {3 * i, 3 * i + 1, 3 * i + 2});
+  const size_t pos = big.accessor(grid, 5126, "VEC3", 3), idx = big.accessor(indices, 5125, "SCALAR", 1);
+  big.j["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}}}, {"indices", idx}}}}}};
+  big.j["accessors"].push_back({{"componentType", 5126}, {"count", 128}, {"type", "VEC3"}});  // 128 instances x 40000 faces
+  big.j["nodes"] = {{{"mesh", 0}, {"extensions", {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", big.j["accessors"].size() - 1}}}}}}}}};
+  big.j["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+  EXPECT_NE(load_error(big.write("many-faces.gltf")).find("stand for 5120000 faces, more than 2^22"), std::string::npos);
+}
+
 // A buffer file is read up to its byteLength: one 8 GiB file (sparse) behind a 72-byte buffer
 // loads in a command limited to 2 GB of address space (it was read whole: 4.1 GB).
 TEST(GltfHostile, ABufferFileIsReadUpToItsByteLengthOnly) {

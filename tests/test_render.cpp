@@ -519,6 +519,30 @@ TEST(RenderBatch, AWriteErrorStopsTheRunAndLeavesNoHalfObject) {
   for (const auto& e : fs::directory_iterator(out)) ADD_FAILURE() << "left behind: " << e.path();
 }
 
+// Budgets per object (issue 28): more faces than --max-faces is a failure line before any view;
+// an object whose views outlast --object-timeout is a failure line and leaves no folder; a
+// sheet seen edge-on in some views says so (it rendered empty views without a word).
+TEST(RenderBatch, FaceAndTimeBudgetsMakeFailureLinesAndEmptyViewsAWarning) {
+  const fs::path in = tmp_dir("budget-in"), out = tmp_dir("budget-out");
+  std::ofstream(in / "tetra.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  auto r = run_cli("render --quiet --views 0,1 --res 64 --max-faces 3 --input " + in.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 3) << r.output;  // every input failed
+  std::string failures = read_file(out / "failures.jsonl");
+  EXPECT_NE(failures.find("too many faces to render (4 > 3, --max-faces)"), std::string::npos) << failures;
+  fs::remove_all(out);
+  r = run_cli("render --quiet --views 0,1 --res 64 --object-timeout 1e-9 --input " + in.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 3) << r.output;
+  failures = read_file(out / "failures.jsonl");
+  EXPECT_NE(failures.find("longer than the time budget of 1e-09 s per object"), std::string::npos) << failures;
+  EXPECT_FALSE(fs::exists(out / "tetra.obj")) << "no folder for an object that ran out of time";
+  EXPECT_FALSE(fs::exists(out / "tetra.obj.partial"));
+  const fs::path flat_in = tmp_dir("budget-flat-in"), flat_out = tmp_dir("budget-flat-out");
+  std::ofstream(flat_in / "sheet.obj") << "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 0 1\nf 1 2 3\nf 1 3 4\n";  // y = 0: edge-on at elevation 0
+  r = run_cli("render --views all --res 64 --input " + flat_in.string() + " --out " + flat_out.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("views are empty (the object covers no pixel"), std::string::npos) << r.output;
+}
+
 TEST(RenderBatch, ObjectFolderNamesStaySafe) {
   EXPECT_EQ(object_folder_name("abc-123_x.glb"), "abc-123_x.glb");
   for (const std::string& uid : std::vector<std::string>{"../up", "a/b", "..", ".", std::string("nul\0x", 5), "x.partial", ""}) {
@@ -963,6 +987,40 @@ TEST(RenderFiles, PngReadsBackExactly) {
   EXPECT_FALSE(fs::exists(dir / "a.png.partial.png"));
 }
 
+
+// The pixel budget (issue 28): 16384 x 16384 is within the side limit but over 8192^2 pixels per
+// texture, and a real image over what is left of an object's budget is refused too, from its
+// header (PNG, JPEG, WebP) before decoding. Three such textures rendered in 139 s and 3.16 GB.
+TEST(RenderTexture, TexturesBeyondThePixelBudgetAreRefusedFromTheirHeader) {
+  auto be32 = [](uint32_t v) { return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)}; };
+  auto chunk = [&](const std::string& type, const std::string& data) {
+    const std::string body = type + data;
+    return be32(uint32_t(data.size())) + body + be32(uint32_t(crc32(0, reinterpret_cast<const Bytef*>(body.data()), uInt(body.size()))));
+  };
+  const std::string big = std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", be32(16384) + be32(16384) + std::string("\x08\x06\x00\x00\x00", 5)) +
+                          chunk("IEND", "");
+  DecodedImage image;
+  std::string error;
+  EXPECT_FALSE(decode_image(reinterpret_cast<const uint8_t*>(big.data()), big.size(), "png", image, error));
+  EXPECT_NE(error.find("16384 x 16384 pixels, more than the 67108864 left of the texture budget"), std::string::npos) << error;
+  const fs::path dir = tmp_dir("budget-textures");
+  const int w = 64, h = 48;
+  write_with_oiio(dir / "small.png", w, h, std::vector<uint8_t>(size_t(w) * h * 4, 200));
+  const std::string small = read_file(dir / "small.png");
+  error.clear();
+  EXPECT_TRUE(decode_image(reinterpret_cast<const uint8_t*>(small.data()), small.size(), "png", image, error, w * h)) << error;
+  EXPECT_FALSE(decode_image(reinterpret_cast<const uint8_t*>(small.data()), small.size(), "png", image, error, w * h - 1));
+  EXPECT_NE(error.find("64 x 48 pixels, more than the 3071 left"), std::string::npos) << error;
+  // Behind a quad, in a 2 GB address space: the view renders with the base colour and says why.
+  std::ofstream(dir / "tex.png", std::ios::binary) << big;
+  write_gltf(dir / "quad.gltf", "tex.png");
+  const fs::path out = tmp_dir("budget-textures-out");
+#if !defined(__SANITIZE_ADDRESS__)
+  const auto r = run_cli("render --views 0 --res 32 --input " + (dir / "quad.gltf").string() + " --out " + out.string(), "prlimit --as=2000000000 ");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("left of the texture budget"), std::string::npos) << r.output;
+#endif
+}
 
 // A texture whose header claims 20000 x 20000 pixels (1.6 GB decoded) is refused before any
 // pixel is allocated: a warning, the base colour.

@@ -225,10 +225,31 @@ std::vector<Eigen::Matrix4d> world_matrices(const json& nodes) {
   return world;
 }
 
+// Triangles mesh `m` stands for, at most: per primitive its index (else POSITION) count / 3
+// for triangle lists, the count itself for strips, fans and anything else.
+uint64_t mesh_faces_at_most(const GltfDocument& doc, const json& m) {
+  uint64_t faces = 0;
+  for (const auto& p : items(m, "primitives")) {
+    const json* counted = nullptr;
+    if (p.contains("indices")) counted = &doc.json["accessors"].at(json_number<size_t>(p["indices"], "primitive indices"));
+    else if (p.contains("attributes") && p["attributes"].contains("POSITION"))
+      counted = &doc.json["accessors"].at(json_number<size_t>(p["attributes"]["POSITION"], "POSITION accessor"));
+    if (!counted) continue;
+    const uint64_t count = json_number<uint64_t>(counted->at("count"), "accessor count");
+    const int mode = p.contains("mode") ? json_number<int>(p["mode"], "primitive mode") : 4;
+    faces += std::min<uint64_t>(mode == 4 ? count / 3 : count, uint64_t(1) << 40);  // no overflow: 2^40 is over any cap
+  }
+  return faces;
+}
+
 // EXT_mesh_gpu_instancing: one child node per instance, holding the mesh with the instance's
-// TRS (applied in the node's space, as the extension defines).
+// TRS (applied in the node's space, as the extension defines). Capped (docs/SECURITY.md): a
+// 1.3 KB file of 2^20 tetrahedron instances cost 30-81 s and 2.3 GB in every command, 64
+// instances of a 100k-face grid 6.4 M faces that render was still drawing after 240 s.
 void expand_instances(GltfDocument& doc) {
-  constexpr uint64_t kMaxInstances = 1 << 20;
+  constexpr uint64_t kMaxInstances = 1 << 16;       // in the whole file
+  constexpr uint64_t kMaxInstancedFaces = 1 << 22;  // faces of every instance together
+  uint64_t instances = 0, instanced_faces = 0;
   const size_t n = doc.json.value("nodes", json::array()).size();
   for (size_t i = 0; i < n; ++i) {
     json& node = doc.json["nodes"][i];
@@ -246,7 +267,15 @@ void expand_instances(GltfDocument& doc) {
                             std::to_string(e / (std::string(key) == "ROTATION" ? 4 : 3)) + " is not finite");
         count = std::max(count, trs[key].size() / (std::string(key) == "ROTATION" ? 4 : 3));
       }
-    if (count > kMaxInstances) throw MeshError("EXT_mesh_gpu_instancing: " + std::to_string(count) + " instances, more than 2^20");
+    instances += count;
+    if (instances > kMaxInstances)
+      throw MeshError("EXT_mesh_gpu_instancing: " + std::to_string(instances) + " instances in the file, more than 2^16");
+    const json& instanced = doc.json["meshes"].at(json_number<size_t>(node["mesh"], "node mesh"));
+    const uint64_t faces = std::min<uint64_t>(mesh_faces_at_most(doc, instanced), kMaxInstancedFaces + 1);  // count <= 2^16: no overflow
+    instanced_faces += uint64_t(count) * faces;
+    if (instanced_faces > kMaxInstancedFaces)
+      throw MeshError("EXT_mesh_gpu_instancing: the instances stand for " + std::to_string(instanced_faces) +
+                      " faces, more than 2^22");
     auto value = [&](const char* key, size_t k, int c, double fallback) {
       const auto& v = trs[key];
       const size_t width = std::string(key) == "ROTATION" ? 4 : 3;

@@ -5,9 +5,11 @@
 #include <cstddef>
 #include <cstdint>
 
-// Larger images are refused by every decoder (16384^2 RGBA is 1 GB; Objaverse's largest
-// textures are 8192^2): a hostile header cannot make a render allocate without bound.
+// Larger images are refused by every decoder, from their header, before any pixel is allocated
+// (three 819 KB PNGs of 16384^2 took 3.16 GB and 139 s for one 32-px view): at most 16384 on a
+// side and 8192^2 pixels (256 MiB of RGBA; Objaverse's largest textures are 8192^2).
 #define EDGEBENCH_MAX_IMAGE_SIDE 16384
+#define EDGEBENCH_MAX_IMAGE_PIXELS (size_t(8192) * 8192)
 
 extern "C" {
 // Decodes `size` bytes (format: the file extension, a hint) to 8-bit RGBA in a buffer the

@@ -40,9 +40,9 @@ extern "C" __attribute__((visibility("default"))) int edgebench_image_decode(con
   const OIIO::ImageSpec& spec = in->spec();
   const int channels = spec.nchannels;
   if (spec.width < 1 || spec.height < 1 || channels < 1 || spec.width > EDGEBENCH_MAX_IMAGE_SIDE ||
-      spec.height > EDGEBENCH_MAX_IMAGE_SIDE)
+      spec.height > EDGEBENCH_MAX_IMAGE_SIDE || size_t(spec.width) * size_t(spec.height) > EDGEBENCH_MAX_IMAGE_PIXELS)
     return fail(error, error_size, std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels: larger than " +
-                                       std::to_string(EDGEBENCH_MAX_IMAGE_SIDE) + " on a side");
+                                       std::to_string(EDGEBENCH_MAX_IMAGE_SIDE) + " on a side or 8192 x 8192 in all");
   std::vector<uint8_t> native(size_t(spec.width) * size_t(spec.height) * size_t(channels));
   if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, native.data())) return fail(error, error_size, in->geterror());
   const size_t texels = size_t(spec.width) * size_t(spec.height);

@@ -107,6 +107,12 @@ class ImagePool {
 };
 
 // A view is cropped when the object covers a pixel of the image's border.
+bool covers_no_pixel(const ViewImages& v) {
+  for (size_t i = 3; i < v.color.size(); i += 4)
+    if (v.color[i] > 0) return false;
+  return true;
+}
+
 bool touches_border(const ViewImages& v) {
   auto covered = [&](int x, int y) { return v.color[4 * (size_t(y) * size_t(v.width) + size_t(x)) + 3] > 0; };
   for (int x = 0; x < v.width; ++x)
@@ -140,7 +146,10 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
   ObjectResult r;
   std::string stage = "load";
   try {
+    const auto start = std::chrono::steady_clock::now();
     Mesh mesh = to_render_frame(loader.load(item.path));
+    if (mesh.face_count() > o.max_faces)
+      throw MeshError("too many faces to render (" + std::to_string(mesh.face_count()) + " > " + std::to_string(o.max_faces) + ", --max-faces)");
     stage = "scene";
     std::vector<std::string> warnings;
     const ObjectScene scene(std::move(mesh), &warnings);
@@ -151,17 +160,26 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
     const fs::path partial = folder.string() + ".partial";
     fs::remove_all(partial);
     fs::create_directories(partial);
-    std::atomic<int> cropped{0};
+    std::atomic<int> cropped{0}, empty{0};
+    std::atomic<bool> out_of_time{false};
     static ImagePool pool;
     tbb::parallel_for(size_t(0), cameras.size(), [&](size_t i) {
+      if (out_of_time || double(elapsed_ns(start)) * 1e-9 > o.object_time_budget_s) return void(out_of_time = true);
       std::unique_ptr<ViewImages> images = pool.take();
       scene.render(cameras[i].second, o.render, &times, *images);
       cropped += touches_border(*images) ? 1 : 0;
+      empty += covers_no_pixel(*images) ? 1 : 0;
       const auto t0 = std::chrono::steady_clock::now();
       write_view(partial.string(), cameras[i].first, cameras[i].second, *images, scene, o.render.preview, o.exr_half);
       times.encode_ns += elapsed_ns(t0);
       pool.give(std::move(images));
     });
+    if (out_of_time) {
+      stage = "render";
+      char text[160];
+      std::snprintf(text, sizeof text, "rendering took longer than the time budget of %g s per object (--object-timeout)", o.object_time_budget_s);
+      throw MeshError(text);
+    }
     fs::remove_all(folder);
     fs::rename(partial, folder);
     json views = json::array();
@@ -174,6 +192,9 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
                     cropped.load(), cameras.size(), kDefaultDistance);
       warnings.push_back(text);
     }
+    if (empty > 0)
+      warnings.push_back(std::to_string(empty.load()) + " of " + std::to_string(cameras.size()) +
+                         " views are empty (the object covers no pixel: seen edge-on, or too small or degenerate to cover one)");
     warnings = once_each(warnings);
     for (std::string& w : warnings) {
       w = printable_name(w);
@@ -187,6 +208,8 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
       r.sheet_tile = scene.render(c, {o.render.spp, true, o.render.seed});
     }
   } catch (const MeshError& e) {  // the input's fault: logged, the batch goes on
+    std::error_code ec;
+    fs::remove_all(folder.string() + ".partial", ec);
     r.failure_stage = stage;
     r.failure_reason = reason_without_path(e.what(), item.path);
   } catch (const std::bad_alloc&) {

@@ -18,6 +18,14 @@
 namespace edgebench::render {
 namespace {
 
+// Why a w x h image is not decoded under a budget of `max_pixels`; decode_image tells this
+// refusal (final: no other decoder is tried) by kOverBudget.
+constexpr const char* kOverBudget = " left of the texture budget";
+std::string pixels_refused(uint64_t w, uint64_t h, size_t max_pixels) {
+  return std::to_string(w) + " x " + std::to_string(h) + " pixels, more than the " + std::to_string(max_pixels) + kOverBudget +
+         " (8192 x 8192 per texture, twice that per object)";
+}
+
 struct SpngContext {
   spng_ctx* ctx;
   explicit SpngContext(int flags) : ctx(spng_ctx_new(flags)) {
@@ -28,7 +36,8 @@ struct SpngContext {
 
 }  // namespace
 
-bool decode_png(const uint8_t* bytes, size_t size, std::vector<uint8_t>& rgba, int& width, int& height, std::string& error) {
+bool decode_png(const uint8_t* bytes, size_t size, std::vector<uint8_t>& rgba, int& width, int& height, std::string& error,
+                size_t max_pixels) {
   SpngContext s(0);
   spng_set_image_limits(s.ctx, EDGEBENCH_MAX_IMAGE_SIDE, EDGEBENCH_MAX_IMAGE_SIDE);
   spng_set_chunk_limits(s.ctx, 1u << 26, 1u << 28);
@@ -37,6 +46,7 @@ bool decode_png(const uint8_t* bytes, size_t size, std::vector<uint8_t>& rgba, i
   int e = spng_set_png_buffer(s.ctx, bytes, size);
   if (!e) e = spng_get_ihdr(s.ctx, &ihdr);
   if (!e) e = spng_decoded_image_size(s.ctx, SPNG_FMT_RGBA8, &out_size);
+  if (!e && size_t(ihdr.width) * ihdr.height > max_pixels) return error = pixels_refused(ihdr.width, ihdr.height, max_pixels), false;
   if (!e) {
     rgba.resize(out_size);
     e = spng_decode_image(s.ctx, rgba.data(), out_size, SPNG_FMT_RGBA8, SPNG_DECODE_TRNS);
@@ -51,12 +61,16 @@ bool decode_png(const uint8_t* bytes, size_t size, std::vector<uint8_t>& rgba, i
 
 namespace {
 
-bool decode_jpeg(const uint8_t* bytes, size_t size, DecodedImage& out, std::string& error) {
+bool decode_jpeg(const uint8_t* bytes, size_t size, DecodedImage& out, std::string& error, size_t max_pixels) {
   tjhandle tj = tjInitDecompress();
   if (!tj) return error = "cannot start libjpeg-turbo", false;
   int w = 0, h = 0, subsampling = 0, colorspace = 0;
   bool ok = tjDecompressHeader3(tj, bytes, static_cast<unsigned long>(size), &w, &h, &subsampling, &colorspace) == 0 && w > 0 && h > 0 &&
             w <= EDGEBENCH_MAX_IMAGE_SIDE && h <= EDGEBENCH_MAX_IMAGE_SIDE;
+  if (ok && size_t(w) * size_t(h) > max_pixels) {
+    tjDestroy(tj);
+    return error = pixels_refused(uint64_t(w), uint64_t(h), max_pixels), false;
+  }
   if (ok) {
     out.rgba.resize(size_t(w) * size_t(h) * 4);
     // Default flags: accurate integer DCT and smooth chroma upsampling, libjpeg's own defaults
@@ -70,23 +84,31 @@ bool decode_jpeg(const uint8_t* bytes, size_t size, DecodedImage& out, std::stri
 }
 
 // libwebp directly: OpenImageIO's WebP reader premultiplies alpha, and textures are straight.
-bool decode_webp(const uint8_t* bytes, size_t size, DecodedImage& out, std::string& error) {
+bool decode_webp(const uint8_t* bytes, size_t size, DecodedImage& out, std::string& error, size_t max_pixels) {
   int w = 0, h = 0;
   if (!WebPGetInfo(bytes, size, &w, &h) || w < 1 || h < 1 || w > EDGEBENCH_MAX_IMAGE_SIDE || h > EDGEBENCH_MAX_IMAGE_SIDE)
     return error = "not a WebP image of at most " + std::to_string(EDGEBENCH_MAX_IMAGE_SIDE) + " pixels on a side", false;
+  if (size_t(w) * size_t(h) > max_pixels) return error = pixels_refused(uint64_t(w), uint64_t(h), max_pixels), false;
   out.rgba.resize(size_t(w) * size_t(h) * 4);
   if (!WebPDecodeRGBAInto(bytes, size, out.rgba.data(), out.rgba.size(), w * 4)) return error = "WebP data does not decode", false;
   out.width = w, out.height = h;
   return true;
 }
 
-bool decode_with_module(const uint8_t* bytes, size_t size, const std::string& format, DecodedImage& out, std::string& error) {
+bool decode_with_module(const uint8_t* bytes, size_t size, const std::string& format, DecodedImage& out, std::string& error,
+                        size_t max_pixels) {
   const char* why = nullptr;
   const ImageModule* m = image_module(&why);
   if (!m) return error = why, false;
   uint8_t* rgba = nullptr;
   char text[512] = {0};
   if (m->decode(bytes, size, format.c_str(), &rgba, &out.width, &out.height, text, sizeof text) != 0) return error = text, false;
+  // The module refuses more than EDGEBENCH_MAX_IMAGE_PIXELS from the header; the object's
+  // budget is known here only after decoding (at most one such image over it at a time).
+  if (size_t(out.width) * size_t(out.height) > max_pixels) {
+    m->release(rgba);
+    return error = pixels_refused(uint64_t(out.width), uint64_t(out.height), max_pixels), false;
+  }
   out.rgba.assign(rgba, rgba + size_t(out.width) * size_t(out.height) * 4);
   m->release(rgba);
   return true;
@@ -156,17 +178,21 @@ const ImageModule* image_module(const char** error) {
   return &module;
 }
 
-bool decode_image(const uint8_t* bytes, size_t size, const std::string& format, DecodedImage& out, std::string& error) {
+bool decode_image(const uint8_t* bytes, size_t size, const std::string& format, DecodedImage& out, std::string& error,
+                  size_t max_pixels) {
+  max_pixels = std::min(max_pixels, EDGEBENCH_MAX_IMAGE_PIXELS);
   static const uint8_t kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   static const uint8_t kJpeg[3] = {0xFF, 0xD8, 0xFF};
   std::string fast_error;
   // The file's own signature decides, not its name; the module gets whatever the fast paths
   // refuse (CMYK JPEG, say), so it has the last word.
-  if (size >= 8 && std::memcmp(bytes, kPng, 8) == 0 && decode_png(bytes, size, out.rgba, out.width, out.height, fast_error)) return true;
-  if (size >= 3 && std::memcmp(bytes, kJpeg, 3) == 0 && decode_jpeg(bytes, size, out, fast_error)) return true;
+  if (size >= 8 && std::memcmp(bytes, kPng, 8) == 0 && decode_png(bytes, size, out.rgba, out.width, out.height, fast_error, max_pixels))
+    return true;
+  if (size >= 3 && std::memcmp(bytes, kJpeg, 3) == 0 && decode_jpeg(bytes, size, out, fast_error, max_pixels)) return true;
   if (size >= 12 && std::memcmp(bytes, "RIFF", 4) == 0 && std::memcmp(bytes + 8, "WEBP", 4) == 0)
-    return decode_webp(bytes, size, out, error);  // EXT_texture_webp
-  if (decode_with_module(bytes, size, format, out, error)) return true;
+    return decode_webp(bytes, size, out, error, max_pixels);  // EXT_texture_webp
+  if (fast_error.find(kOverBudget) != std::string::npos) return error = fast_error, false;  // not the module's to retry
+  if (decode_with_module(bytes, size, format, out, error, max_pixels)) return true;
   if (!fast_error.empty()) error = fast_error + "; " + error;
   return false;
 }
@@ -177,13 +203,15 @@ TextureSet::TextureSet(const Mesh& mesh, std::vector<std::string>* warnings) {
   };
   std::vector<int> embedded(mesh.images.size(), -2);  // decoded index, -2: not yet tried, -1: unreadable
   std::vector<std::pair<std::string, int>> files;    // texture file -> decoded index (-1: unreadable)
+  size_t budget = kTexturePixelsPerObject;
   auto decode = [&](const uint8_t* bytes, size_t size, const std::string& format, const std::string& name) {
     DecodedImage image;
     std::string error;
-    if (!decode_image(bytes, size, format, image, error)) {
+    if (!decode_image(bytes, size, format, image, error, budget)) {
       warn("texture '" + name + "' cannot be read (" + (error.empty() ? "unknown error" : error) + "); base colour used");
       return -1;
     }
+    budget -= size_t(image.width) * size_t(image.height);
     images_.push_back(std::move(image));
     return int(images_.size()) - 1;
   };

@@ -9,6 +9,8 @@
 // Cost: decoding is O(texels) once per object; a lookup is four texel reads and one table
 // look-up per channel, no allocation.
 #pragma once
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,11 +27,18 @@ struct DecodedImage {
 // Decodes a PNG held in memory to 8-bit RGBA with libspng (palette, grey, 16-bit and tRNS
 // expanded; no gamma applied). Returns false and sets `error` when the bytes are not a readable
 // PNG (a bad CRC included).
-bool decode_png(const uint8_t* bytes, size_t size, std::vector<uint8_t>& rgba, int& width, int& height, std::string& error);
+bool decode_png(const uint8_t* bytes, size_t size, std::vector<uint8_t>& rgba, int& width, int& height, std::string& error,
+                size_t max_pixels = SIZE_MAX);
 
 // Decodes an encoded image; `format` is the file extension (a hint for the module). Returns
-// false and sets `error` when no decoder can read it.
-bool decode_image(const uint8_t* bytes, size_t size, const std::string& format, DecodedImage& out, std::string& error);
+// false and sets `error` when no decoder can read it, or when it has more than `max_pixels`
+// (and EDGEBENCH_MAX_IMAGE_PIXELS) pixels: refused from the header, before decoding.
+bool decode_image(const uint8_t* bytes, size_t size, const std::string& format, DecodedImage& out, std::string& error,
+                  size_t max_pixels = SIZE_MAX);
+
+// Pixels all textures of one object may decode to together (512 MiB of RGBA): N hostile
+// textures cannot take N GiB of a shared node. A texture beyond it is dropped with a warning.
+constexpr size_t kTexturePixelsPerObject = size_t(2) * 8192 * 8192;
 
 class TextureSet {
  public:

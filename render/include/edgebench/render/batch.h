@@ -25,6 +25,11 @@ struct RenderBatchOptions {
   std::string contact_sheet;              // PNG path: one preview tile per object
   int sheet_resolution = 256;
   IsolationOptions isolation;             // loading in helper processes (the CLI turns it on)
+  // Budgets per object (a small file can stand for millions of faces): more faces is a failure
+  // line before any view, and views not begun when the time is up are not rendered (the
+  // object is a failure line; its folder is not written).
+  size_t max_faces = 2'000'000;
+  double object_time_budget_s = 600;
 };
 
 struct RenderBatchSummary {
