@@ -60,6 +60,7 @@ void add_report(CLI::App& app) {
   struct Table1Args {
     Table1Options options;
     size_t max_faces = 4000;
+    bool follow_symlinks = false;
   };
   auto t = std::make_shared<Table1Args>();
   auto* table1 = report->add_subcommand("table1", "The paper's Table 1 measured on your meshes (table1.md, table1.json, index.html)");
@@ -69,12 +70,15 @@ void add_report(CLI::App& app) {
   table1->add_option("--max-faces", t->max_faces, "skip meshes with more faces after cleaning")->capture_default_str();
   table1->add_option("--timing-seconds", t->options.timing_seconds, "minimum timed time per tokenizer")->capture_default_str();
   table1->add_option("--threads", t->options.threads, "loading threads (0 = all)");
+  table1->add_flag("--follow-symlinks", t->follow_symlinks, "read symlinks in the input folder that lead out of it (refused by default)");
   table1->callback([t] {
     CorpusOptions corpus_options;
     corpus_options.loader = &isolated_loader();
     corpus_options.max_faces = t->max_faces;
     corpus_options.threads = t->options.threads;
-    const Corpus corpus = load_corpus(collect_mesh_files({t->options.input}), corpus_options);
+    std::vector<SkippedInput> refused;
+    Corpus corpus = load_corpus(collect_mesh_files({t->options.input}, &refused, t->follow_symlinks), corpus_options);
+    corpus.skipped.insert(corpus.skipped.end(), refused.begin(), refused.end());
     write_table1(corpus, t->options);
     std::ifstream md(t->options.out_dir + "/table1.md");
     std::printf("%s", std::string(std::istreambuf_iterator<char>(md), {}).c_str());

@@ -17,6 +17,7 @@ void add_stats(CLI::App& app) {
     std::vector<std::string> inputs;
     std::string json;
     size_t min_faces = 1, max_faces = 4000;
+    bool follow_symlinks = false;
     int bins = token::kDefaultBins, threads = 0;
     double bound = 0.95, timing = 0.25;
   };
@@ -25,6 +26,7 @@ void add_stats(CLI::App& app) {
   add_tokenizers_option(cmd, args->kinds);
   cmd->add_option("--input", args->inputs, "mesh files and folders (searched recursively)")->required();
   cmd->add_option("--json", args->json, "write the statistics as JSON");
+  cmd->add_flag("--follow-symlinks", args->follow_symlinks, "read symlinks in an input folder that lead out of it (refused by default)");
   cmd->add_option("--min-faces", args->min_faces, "skip meshes with fewer faces after cleaning")->capture_default_str();
   cmd->add_option("--max-faces", args->max_faces, "skip meshes with more faces after cleaning")->capture_default_str();
   cmd->add_option("--bins", args->bins, "quantization bins")->capture_default_str()->check(CLI::Range(2, token::kMaxBins));
@@ -33,10 +35,12 @@ void add_stats(CLI::App& app) {
   cmd->add_option("--timing-seconds", args->timing, "minimum time per tokenizer's timed passes")->capture_default_str();
   cmd->callback([args] {
     const std::vector<TokenizerKind>& kinds = args->kinds;
-    const auto files = collect_mesh_files(args->inputs);
+    std::vector<SkippedInput> refused;
+    const auto files = collect_mesh_files(args->inputs, &refused, args->follow_symlinks);
     std::fprintf(stderr, "edgebench stats: loading %zu files...\n", files.size());
     CorpusOptions options{{args->bound, args->bins}, args->min_faces, args->max_faces, args->threads, &isolated_loader()};
-    const Corpus corpus = load_corpus(files, options);
+    Corpus corpus = load_corpus(files, options);
+    corpus.skipped.insert(corpus.skipped.end(), refused.begin(), refused.end());  // after the loaded inputs' skips
 
     std::vector<TokenizerStats> stats;
     for (TokenizerKind k : kinds) {
@@ -49,7 +53,7 @@ void add_stats(CLI::App& app) {
       std::string r = s.reason.substr(0, s.reason.find(" ("));
       ++reasons[r.substr(0, r.find(':'))];
     }
-    std::printf("inputs: %zu files, %zu meshes tokenized, %zu skipped\n", files.size(), corpus.meshes.size(),
+    std::printf("inputs: %zu files, %zu meshes tokenized, %zu skipped\n", files.size() + refused.size(), corpus.meshes.size(),
                 corpus.skipped.size());
     for (const auto& [reason, count] : reasons) std::printf("  skipped %4zu: %s\n", count, reason.c_str());
     const InputQuality quality = input_quality(corpus);
@@ -59,7 +63,7 @@ void add_stats(CLI::App& app) {
 
     if (args->json.empty()) return;
     nlohmann::json j;
-    j["inputs"] = files.size();
+    j["inputs"] = files.size() + refused.size();
     j["meshes"] = corpus.meshes.size();
     j["preparation"] = {{"bound", args->bound}, {"bins", args->bins}, {"min_faces", args->min_faces},
                         {"max_faces", args->max_faces}};

@@ -85,6 +85,41 @@ TEST(Cli, UsageErrorsExitTwoAndAnEmptyInputIsAnError) {
   }
 }
 
+// stats, report table1 and eval apply prep's symlink rule: a file of the input folder that is a
+// symlink leading out of it is refused with the reason (strace showed /etc/passwd read through
+// p.obj), unless --follow-symlinks.
+TEST(Cli, EveryCommandThatReadsAFolderRefusesSymlinksLeavingIt) {
+  const std::string in = tmp("symlink-in"), outside = tmp("symlink-outside");
+  fs::remove_all(in), fs::remove_all(outside);
+  fs::create_directories(in), fs::create_directories(outside);
+  write_obj(in + "/a.obj", testing::unit_cube());
+  write_obj(outside + "/b.obj", testing::unit_cube());
+  fs::create_symlink(outside + "/b.obj", in + "/p.obj");
+  CliRun r = run("stats --tokenizers edgerunner --input " + in);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("inputs: 2 files, 1 meshes tokenized, 1 skipped"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("a symlink leading out of the input folder"), std::string::npos) << r.output;
+  r = run("stats --tokenizers edgerunner --follow-symlinks --input " + in);
+  EXPECT_NE(r.output.find("inputs: 2 files, 2 meshes tokenized, 0 skipped"), std::string::npos) << r.output;
+  r = run("report table1 --tokenizers edgerunner --input " + in + " --out " + tmp("symlink-table1"));
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(read_json(tmp("symlink-table1") + "/table1.json").dump().find("\"skipped\":1"), std::string::npos);
+  const std::string refs = tmp("symlink-refs"), out = tmp("symlink-eval");
+  fs::remove_all(refs), fs::remove_all(out);
+  fs::create_directories(refs);
+  write_obj(refs + "/a.obj", testing::unit_cube());
+  write_obj(refs + "/p.obj", testing::unit_cube());
+  r = run("eval --pred " + in + " --ref " + refs + " --out " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  std::ifstream rows(out + "/per_sample.jsonl");
+  bool refused = false;
+  for (std::string line; std::getline(rows, line);) {
+    const auto row = nlohmann::json::parse(line);
+    if (row.at("uid") == "p") refused = row.at("status") == "failed" && row.at("reason").get<std::string>().find("a symlink leading out") != std::string::npos;
+  }
+  EXPECT_TRUE(refused) << "p.obj's row is a failure naming the symlink";
+}
+
 TEST(Cli, TokenizeMetoCubeGivesTheSpecVector) {
   const std::string out = tmp("cube_meto.json");
   const CliRun r = run("tokenize --tokenizer meto " + cube_obj() + " --out " + out);

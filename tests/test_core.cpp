@@ -10,8 +10,10 @@
 #include "edgebench/load/load.h"
 #include "edgebench/core/npy.h"
 #include "edgebench/core/quantize.h"
+#include "edgebench/core/text_file.h"
 #include "edgebench/load/write.h"
 #include "edgebench/tokenizer/tokenizer.h"
+#include "cli_runner.h"
 #include "test_meshes.h"
 
 namespace edgebench {
@@ -69,6 +71,22 @@ void expect_hierarchy_applied(const Mesh& m) {
 // glTF extensions edgebench converts (gltf_plain.cpp) load whether declared used or required;
 // a required extension it cannot read is refused by name, never read as wrong geometry
 // (issue 15; tests/test_gltf_variants.cpp has the files the tools write).
+// A full disk reads as one (/dev/full: every write is ENOSPC), naming the file: libstdc++'s
+// copy_file said "Input/output error" when merge copied a shard onto a full tmpfs.
+TEST(TextFile, AFullDiskIsSaidSoNamingTheFile) {
+  const std::string from = testing::process_scratch("full-disk") + "/from.bin";
+  write_file_atomically(from, std::string(3 << 20, 'x'));
+  EXPECT_EQ(read_whole_file(from).size(), size_t(3) << 20);
+  try {
+    copy_file_exactly(from, "/dev/full");
+    ADD_FAILURE() << "copied onto /dev/full";
+  } catch (const MeshError& e) {
+    EXPECT_STREQ(e.what(), "/dev/full: cannot write: No space left on device");
+  }
+  copy_file_exactly(from, from + ".copy");
+  EXPECT_EQ(read_whole_file(from + ".copy"), read_whole_file(from));
+}
+
 TEST(Load, GltfRequiredExtensionsAreReadOrRefusedByName) {
   const std::string triangle = R"("scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
       "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],

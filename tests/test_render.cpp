@@ -480,7 +480,7 @@ TEST(RenderBatch, OutputsAreIdenticalForOneAndTwoThreads) {
     ASSERT_EQ(r.code, 0) << r.output;
     runs[threads - 1] = folder_contents(out);
   }
-  EXPECT_EQ(runs[0].size(), 2u * (3 * 4) + 3);  // 2 objects x 3 views x 4 files, index, failures, sheet
+  EXPECT_EQ(runs[0].size(), 2u * (3 * 4) + 4);  // 2 objects x 3 views x 4 files, index, failures, sheet, render's marker
   EXPECT_TRUE(runs[0] == runs[1]);
 }
 
@@ -516,7 +516,8 @@ TEST(RenderBatch, AWriteErrorStopsTheRunAndLeavesNoHalfObject) {
       run_cli("render --quiet --views 0,1 --res 256 --input " + in.string() + " --out " + out.string(), "ulimit -f 2; exec ");
   EXPECT_EQ(code, 1) << output;
   EXPECT_NE(output.find("cannot write"), std::string::npos) << output;
-  for (const auto& e : fs::directory_iterator(out)) ADD_FAILURE() << "left behind: " << e.path();
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().filename() != ".edgebench-render") ADD_FAILURE() << "left behind: " << e.path();  // the marker: the folder is render's
 }
 
 // Budgets per object (issue 28): more faces than --max-faces is a failure line before any view;
@@ -541,6 +542,32 @@ TEST(RenderBatch, FaceAndTimeBudgetsMakeFailureLinesAndEmptyViewsAWarning) {
   r = run_cli("render --views all --res 64 --input " + flat_in.string() + " --out " + flat_out.string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("views are empty (the object covers no pixel"), std::string::npos) << r.output;
+}
+
+// The ownership rule (issue 28): render writes into an empty folder or its own output; a prep
+// output or a folder of unrelated files is refused with what is there, and left as it was.
+TEST(RenderBatch, RefusesAFolderThatIsNotARenderOutput) {
+  const fs::path in = tmp_dir("own-in"), prep = tmp_dir("own-prep"), other = tmp_dir("own-other"), mine = tmp_dir("own-mine");
+  std::ofstream(in / "tetra.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  ASSERT_EQ(run_cli("prep --quiet --points 16 --input " + in.string() + " --out " + prep.string()).code, 0);
+  const std::string index = read_file(prep / "index.json"), failures = read_file(prep / "failures.jsonl");
+  auto r = run_cli("render --quiet --views 0 --res 32 --input " + in.string() + " --out " + prep.string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("not empty and not a render output"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("it holds a prep run"), std::string::npos) << r.output;
+  EXPECT_EQ(read_file(prep / "index.json"), index);
+  EXPECT_EQ(read_file(prep / "failures.jsonl"), failures);
+  EXPECT_EQ(run_cli("verify " + prep.string()).code, 0);
+  std::ofstream(other / "notes.txt") << "mine\n";
+  r = run_cli("render --quiet --views 0 --res 32 --input " + in.string() + " --out " + other.string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("(notes.txt)"), std::string::npos) << r.output;
+  for (int run = 0; run < 2; ++run) {  // its own output, again and again
+    r = run_cli("render --quiet --views 0 --res 32 --input " + in.string() + " --out " + mine.string());
+    EXPECT_EQ(r.code, 0) << r.output;
+  }
+  fs::remove(mine / ".edgebench-render");  // a render of an earlier version: no marker, its index.json
+  EXPECT_EQ(run_cli("render --quiet --views 0 --res 32 --resume --input " + in.string() + " --out " + mine.string()).code, 0);
 }
 
 TEST(RenderBatch, ObjectFolderNamesStaySafe) {

@@ -10,19 +10,22 @@
 namespace edgebench {
 namespace fs = std::filesystem;
 
+// One lstat per file; a resolve only for the (rare) symlinks.
+std::string symlink_refusal(const std::string& folder, const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_symlink(path, ec)) return "";
+  const fs::path inside = fs::weakly_canonical(folder, ec);
+  const fs::path target = fs::weakly_canonical(path, ec);
+  const fs::path rel = target.lexically_relative(inside);
+  if (ec || rel.empty() || *rel.begin() == "..")
+    return "a symlink leading out of the input folder (to " + target.string() + "); --follow-symlinks allows it";
+  return "";
+}
+
 namespace {
 
-// One lstat per file; a resolve only for the (rare) symlinks.
 void refuse_symlinks_leaving(const fs::path& root, std::vector<InputItem>& items) {
-  std::error_code ec;
-  const fs::path inside = fs::weakly_canonical(root, ec);
-  for (InputItem& item : items) {
-    if (!fs::is_symlink(item.path, ec)) continue;
-    const fs::path target = fs::weakly_canonical(item.path, ec);
-    const fs::path rel = target.lexically_relative(inside);
-    if (ec || rel.empty() || *rel.begin() == "..")
-      item.refusal = "a symlink leading out of the input folder (to " + target.string() + "); --follow-symlinks allows it";
-  }
+  for (InputItem& item : items) item.refusal = symlink_refusal(root.string(), item.path);
 }
 
 std::vector<InputItem> scan_folder(const fs::path& root) {

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 
+#include "edgebench/batch/inputs.h"
 #include "edgebench/core/clean.h"
 #include "edgebench/load/load.h"
 #include "edgebench/core/outside_visibility.h"
@@ -56,6 +57,13 @@ struct Prediction {
   std::string truncation;                  // non-empty: only a prefix was decodable (--partial)
 };
 
+// A file of an input folder that is a symlink leading out of it is a failed row, as prep,
+// render and stats refuse it (symlink_refusal).
+void refuse_symlink_out(const fs::path& p, bool follow_symlinks) {
+  if (follow_symlinks) return;
+  if (const std::string why = symlink_refusal(p.parent_path().string(), p.string()); !why.empty()) throw MeshError(p.string() + ": " + why);
+}
+
 Mesh load_with(const MeshLoader* loader, const fs::path& p) {
   const LoadOptions load{.keep_attributes = false};
   return loader ? loader->load(p.string(), load) : load_mesh(p.string(), load);
@@ -79,6 +87,7 @@ Truncation truncation_of(const Tokens& tokens, const DecodeResult& d) {
 }
 
 Prediction load_prediction(const fs::path& p, const EvalOptions& o) {
+  refuse_symlink_out(p, o.follow_symlinks);
   Prediction out;
   if (!is_token_file(p)) {
     out.mesh = load_with(o.loader, p);
@@ -137,6 +146,7 @@ json score(const std::string& uid, const fs::path& pred_path, const fs::path& re
   json r = {{"uid", uid}, {"pred", pred_path.string()}, {"ref", ref_path.string()}};
   Mesh ref;
   try {
+    refuse_symlink_out(ref_path, o.follow_symlinks);
     ref = load_with(o.loader, ref_path);
     clean_mesh(ref);
   } catch (const std::exception& e) {

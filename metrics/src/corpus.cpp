@@ -14,20 +14,24 @@
 namespace edgebench {
 namespace fs = std::filesystem;
 
-std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inputs) {
+std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inputs, std::vector<SkippedInput>* refused,
+                                            bool follow_symlinks) {
   std::vector<std::string> files;
   for (const std::string& input : inputs) {
     std::error_code ec;
     if (fs::is_directory(input, ec)) {
-      const auto found = list_mesh_files(input);
-      files.insert(files.end(), found.begin(), found.end());
+      for (std::string& path : list_mesh_files(input)) {
+        std::string why = refused && !follow_symlinks ? symlink_refusal(input, path) : "";
+        if (why.empty()) files.push_back(std::move(path));
+        else refused->push_back({std::move(path), std::move(why)});
+      }
     } else if (fs::exists(input, ec)) {
       files.push_back(input);
     } else {
       throw MeshError(input + ": no such file or directory");
     }
   }
-  if (files.empty()) {
+  if (files.empty() && (!refused || refused->empty())) {
     std::string named;
     for (const std::string& input : inputs) named += (named.empty() ? "" : ", ") + input;
     throw MeshError(named + ": no mesh file (nothing to do)");

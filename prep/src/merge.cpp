@@ -11,6 +11,7 @@
 
 #include "edgebench/batch/output_lock.h"
 #include "edgebench/batch/path_text.h"
+#include "edgebench/core/text_file.h"
 #include "edgebench/prep/pipeline.h"
 #include "edgebench/prep/shard.h"
 #include "duplicates.h"
@@ -69,7 +70,7 @@ void place_shard(const fs::path& part, const JournalEntry& e, const fs::path& to
   if (dropped_keys.empty()) {
     std::error_code ec;
     fs::create_hard_link(part / e.shard, to, ec);
-    if (ec) fs::copy_file(part / e.shard, to, fs::copy_options::overwrite_existing);
+    if (ec) copy_file_exactly((part / e.shard).string(), to.string());  // another filesystem: copied
   } else {
     ShardWriter w(to.string());
     for (const ShardMember& mem : read_shard((part / e.shard).string()))

@@ -65,6 +65,18 @@ class EdgeRunnerLogitsProcessor:
         return out
 
 
+def _shard_in(folder, name):
+    """`folder`/`name` for a shard index.json lists: a plain file name that stays inside the folder
+    (an index.json naming ../x, /etc/passwd or a symlink leading out is not followed)."""
+    if not isinstance(name, str) or not name or name in (".", "..") or "/" in name or "\\" in name or "\0" in name:
+        raise ValueError(f"{folder}/index.json names the shard {name!r}, not a file name in that folder")
+    path = os.path.join(folder, name)
+    inside = os.path.realpath(folder)
+    if os.path.commonpath([inside, os.path.realpath(path)]) != inside:
+        raise ValueError(f"{path}: a symlink leading out of {folder} (refused)")
+    return path
+
+
 def _shard_paths(source):
     """The shard files of `source`: a folder's index.json list, or the given paths/glob, checked
     against the index.json beside them (a stray shard-*.tar must not join a training set)."""
@@ -73,7 +85,8 @@ def _shard_paths(source):
         if not os.path.exists(index_path):
             raise ValueError(f"{source}: no index.json (not a finished prep or merge output; resume the run)")
         with open(index_path) as f:
-            return [os.path.join(source, s["name"]) for s in json.load(f)["shards"]]
+            names = [s["name"] for s in json.load(f)["shards"]]
+        return [_shard_in(source, name) for name in names]
     if isinstance(source, (str, os.PathLike)):
         paths = sorted(glob.glob(os.fspath(source)))
         if not paths:

@@ -140,6 +140,35 @@ std::vector<std::string> once_each(const std::vector<std::string>& warnings) {
   return out;
 }
 
+// What marks a folder as render's own (written when a render first takes the folder).
+constexpr const char* kRenderMarker = ".edgebench-render";
+
+// The ownership rule of every command that writes a folder: render writes into an empty or new
+// folder, or one a render made (its marker, or the index.json of a render before markers);
+// anything else is refused, naming what is there, so a prep output or unrelated files are
+// never overwritten (render --out on a prep folder replaced its index.json and failures.jsonl).
+void claim_render_folder(const fs::path& out) {
+  if (fs::exists(out / kRenderMarker)) return;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().filename() != OutputLock::kFileName) names.push_back(e.path().filename().string());
+  bool earlier_render = false;
+  if (fs::is_regular_file(out / "index.json")) {
+    const json index = json::parse(read_whole_file((out / "index.json").string()), nullptr, false);
+    earlier_render = index.is_object() && index.contains("objects") && index.contains("options") && !index.contains("shards");
+  }
+  if (!names.empty() && !earlier_render) {
+    std::sort(names.begin(), names.end());
+    std::string listed;
+    for (size_t i = 0; i < names.size() && i < 5; ++i) listed += (i ? ", " : "") + printable_name(names[i]);
+    if (names.size() > 5) listed += ", ... (" + std::to_string(names.size()) + " entries)";
+    const bool prep = fs::exists(out / "run.json") || fs::exists(out / "journal.jsonl");
+    throw MeshError(out.string() + ": not empty and not a render output (" + listed + ")" + (prep ? ": it holds a prep run" : "") +
+                    "; give render an empty or new folder");
+  }
+  write_file_atomically((out / kRenderMarker).string(), "{\"written_by\": \"edgebench render\"}\n");
+}
+
 // Renders one object into `folder`.partial and renames it into place.
 ObjectResult render_object(const InputItem& item, const fs::path& folder, const std::vector<std::pair<int, Camera>>& fixed,
                            const RenderBatchOptions& o, const MeshLoader& loader, RenderTimes& times) {
@@ -250,6 +279,7 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   make_view_cameras(o.views, "", o.layout);  // checks the layout options before any work
   const fs::path out(o.out);
   const OutputLock lock(o.out, "render");  // creates the folder; a second render into it is refused
+  claim_render_folder(out);
 
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));

@@ -273,6 +273,26 @@ def test_read_shards_takes_the_index_and_refuses_stray_shards():
         list(eb.read_shards(str(out / "nothing-*.tar")))
 
 
+def test_read_shards_opens_only_files_of_the_folder_its_index_names():
+    out, inputs = TMP / "shard_names", TMP / "shard_names_in"
+    subprocess.run(["rm", "-rf", str(out)], check=True)
+    inputs.mkdir(parents=True, exist_ok=True)
+    (inputs / "m.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\n")
+    subprocess.run([CLI, "prep", "--quiet", "--input", str(inputs), "--out", str(out), "--points", "16"], check=True)
+    index = json.loads((out / "index.json").read_text())
+    secret = TMP / "outside.tar"
+    secret.write_bytes((out / "shard-000000.tar").read_bytes())
+    for name, why in [("../outside.tar", "not a file name"), (str(secret), "not a file name"), ("link.tar", "leading out")]:
+        if name == "link.tar":
+            (out / "link.tar").unlink(missing_ok=True)
+            (out / "link.tar").symlink_to(secret)
+        (out / "index.json").write_text(json.dumps(dict(index, shards=[dict(index["shards"][0], name=name)])))
+        with pytest.raises(ValueError, match=why):
+            list(eb.read_shards(str(out)))
+    (out / "index.json").write_text(json.dumps(index))
+    assert len(list(eb.read_shards(str(out)))) == 1
+
+
 def test_load_mesh_survives_an_importer_crash():
     path = TMP / "crash_me.obj"
     TMP.mkdir(parents=True, exist_ok=True)

@@ -6,6 +6,12 @@
 
 namespace edgebench {
 
+// The one symlink rule of every command that reads a folder (prep, render, stats, table1, eval):
+// why `path`, found below `folder`, is not read ("a symlink leading out of the input folder
+// ..."), or "" when it is a plain file or a symlink that stays inside. Cost: one lstat, and a
+// path resolution for a symlink.
+std::string symlink_refusal(const std::string& folder, const std::string& path);
+
 // Every file below `folder` that is_mesh_file_for_scan (load.h) accepts, sorted by path.
 std::vector<std::string> list_mesh_files(const std::string& folder);
 

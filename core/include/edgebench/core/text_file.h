@@ -13,6 +13,11 @@ std::string read_whole_file(const std::string& path);
 // MeshError naming the file when the write fails (disk full, file-size limit).
 void write_file_atomically(const std::string& path, std::string_view bytes);
 
+// Copies the file `from` to `to` (created or truncated) with read/write: a full disk or a
+// file-size limit is MeshError("<to>: cannot write: No space left on device"). Cost: one pass
+// over the bytes in 1 MiB blocks.
+void copy_file_exactly(const std::string& from, const std::string& to);
+
 // The extension in lower case, with its dot: ".obj" for "a/B.OBJ" ("" for none).
 std::string lower_extension(const std::string& path);
 

@@ -21,6 +21,7 @@ struct EvalOptions {
   std::string align = "none";  // none: the preset's published rule; bbox: the prediction's box onto the reference's first
   bool partial = false;        // score unfinished token predictions (no EOS, or cut inside a face) on their valid prefix
   const MeshLoader* loader = nullptr;  // null: load in this process; the CLI passes helper processes
+  bool follow_symlinks = false;        // read symlinks in --pred / --ref that lead out of them (refused by default)
 };
 
 struct EvalSummary {

@@ -8,10 +8,6 @@
 
 namespace edgebench {
 
-// Expands directories (recursively, files assimp can read, sorted by path) and keeps files
-// as given. Throws MeshError for an input that does not exist, or when no file is found.
-std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inputs);
-
 struct CorpusOptions {
   PrepareOptions prepare;
   size_t min_faces = 1;     // after cleaning and quantization
@@ -30,9 +26,17 @@ struct SkippedInput {
   std::string reason;
 };
 
+// Expands directories (recursively, files assimp can read, sorted by path) and keeps files
+// as given. With `refused`, a file below a folder that is a symlink leading out of it goes
+// there instead (symlink_refusal, batch/inputs.h: the rule of every command that reads a
+// folder), unless follow_symlinks. Throws MeshError for an input that does not exist, or when
+// no file is found.
+std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inputs, std::vector<SkippedInput>* refused = nullptr,
+                                            bool follow_symlinks = false);
+
 struct Corpus {
   std::vector<CorpusMesh> meshes;      // in input order
-  std::vector<SkippedInput> skipped;   // in input order; meshes + skipped = inputs
+  std::vector<SkippedInput> skipped;   // in input order (the CLI appends refused symlinks); meshes + skipped = inputs
 };
 
 // Loads and prepares every file (SPEC 1). A file that fails, or falls outside the face range,
