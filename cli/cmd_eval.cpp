@@ -37,6 +37,8 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--squared", o->squared, "custom preset: squared L2 in the Chamfer terms (true/false)");
   cmd->add_option("--align", o->align, "none: the preset's published rule; bbox: map each prediction's bounding box onto "
                   "the reference's first (scale and offset no longer count)")->capture_default_str();
+  cmd->add_option("--max-faces", o->max_faces, "predictions and references with more faces are failed rows, not scored")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_flag("--follow-symlinks", o->follow_symlinks, "read symlinks in --pred and --ref that lead out of them (refused by default)");
   cmd->add_flag("--partial", o->partial, "score unfinished token predictions (no EOS, or cut inside a face) on the faces "
                 "before the cut; the summary reports them apart (metrics_truncated)");

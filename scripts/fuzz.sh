@@ -3,12 +3,12 @@
 # for SECONDS each, starting from seed corpora made from generated files and the development
 # corpus (.cache/fuzz/TARGET, git-ignored). A crash leaves its input in .cache/fuzz/crashes/.
 # Usage: scripts/fuzz.sh TARGET|all SECONDS   (FUZZ_SEED=N fixes libFuzzer's random seed, as CI does)
-#   targets: fuzz_load fuzz_detokenize fuzz_shard fuzz_config fuzz_token_file fuzz_camera_json
+#   targets: fuzz_load fuzz_gltf fuzz_detokenize fuzz_shard fuzz_config fuzz_token_file fuzz_camera_json
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TARGET=${1:?usage: scripts/fuzz.sh TARGET|all SECONDS}
 SECONDS_EACH=${2:-60}
-TARGETS=(fuzz_load fuzz_detokenize fuzz_shard fuzz_config fuzz_token_file fuzz_camera_json)
+TARGETS=(fuzz_load fuzz_gltf fuzz_detokenize fuzz_shard fuzz_config fuzz_token_file fuzz_camera_json)
 [ "$TARGET" = all ] || TARGETS=("$TARGET")
 
 scripts/install-deps.sh
@@ -52,6 +52,14 @@ PY
           gltfpack -i "$work/$k.glb" -o "$work/$k$opt.out.glb" $opt >/dev/null 2>&1 || continue
           { printf '\x04'; cat "$work/$k$opt.out.glb"; } > "$dir/glb-$k$opt"
         done
+      done
+      ;;
+    fuzz_gltf)  # fuzz_load's glTF seeds, the first byte turned into this target's own (0: .glb, 1: .gltf)
+      make_seeds fuzz_load
+      for f in "$SEEDS"/fuzz_load/glb-* "$SEEDS"/fuzz_load/gltf-*; do
+        [ -f "$f" ] || continue
+        case $(basename "$f") in glb-*) b='\x00' ;; *) b='\x01' ;; esac
+        { printf "$b"; tail -c +2 "$f"; } > "$dir/$(basename "$f")"
       done
       ;;
     fuzz_detokenize|fuzz_token_file)

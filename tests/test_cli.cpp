@@ -118,6 +118,14 @@ TEST(Cli, EveryCommandThatReadsAFolderRefusesSymlinksLeavingIt) {
     if (row.at("uid") == "p") refused = row.at("status") == "failed" && row.at("reason").get<std::string>().find("a symlink leading out") != std::string::npos;
   }
   EXPECT_TRUE(refused) << "p.obj's row is a failure naming the symlink";
+  // The face cap: the cube's 12 faces over --max-faces 11 is a failed row for each pair.
+  r = run("eval --follow-symlinks --max-faces 11 --pred " + in + " --ref " + refs + " --out " + out + "-cap");
+  EXPECT_EQ(r.code, 0) << r.output;
+  std::ifstream capped(out + "-cap/per_sample.jsonl");
+  size_t too_many = 0;
+  for (std::string line; std::getline(capped, line);)
+    too_many += nlohmann::json::parse(line).at("reason").get<std::string>().find("too many faces to score (12 > 11") != std::string::npos;
+  EXPECT_EQ(too_many, 2u);
 }
 
 TEST(Cli, TokenizeMetoCubeGivesTheSpecVector) {

@@ -211,7 +211,7 @@ TEST(PrepSafety, AReSubmittedPartProcessesOnlyThatPart) {
   // What sbatch --array=2 sets for a re-submitted task: the array is [2, 2].
   const std::string env = "SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_MIN=2 SLURM_ARRAY_TASK_MAX=2 SLURM_ARRAY_TASK_COUNT=1 ";
   auto r = run_cli(prep(out), env);
-  EXPECT_EQ(r.code, 1) << "no part count given: " << r.output;
+  EXPECT_EQ(r.code, 2) << "no part count given (a usage error): " << r.output;
   EXPECT_TRUE(has(r.output, "--num-shards")) << r.output;
   r = run_cli(prep(out, "--num-shards 4"), env);
   ASSERT_EQ(r.code, 0) << r.output;
@@ -220,7 +220,7 @@ TEST(PrepSafety, AReSubmittedPartProcessesOnlyThatPart) {
   EXPECT_EQ(run["part"]["count"], 4);
   EXPECT_EQ(run["part"]["end"].get<size_t>() - run["part"]["begin"].get<size_t>(), 15u) << "a quarter of 60 inputs";
   r = run_cli(prep(scratch("safety_resubmit2"), "--shard-index 1"));
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(has(r.output, "--shard-index needs --num-shards")) << r.output;
   // The shipped job scripts pass the count explicitly.
   EXPECT_TRUE(has(read_file(std::string(EDGEBENCH_SOURCE_DIR) + "/deploy/slurm/prep.sbatch"), "--num-shards \"$PARTS\""));

@@ -34,7 +34,8 @@ std::string small_corpus() {
 std::string table1_dir() {
   static const std::string out = [] {
     const std::string o = process_scratch("reports_table1");
-    const auto r = run_cli("report table1 --input " + small_corpus() + " --out " + o + " --timing-seconds 0.02");
+    // The small corpus is symlinks to corpus files: followed on purpose.
+    const auto r = run_cli("report table1 --follow-symlinks --input " + small_corpus() + " --out " + o + " --timing-seconds 0.02");
     EXPECT_EQ(r.code, 0) << r.output;
     return o;
   }();

@@ -153,6 +153,8 @@ json score(const std::string& uid, const fs::path& pred_path, const fs::path& re
     return failed(r, std::string("reference: ") + e.what());
   }
   if (ref.face_count() == 0) return failed(r, "reference: no faces");
+  if (ref.face_count() > o.max_faces)
+    return failed(r, "reference: too many faces to score (" + std::to_string(ref.face_count()) + " > " + std::to_string(o.max_faces) + ", --max-faces)");
   Prediction pred;
   try {
     pred = load_prediction(pred_path, o);
@@ -162,6 +164,8 @@ json score(const std::string& uid, const fs::path& pred_path, const fs::path& re
   if (pred.sequence) r["sequence"] = sequence_json(*pred.sequence), r["truncated"] = !pred.truncation.empty();
   if (!pred.truncation.empty()) r["truncation"] = pred.truncation;
   if (pred.mesh.face_count() == 0) return failed(r, "empty prediction (no faces)");
+  if (pred.mesh.face_count() > o.max_faces)
+    return failed(r, "too many faces to score (" + std::to_string(pred.mesh.face_count()) + " > " + std::to_string(o.max_faces) + ", --max-faces)");
 
   ScoreOptions so{.align = align};
   if (pred.tokenizer) {  // decoded in the tokenizer's frame of the reference: back into the reference's

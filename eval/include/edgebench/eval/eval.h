@@ -22,6 +22,7 @@ struct EvalOptions {
   bool partial = false;        // score unfinished token predictions (no EOS, or cut inside a face) on their valid prefix
   const MeshLoader* loader = nullptr;  // null: load in this process; the CLI passes helper processes
   bool follow_symlinks = false;        // read symlinks in --pred / --ref that lead out of them (refused by default)
+  size_t max_faces = 2'000'000;        // a prediction or reference with more faces is a failed row (a small file can stand for millions)
 };
 
 struct EvalSummary {
