@@ -26,7 +26,10 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
-if(EDGEBENCH_WERROR)
+# The default (release) build is the one kept warning-free; the sanitized build's instrumented
+# optimizer reports false positives inside third-party headers (-Wmaybe-uninitialized in
+# OpenMesh's property containers), so it is not held to -Werror.
+if(EDGEBENCH_WERROR AND NOT EDGEBENCH_SANITIZE)
   add_compile_options(-Werror)
   add_link_options(-Werror)  # the Python module's link-time (LTO) warnings too
 endif()

@@ -39,7 +39,9 @@ def example_output(cli, corpus):
         stats = run([cli, "stats", "--tokenizer", STATS_TOKENIZERS, "--input", corpus, "--json", os.path.join(tmp, "stats.json")])
     prep = prep.replace(out + "/", "out/prep/")
     lines = [l.rstrip() for l in (prep + stats).splitlines()]
-    return [l for l in lines if l and not l.startswith("edgebench stats: ")]  # stats' progress lines
+    # Progress lines: stats' own, and prep's before the end (how many a slow machine prints varies).
+    partial = re.compile(r"^prep: \d+/\d+ inputs \((?!100%)")
+    return [l for l in lines if l and not l.startswith("edgebench stats: ") and not partial.match(l)]
 
 
 def without_speeds(lines):

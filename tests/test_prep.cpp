@@ -46,6 +46,20 @@ std::string prep_args(const std::string& input, const std::string& out, const st
   return "prep --quiet --input " + input + " --out " + out + " --config " + config + " " + extra;
 }
 
+// Runs `edgebench ARGS` and kills it (SIGKILL) after `delay_ms`, as a preempted job is.
+void run_killed_after(const std::string& args, int delay_ms) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string cmd = std::string(EDGEBENCH_CLI) + " " + args;
+    execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), nullptr);
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+}
+
 class Prep : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -134,16 +148,7 @@ TEST_F(Prep, KilledAndResumedRunsGiveTheSameBytes) {
   for (int i = 0; i < 6; ++i) delays.push_back(50 + int(rng() % uint32_t(std::max(100, run_ms))));  // within the run's length
   for (int delay_ms : delays) {
     const std::string out = scratch("prep_killed");
-    const pid_t pid = fork();
-    if (pid == 0) {
-      const std::string cmd = std::string(EDGEBENCH_CLI) + " " + prep_args(kCorpus, out, "--threads 2");
-      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), nullptr);
-      _exit(127);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    kill(pid, SIGKILL);
-    int status = 0;
-    waitpid(pid, &status, 0);
+    run_killed_after(prep_args(kCorpus, out, "--threads 2"), delay_ms);
     for (const auto& e : fs::directory_iterator(out))
       if (e.path().extension() == ".tar") {
         EXPECT_NO_THROW(read_shard(e.path().string())) << "a final name holds a whole shard";
@@ -165,16 +170,7 @@ TEST_F(Prep, ResumeWithAnotherSpellingOfTheInputGivesTheSameBytes) {
   ASSERT_EQ(run_cli(prep_args(kCorpus, reference, "--threads 2")).code, 0);
   const int run_ms = int(std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count());
   const std::string out = scratch("prep_spelling");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string cmd = std::string(EDGEBENCH_CLI) + " " + prep_args(kCorpus, out, "--threads 2");
-    execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), nullptr);
-    _exit(127);
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(std::max(50, run_ms / 2)));
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  run_killed_after(prep_args(kCorpus, out, "--threads 2"), std::max(50, run_ms / 2));
   const auto r = run_cli(prep_args(std::string(kCorpus) + "/./", out, "--threads 2 --resume"));
   ASSERT_EQ(r.code, 0) << r.output;
   const auto want = folder_contents(reference), got = folder_contents(out);

@@ -1014,18 +1014,21 @@ TEST(RenderFiles, PngReadsBackExactly) {
   EXPECT_FALSE(fs::exists(dir / "a.png.partial.png"));
 }
 
-
-// The pixel budget (issue 28): 16384 x 16384 is within the side limit but over 8192^2 pixels per
-// texture, and a real image over what is left of an object's budget is refused too, from its
-// header (PNG, JPEG, WebP) before decoding. Three such textures rendered in 139 s and 3.16 GB.
-TEST(RenderTexture, TexturesBeyondThePixelBudgetAreRefusedFromTheirHeader) {
+// A PNG that is only a valid IHDR (RGBA, 8 bits, `w` x `h`) and IEND: what a decoder reads first.
+std::string png_header_only(uint32_t w, uint32_t h) {
   auto be32 = [](uint32_t v) { return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)}; };
   auto chunk = [&](const std::string& type, const std::string& data) {
     const std::string body = type + data;
     return be32(uint32_t(data.size())) + body + be32(uint32_t(crc32(0, reinterpret_cast<const Bytef*>(body.data()), uInt(body.size()))));
   };
-  const std::string big = std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", be32(16384) + be32(16384) + std::string("\x08\x06\x00\x00\x00", 5)) +
-                          chunk("IEND", "");
+  return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", be32(w) + be32(h) + std::string("\x08\x06\x00\x00\x00", 5)) + chunk("IEND", "");
+}
+
+// The pixel budget (issue 28): 16384 x 16384 is within the side limit but over 8192^2 pixels per
+// texture, and a real image over what is left of an object's budget is refused too, from its
+// header (PNG, JPEG, WebP) before decoding. Three such textures rendered in 139 s and 3.16 GB.
+TEST(RenderTexture, TexturesBeyondThePixelBudgetAreRefusedFromTheirHeader) {
+  const std::string big = png_header_only(16384, 16384);
   DecodedImage image;
   std::string error;
   EXPECT_FALSE(decode_image(reinterpret_cast<const uint8_t*>(big.data()), big.size(), "png", image, error));
@@ -1053,13 +1056,7 @@ TEST(RenderTexture, TexturesBeyondThePixelBudgetAreRefusedFromTheirHeader) {
 // pixel is allocated: a warning, the base colour.
 TEST(RenderTexture, AHugeDeclaredTextureIsRefused) {
   const fs::path dir = tmp_dir("huge");
-  auto be32 = [](uint32_t v) { return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)}; };
-  auto chunk = [&](const std::string& type, const std::string& data) {
-    const std::string body = type + data;
-    return be32(uint32_t(data.size())) + body + be32(uint32_t(crc32(0, reinterpret_cast<const Bytef*>(body.data()), uInt(body.size()))));
-  };
-  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", be32(20000) + be32(20000) + std::string("\x08\x06\x00\x00\x00", 5)) +
-                          chunk("IEND", "");
+  const std::string png = png_header_only(20000, 20000);
   std::ofstream(dir / "tex.png", std::ios::binary) << png;
   write_gltf(dir / "quad.gltf", "tex.png");
   std::vector<std::string> warnings;

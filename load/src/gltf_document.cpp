@@ -40,8 +40,9 @@ uint64_t document_bytes(const GltfDocument& doc) {
 void check_document_room(const GltfDocument& doc, uint64_t more, const std::string& what) {
   const uint64_t held = document_bytes(doc);
   if (more > kMaxDocumentBytes || held > kMaxDocumentBytes - more)
-    throw MeshError(what + " needs " + std::to_string(more) + " bytes, beyond the glTF conversion's cap of " +
-                    std::to_string(kMaxDocumentBytes >> 20) + " MiB (" + std::to_string(held) + " held)");
+    throw MeshError(what + (more ? " needs " + std::to_string(more) + " bytes" : " hold " + std::to_string(held) + " bytes") +
+                    ", beyond the glTF conversion's cap of " + std::to_string(kMaxDocumentBytes >> 20) + " MiB" +
+                    (more ? " (" + std::to_string(held) + " held)" : ""));
 }
 
 std::string percent_decoded(const std::string& uri) {

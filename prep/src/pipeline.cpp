@@ -16,14 +16,14 @@
 #include <unordered_map>
 
 #include "edgebench/batch/output_lock.h"
-#include "edgebench/core/version.h"
 #include "edgebench/batch/path_text.h"
+#include "edgebench/batch/progress.h"
+#include "edgebench/core/version.h"
 #include "edgebench/prep/shard.h"
 #include "duplicates.h"
 #include "journal.h"
 #include "output_folder.h"
 #include "prep_internal.h"
-#include "edgebench/batch/progress.h"
 
 namespace edgebench {
 namespace fs = std::filesystem;

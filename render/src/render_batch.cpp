@@ -106,13 +106,14 @@ class ImagePool {
   std::vector<std::unique_ptr<ViewImages>> free_;
 };
 
-// A view is cropped when the object covers a pixel of the image's border.
+// A view is empty when the object covers no pixel of it (alpha 0 everywhere).
 bool covers_no_pixel(const ViewImages& v) {
   for (size_t i = 3; i < v.color.size(); i += 4)
     if (v.color[i] > 0) return false;
   return true;
 }
 
+// A view is cropped when the object covers a pixel of the image's border.
 bool touches_border(const ViewImages& v) {
   auto covered = [&](int x, int y) { return v.color[4 * (size_t(y) * size_t(v.width) + size_t(x)) + 3] > 0; };
   for (int x = 0; x < v.width; ++x)
