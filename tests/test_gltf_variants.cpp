@@ -559,6 +559,19 @@ TEST(GltfHostile, AnUnusedViewNamingNoBufferIsRefusedNotRead) {
   EXPECT_NE(load_error(g.write("far-view.gltf")).find("starts at byte 1073741824"), std::string::npos);
 }
 
+// Numbers nlohmann would convert with undefined behaviour (j.value(key, int) of 5e26, found by
+// fuzz_gltf in the plain-glTF pass) are MeshErrors naming the field.
+TEST(GltfHostile, NumbersBeyondTheirTypeAreRefusedNotConverted) {
+  for (const char* field : {"componentType", "scene"}) {
+    GltfBuilder g = quad();
+    g.j["extensionsUsed"] = {"KHR_mesh_quantization"};
+    if (std::string(field) == "scene") g.j["scene"] = -1e300, g.j["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"] = json::object();
+    else g.j["accessors"][0]["componentType"] = 5e26;
+    const std::string path = g.write("beyond-int.gltf"), error = load_error(path);
+    EXPECT_EQ(error.rfind(path + ": ", 0), 0u) << field << ": " << error;
+  }
+}
+
 TEST(GltfHostile, NonFiniteInstanceTranslationsAreRefusedAsVertexCoordinatesAre) {
   for (float bad : {std::nanf(""), std::numeric_limits<float>::infinity()}) {
     const std::string path = instanced_quad({0, 0, 0, 5, bad, 0}).write("nan-instance.gltf"), error = load_error(path);

@@ -33,7 +33,7 @@ const json& items(const json& j, const char* key) {
 bool is_float_accessor(const json& gltf, const json& index) {
   const size_t i = json_number<size_t>(index, "accessor index");
   const auto& accessors = items(gltf, "accessors");
-  return i >= accessors.size() || (accessors[i].value("componentType", 5126) == 5126 && !accessors[i].contains("sparse"));
+  return i >= accessors.size() || (json_number_or<int>(accessors[i], "componentType", 5126) == 5126 && !accessors[i].contains("sparse"));
 }
 
 bool is_draco(const json& primitive) {
@@ -152,7 +152,7 @@ void name_empty_images(GltfDocument& doc) {
 // and three.js apply it.
 std::vector<float> transformed_uvs(std::vector<float> uv, const json& t) {
   const json offset = t.value("offset", json::array({0.0, 0.0})), scale = t.value("scale", json::array({1.0, 1.0}));
-  const double r = t.value("rotation", 0.0), c = std::cos(r), s = std::sin(r);
+  const double r = json_number_or<double>(t, "rotation", 0.0), c = std::cos(r), s = std::sin(r);
   const double sx = scale.at(0), sy = scale.at(1), ox = offset.at(0), oy = offset.at(1);
   for (size_t i = 0; i + 1 < uv.size(); i += 2) {
     const double u = uv[i] * sx, v = uv[i + 1] * sy;
@@ -175,7 +175,7 @@ void bake_texture_transforms(GltfDocument& doc) {
       const json info = materials[m].value("pbrMetallicRoughness", json::object()).value("baseColorTexture", json::object());
       if (!info.contains("extensions") || !info["extensions"].contains("KHR_texture_transform")) continue;
       const json& t = info["extensions"]["KHR_texture_transform"];
-      const std::string set = "TEXCOORD_" + std::to_string(t.value("texCoord", info.value("texCoord", 0)));
+      const std::string set = "TEXCOORD_" + std::to_string(json_number_or<int>(t, "texCoord", json_number_or<int>(info, "texCoord", 0)));
       if (is_draco(p)) {
         doc.notes.push_back("KHR_texture_transform not applied to a Draco-compressed primitive");
         continue;
@@ -333,7 +333,7 @@ void pose_primitive(GltfDocument& doc, json& p, const std::vector<Eigen::Matrix4
 void pose_skins(GltfDocument& doc) {
   json& nodes = doc.json["nodes"];
   const std::vector<Eigen::Matrix4d> world = world_matrices(nodes);
-  const size_t scene = doc.json.value("scene", size_t(0)), n = nodes.size();
+  const size_t scene = json_number_or<size_t>(doc.json, "scene", 0), n = nodes.size();
   for (size_t i = 0; i < n; ++i) {
     if (!nodes[i].contains("skin") || !nodes[i].contains("mesh")) continue;
     const json& skin = doc.json["skins"].at(json_number<size_t>(nodes[i]["skin"], "node skin"));

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "edgebench/batch/path_text.h"
+#include "edgebench/core/json_number.h"
 #include "edgebench/core/text_file.h"
 #include "journal.h"
 #include "edgebench/load/quantized_mesh_codec.h"
@@ -99,7 +100,7 @@ void add_dedupe_against(DuplicateIndex& index, const std::vector<std::string>& f
       throw MeshError("dedupe_against: " + folder + " is not a finished prep output (no index.json)");
     const nlohmann::json run = nlohmann::json::parse(read_whole_file((dir / "run.json").string()), nullptr, false);
     const nlohmann::json config = run.is_object() ? run.value("config", nlohmann::json::object()) : nlohmann::json::object();
-    if (config.value("bins", 512) != bins || config.value("bound", 0.95) != bound)
+    if (json_number_or<int>(config, "bins", 512) != bins || json_number_or<double>(config, "bound", 0.95) != bound)
       throw MeshError("dedupe_against: " + folder + " was quantized with bins " + config.value("bins", nlohmann::json(512)).dump() +
                       " and bound " + config.value("bound", nlohmann::json(0.95)).dump() + ", this run with " +
                       std::to_string(bins) + " and " + nlohmann::json(bound).dump() + ": its meshes cannot be compared");

@@ -11,6 +11,7 @@
 
 #include "edgebench/batch/output_lock.h"
 #include "edgebench/batch/path_text.h"
+#include "edgebench/core/json_number.h"
 #include "edgebench/core/text_file.h"
 #include "edgebench/prep/pipeline.h"
 #include "edgebench/prep/shard.h"
@@ -107,11 +108,11 @@ PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json des
   std::unordered_map<std::string, DuplicateIndex::Match> first_copy;
   std::deque<DuplicateIndex::Kept> themselves;  // what first_copy's matches with themselves point to
   const nlohmann::json config = description.value("config", nlohmann::json::object());
-  DuplicateIndex kept(config.value("near_duplicates", true), config.value("near_duplicate_bins", 1.5));
+  DuplicateIndex kept(config.value("near_duplicates", true), json_number_or<double>(config, "near_duplicate_bins", 1.5));
   const bool dedupe = config.value("dedupe", true);  // off: a part keeps every copy, so does the merge
   if (dedupe)
-    add_dedupe_against(kept, config.value("dedupe_against", std::vector<std::string>()), config.value("bins", 512),
-                       config.value("bound", 0.95));
+    add_dedupe_against(kept, config.value("dedupe_against", std::vector<std::string>()), json_number_or<int>(config, "bins", 512),
+                       json_number_or<double>(config, "bound", 0.95));
   std::vector<std::pair<size_t, std::string>> failures;
   std::vector<JournalEntry> merged;
   PrepSummary summary;

@@ -28,4 +28,12 @@ T json_number(const nlohmann::json& v, const std::string& what) {
   return T(x);
 }
 
+// j[key] as T (json_number), or `fallback` when j has no such key: never nlohmann's
+// j.value(key, fallback), whose conversion is undefined for an out-of-range number (a
+// componentType of 5e26 found by fuzz_gltf).
+template <typename T>
+T json_number_or(const nlohmann::json& j, const char* key, T fallback) {
+  return j.is_object() && j.contains(key) ? json_number<T>(j[key], key) : fallback;
+}
+
 }  // namespace edgebench
