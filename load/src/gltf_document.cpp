@@ -309,7 +309,7 @@ std::vector<float> read_accessor(const GltfDocument& doc, size_t index) {
 size_t add_float_accessor(GltfDocument& doc, const std::vector<float>& values, const std::string& type) {
   const int components = accessor_components(type);
   std::string bytes(values.size() * sizeof(float), '\0');
-  std::memcpy(bytes.data(), values.data(), bytes.size());
+  if (!values.empty()) std::memcpy(bytes.data(), values.data(), bytes.size());  // an empty vector's data() may be null (fuzz_gltf)
   const auto [buffer, at] = append_bytes(doc, bytes);
   doc.json["bufferViews"].push_back({{"buffer", buffer}, {"byteOffset", at}, {"byteLength", bytes.size()}});
   nlohmann::json a = {{"bufferView", doc.json["bufferViews"].size() - 1}, {"componentType", 5126},
