@@ -1,6 +1,6 @@
 // A glTF 2.0 file as JSON plus the bytes of each buffer, for the passes that turn what assimp
 // would misread (quantized, meshopt-compressed, instanced, skinned, texture-transformed files)
-// into plain glTF before it parses the file (gltf_plain.cpp). Internal to core.
+// into plain glTF before it parses the file (gltf_plain.cpp). Internal to load.
 #pragma once
 #include <cstdint>
 #include <nlohmann/json.hpp>

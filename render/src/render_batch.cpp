@@ -68,7 +68,7 @@ json options_json(const RenderBatchOptions& o) {
   return j;
 }
 
-// uid and path by the file-name rule of core/path_text.h (exact bytes, also when not UTF-8).
+// uid and path by the file-name rule of batch/path_text.h (exact bytes, also when not UTF-8).
 void put_input_names(json& j, const InputItem& item) {
   put_name_field(j, "uid", item.uid);
   put_name_field(j, "path", item.path);
