@@ -231,6 +231,7 @@ GltfDocument read_gltf_buffers(nlohmann::json json, const std::string& path, std
   size_t i = 0;
   for (const auto& b : doc.json.at("buffers")) {
     const std::string uri = b.value("uri", std::string());
+    const uint64_t declared = json_number<uint64_t>(b.value("byteLength", nlohmann::json(0)), "buffer byteLength");
     std::string data;
     // A meshopt fallback buffer is read only by views that are decoded instead: its data
     // (gltfpack -cf writes it as a separate file) may be absent.
@@ -246,9 +247,8 @@ GltfDocument read_gltf_buffers(nlohmann::json json, const std::string& path, std
       if (!decoded) throw MeshError("a data: URI holds a character that is not base64");
       data = std::move(*decoded);
     } else {
-      data = read_buffer_file(uri, path, json_number<uint64_t>(b.value("byteLength", nlohmann::json(0)), "buffer byteLength"));
+      data = read_buffer_file(uri, path, declared);
     }
-    const uint64_t declared = json_number<uint64_t>(b.value("byteLength", nlohmann::json(0)), "buffer byteLength");
     if (!is_meshopt_fallback(b) && data.size() < declared)
       throw MeshError("buffer " + std::to_string(i) + " declares " + std::to_string(declared) + " bytes but its data has " + std::to_string(data.size()));
     doc.buffers.push_back(std::move(data));
