@@ -1,7 +1,12 @@
 // Metric speed (docs/BENCHMARKS.md): ndc100k Chamfer, 100k x 100k points, both directions, plus
-// normal consistency and F-score, on samples of two close surfaces (spheres of different tessellation).
-// Run: build/bin/bench_metrics
+// normal consistency and F-score, on samples of two close surfaces (spheres of different
+// tessellation); and Chamfer's worst placements: two 400k-point samples of a tetrahedron,
+// overlapping and then one copy moved 1 unit (beside an edge, facing a face) or 100 units away,
+// in process CPU time (both directions run on all cores).
+// Run: build/bin/bench_metrics [--benchmark_filter=Apart]
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
 
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/sample.h"
@@ -43,9 +48,43 @@ void BM_Sample100k(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(sample_surface(m, 100000, 3).data());
 }
 
+// Arg: 0 overlapping, 1 x + 1 (queries over an edge), 2 -(1, 1, 1) / sqrt 3 (a face facing a
+// face 1 unit away), 3 z + 1, 4 x + 100.
+void BM_Chamfer400kTetrahedraApart(benchmark::State& state) {
+  static const std::vector<float> a = [] {
+    Mesh tetra;
+    tetra.positions = {0.3f, 0.3f, 0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f};
+    tetra.faces = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
+    return sample_surface(tetra, 400000, 1);
+  }();
+  static const std::vector<float> copy = [] {
+    Mesh tetra;
+    tetra.positions = {0.3f, 0.3f, 0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f};
+    tetra.faces = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
+    return sample_surface(tetra, 400000, 2);
+  }();
+  const double offsets[5][3] = {{0, 0, 0}, {1, 0, 0}, {-0.57735, -0.57735, -0.57735}, {0, 0, 1}, {100, 0, 0}};
+  const double* o = offsets[state.range(0)];
+  std::vector<float> b = copy;
+  for (size_t i = 0; i < b.size(); i += 6)
+    for (int k = 0; k < 3; ++k) b[i + size_t(k)] = float(b[i + size_t(k)] + o[k]);
+  ChamferPreset p = *find_chamfer_preset("mav2");  // no edge metrics: nearest neighbours and their terms
+  p.points = 400000;
+  for (auto _ : state) benchmark::DoNotOptimize(compare_point_clouds(a, b, p).chamfer);
+}
+
 BENCHMARK(BM_Ndc100kChamferNormalsFscore)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Ndc100kWithEdgeMetrics)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Sample100k)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Chamfer400kTetrahedraApart)
+    ->DenseRange(0, 4)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->Iterations(1)
+    ->Repetitions(7)
+    ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
+    ->ComputeStatistics("max", [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); })
+    ->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace edgebench

@@ -1,9 +1,10 @@
+find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(edgebench_metrics
   src/tokenizer_stats.cpp
   src/corpus.cpp
-  src/geometry.cpp src/point_grid.cpp
+  src/geometry.cpp src/point_grid.cpp src/surface_tree.cpp
   src/mesh_quality.cpp
   src/input_quality.cpp
 )
 target_include_directories(edgebench_metrics PUBLIC include)
-target_link_libraries(edgebench_metrics PUBLIC edgebench_tokenizer edgebench_batch nlohmann_json::nlohmann_json PRIVATE TBB::tbb)
+target_link_libraries(edgebench_metrics PUBLIC edgebench_tokenizer edgebench_batch nlohmann_json::nlohmann_json PRIVATE TBB::tbb Eigen3::Eigen)

@@ -1,5 +1,5 @@
 // nanoflann's KD-tree over an n x 6 float cloud (xyz indexed): the metrics' radius searches
-// (NDC's edge points) and the nearest-neighbour fallback of PointGrid.
+// (NDC's edge points).
 #pragma once
 #include <nanoflann.hpp>
 #include <vector>

@@ -1,21 +1,20 @@
 #include "point_grid.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "kd_tree.h"
+#include "surface_tree.h"
 
 namespace edgebench::detail {
 namespace {
 
 constexpr double kPointsPerCell = 8;         // measured: 6 to 16 within noise, 2 and 3 slower (docs/BENCHMARKS.md)
 constexpr double kMaxCells = double(1 << 24);
-constexpr int kMaxRing = 3;                  // beyond: the KD-tree (a query far from every sample)
+constexpr int kMaxRing = 3;                  // beyond: the SurfaceTree (a query far from every sample)
 
 }  // namespace
 
@@ -81,6 +80,10 @@ inline void PointGrid::scan_cell(size_t cell, const double q[3], size_t& best, d
 bool PointGrid::search(const float* qf, size_t& best, double& best_d2) const {
   const Cell c = cell_of(qf);
   const double q[3] = {qf[0], qf[1], qf[2]};
+  for (int k = 0; k < 3; ++k) {  // a query that far outside the grid is the tree's
+    const double outside = std::max(origin_[k] - q[k], q[k] - (origin_[k] + dims_[k] * cell_size_));
+    if (outside > kMaxRing * cell_size_) return false;
+  }
   const int cc[3] = {c.x, c.y, c.z};
   double slab[3][2 * kMaxRing + 1];  // squared distance from q to the slab of cell cc + o, o = -kMaxRing..kMaxRing
   for (int k = 0; k < 3; ++k)
@@ -115,6 +118,44 @@ bool PointGrid::search(const float* qf, size_t& best, double& best_d2) const {
   return false;
 }
 
+namespace {
+
+// Spreads the low 10 bits of v to every third bit.
+uint64_t spread_bits(uint64_t v) {
+  v &= 0x3ff;
+  v = (v | (v << 16)) & 0x30000ff;
+  v = (v | (v << 8)) & 0x300f00f;
+  v = (v | (v << 4)) & 0x30c30c3;
+  v = (v | (v << 2)) & 0x9249249;
+  return v;
+}
+
+// The queries in Z order over their own box (1024 steps a side), so that neighbours in the list
+// are neighbours in space: cell order does not serve queries outside the grid, which all fall
+// into its border cells.
+void sort_along_curve(const std::vector<float>& queries, std::vector<uint32_t>& which) {
+  float lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = queries[6 * size_t(which[0]) + size_t(k)];
+  for (uint32_t i : which)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], queries[6 * size_t(i) + size_t(k)]), hi[k] = std::max(hi[k], queries[6 * size_t(i) + size_t(k)]);
+  const double side = std::max({double(hi[0]) - lo[0], double(hi[1]) - lo[1], double(hi[2]) - lo[2]});
+  const double scale = side > 0 ? 1023.0 / side : 0;
+  std::vector<uint64_t> keyed(which.size());
+  for (size_t j = 0; j < which.size(); ++j) {
+    const float* q = &queries[6 * size_t(which[j])];
+    uint64_t code = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double t = (double(q[k]) - lo[k]) * scale;  // in [0, 1023] for finite queries
+      code |= spread_bits(t >= 0 ? uint64_t(std::min(t, 1023.0)) : 0) << k;
+    }
+    keyed[j] = code << 32 | which[j];
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (size_t j = 0; j < which.size(); ++j) which[j] = uint32_t(keyed[j]);
+}
+
+}  // namespace
+
 void PointGrid::nearest(const std::vector<float>& queries, std::vector<size_t>& index, std::vector<double>& dist2) const {
   const size_t n = queries.size() / 6;
   index.assign(n, 0);
@@ -132,26 +173,32 @@ void PointGrid::nearest(const std::vector<float>& queries, std::vector<size_t>& 
   for (size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
   for (size_t i = 0; i < n; ++i) order[start[block[i]]++] = uint32_t(i);
 
-  tbb::enumerable_thread_specific<std::vector<uint32_t>> far;
+  std::vector<uint8_t> far(n, 0);  // by position in `order`, so the far queries stay in cell order
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t k = r.begin(); k < r.end(); ++k) {
       const uint32_t i = order[k];
-      if (!search(&queries[6 * i], index[i], dist2[i])) far.local().push_back(i);
+      far[k] = !search(&queries[6 * i], index[i], dist2[i]);
     }
   });
   std::vector<uint32_t> rest;
-  for (const auto& v : far) rest.insert(rest.end(), v.begin(), v.end());
+  for (size_t k = 0; k < n; ++k)
+    if (far[k]) rest.push_back(order[k]);
   if (rest.empty()) return;
-  CloudAdaptor adaptor{cloud_};
-  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  tree.buildIndex();
+  sort_along_curve(queries, rest);
+  const SurfaceTree tree(cloud_);
+  // The far queries in Z order: each starts from its predecessor's answer, a point near
+  // its own nearest, so the tree prunes from the root on (the answer is the same without it).
   tbb::parallel_for(tbb::blocked_range<size_t>(0, rest.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t k = r.begin(); k < r.end(); ++k) {
       const uint32_t i = rest[k];
       const double q[3] = {queries[6 * i], queries[6 * i + 1], queries[6 * i + 2]};
-      nanoflann::KNNResultSet<double, size_t> result(1);
-      result.init(&index[i], &dist2[i]);
-      tree.findNeighbors(result, q, nanoflann::SearchParams());
+      if (k > r.begin()) {
+        const size_t guess = index[rest[k - 1]];
+        const float* p = &cloud_[6 * guess];
+        const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2], d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < dist2[i] || (d2 == dist2[i] && guess < index[i])) index[i] = guess, dist2[i] = d2;
+      }
+      tree.nearest(q, index[i], dist2[i]);
     }
   });
 }

@@ -1,7 +1,7 @@
 // Nearest neighbours among surface samples on a uniform grid: the cloud sorted by cell (one
 // counting sort), queries answered in cell order from rings of cells around them. Surface
 // samples fill a thin shell of cells evenly, so a query looks at a few dozen points; the rare
-// query far from every sample (a prediction off by a large offset) goes to a KD-tree instead.
+// query far from every sample (a prediction off by a large offset) goes to a SurfaceTree instead.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -16,8 +16,8 @@ class PointGrid {
   explicit PointGrid(const std::vector<float>& cloud);
 
   // For each query point (n x 6), the index of the nearest cloud point and the squared distance,
-  // both computed in double from the floats (so the same neighbour a double KD-tree finds, up to
-  // exact ties). Parallel (TBB) over queries in cell order.
+  // both computed in double from the floats (so the same neighbour a brute-force search in
+  // double finds, up to exact ties). Parallel (TBB) over queries in cell order.
   void nearest(const std::vector<float>& queries, std::vector<size_t>& index, std::vector<double>& dist2) const;
 
  private:

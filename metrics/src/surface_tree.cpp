@@ -1,0 +1,273 @@
+#include "surface_tree.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace edgebench::detail {
+namespace {
+
+constexpr uint32_t kLeafPoints = 16;  // measured: 8 to 32 within 10%
+constexpr uint32_t kCreaseLeafPoints = 2;
+constexpr double kCreaseThickness = 0.05;     // half-height / radius above which a node is not flat
+constexpr double kCreaseNormalSpread = 0.01;  // variance of the normals (about 6 degrees) above which they disagree
+// Bounds are computed in double; these margins keep them at or below the true distance despite
+// rounding (a few ulps of the coordinates' size), so pruning never drops a nearer point or a tie.
+constexpr double kRoundUp = 1 + 1e-12;
+constexpr double kRelativeSlack = 1e-12;
+
+}  // namespace
+
+namespace {
+
+// Spreads the low 21 bits of v to every third bit.
+uint64_t spread_bits(uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffff;
+  v = (v | v << 16) & 0x1f0000ff0000ff;
+  v = (v | v << 8) & 0x100f00f00f00f00f;
+  v = (v | v << 4) & 0x10c30c30c30c30c3;
+  v = (v | v << 2) & 0x1249249249249249;
+  return v;
+}
+
+}  // namespace
+
+// The points in Z order over their box (2^21 steps a side, ties by index): a node is then a
+// run of that order, split in the middle, which needs no partitioning per level.
+SurfaceTree::SurfaceTree(const std::vector<float>& cloud) {
+  const size_t n = cloud.size() / 6;
+  float lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = cloud[size_t(k)];
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], cloud[6 * i + size_t(k)]), hi[k] = std::max(hi[k], cloud[6 * i + size_t(k)]);
+  const double side = std::max({double(hi[0]) - lo[0], double(hi[1]) - lo[1], double(hi[2]) - lo[2]});
+  const double scale = side > 0 ? double((1 << 21) - 1) / side : 0;
+  std::vector<std::pair<uint64_t, uint32_t>> order(n);
+  for (size_t i = 0; i < n; ++i) {
+    uint64_t code = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double t = (double(cloud[6 * i + size_t(k)]) - lo[k]) * scale;  // in [0, 2^21 - 1] for a finite cloud
+      code |= spread_bits(t >= 0 ? uint64_t(std::min(t, double((1 << 21) - 1))) : 0) << k;
+    }
+    order[i] = {code, uint32_t(i)};
+  }
+  std::sort(order.begin(), order.end());
+  points_.resize(n);
+  normals_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float* c = &cloud[6 * size_t(order[i].second)];
+    points_[i] = {c[0], c[1], c[2], order[i].second};
+    normals_[i] = {c[3], c[4], c[5]};
+  }
+  links_.reserve(2 * (n / (kLeafPoints / 2) + 1));
+  siblings_.reserve(links_.capacity() / 2);
+  parent_.reserve(links_.capacity());
+  links_.push_back({0, uint32_t(n), 0});
+  parent_.push_back(0);
+  build(0);
+  std::vector<Normal>().swap(normals_);
+  leaf_of_.resize(n);
+  for (uint32_t node = 0; node < links_.size(); ++node)
+    if (links_[node].left == 0)
+      for (uint32_t i = links_[node].begin; i < links_[node].end; ++i) leaf_of_[points_[i].index] = node;
+}
+
+// A node is split across a crease when it has one (its points are not flat and their normals
+// disagree): the two sides become flat children. Otherwise, or when that split would peel off
+// fewer than 1/16 of the points (which keeps the depth logarithmic), in the middle of its run
+// of the Z order (crease splits keep that order on each side). Leaves hold at most kLeafPoints
+// points, fewer where bent. A node's children sit side by side (left, left + 1) and are
+// appended before either subtree, so a node's index depends only on the cloud.
+void SurfaceTree::build(uint32_t self) {
+  const uint32_t begin = links_[self].begin, end = links_[self].end, count = end - begin;
+  const Bounds<double> bounds = fit_bounds(begin, end);
+  if (self == 0) {
+    root_ = bounds;
+  } else {  // node 2k + 1 is lane 0 of siblings_[k], node 2k + 2 lane 1
+    Bounds<Pair>& pair = siblings_[(self - 1) / 2];
+    const int lane = (self & 1) ? 0 : 1;
+    for (int k = 0; k < 3; ++k) {
+      pair.lo[k][lane] = bounds.lo[k], pair.hi[k][lane] = bounds.hi[k], pair.centre[k][lane] = bounds.centre[k];
+      pair.extent_lo[k][lane] = bounds.extent_lo[k], pair.extent_hi[k][lane] = bounds.extent_hi[k];
+      for (int j = 0; j < 3; ++j) pair.axis[k][j][lane] = bounds.axis[k][j];
+    }
+  }
+  const double thickness = bounds.extent_hi[0] - bounds.extent_lo[0];
+  const double width = std::max(bounds.extent_hi[2] - bounds.extent_lo[2], bounds.extent_hi[1] - bounds.extent_lo[1]);
+  const bool bent = thickness > kCreaseThickness * width;
+  if (count <= (bent ? kCreaseLeafPoints : kLeafPoints)) return;
+  uint32_t mid = bent ? split_at_crease(begin, end, bounds) : begin;
+  if (mid == begin) mid = begin + count / 2;
+  const uint32_t left = uint32_t(links_.size());
+  links_[self].left = left;
+  links_.push_back({begin, mid, 0});
+  links_.push_back({mid, end, 0});
+  siblings_.emplace_back();
+  parent_.push_back(self);
+  parent_.push_back(self);
+  build(left);
+  build(left + 1);
+}
+
+// Partitions the node's points by their normals along the normals' widest spread, at the mean
+// (which lies between the two sides of a crease), each normal first turned to the side of the
+// node's least-spread axis (a normal and its opposite describe the same plane); stable, so
+// each side keeps the Z order. Returns the first point of the second side, or `begin` (the
+// points untouched) when the normals hardly differ (or the cloud has none), or when a side
+// would hold fewer than 1/16 of the points (which keeps the depth logarithmic).
+uint32_t SurfaceTree::split_at_crease(uint32_t begin, uint32_t end, const Bounds<double>& bounds) {
+  const uint32_t count = end - begin;
+  const Eigen::Vector3d axis(bounds.axis[0][0], bounds.axis[0][1], bounds.axis[0][2]);
+  auto turned = [&](uint32_t i) {
+    const Eigen::Vector3d v(normals_[i][0], normals_[i][1], normals_[i][2]);
+    return v.dot(axis) < 0 ? Eigen::Vector3d(-v) : v;
+  };
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum2 = Eigen::Matrix3d::Zero();
+  for (uint32_t i = begin; i < end; ++i) {
+    const Eigen::Vector3d v = turned(i);
+    mean += v, sum2 += v * v.transpose();
+  }
+  mean /= double(count);
+  const Eigen::Matrix3d cov = sum2 / double(count) - mean * mean.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  if (!(eig.eigenvalues()[2] > kCreaseNormalSpread)) return begin;
+  const Eigen::Vector3d spread = eig.eigenvectors().col(2);
+  const double threshold = mean.dot(spread);
+  std::vector<uint8_t> first_side(count);
+  uint32_t first = 0;
+  for (uint32_t i = begin; i < end; ++i) first += first_side[i - begin] = turned(i).dot(spread) < threshold;
+  if (std::min(first, count - first) < std::max(count / 16, 1u)) return begin;
+  std::vector<Point> second_points;
+  std::vector<Normal> second_normals;
+  second_points.reserve(count - first), second_normals.reserve(count - first);
+  uint32_t out = begin;
+  for (uint32_t i = begin; i < end; ++i)
+    if (first_side[i - begin])
+      points_[out] = points_[i], normals_[out++] = normals_[i];
+    else
+      second_points.push_back(points_[i]), second_normals.push_back(normals_[i]);
+  std::copy(second_points.begin(), second_points.end(), points_.begin() + out);
+  std::copy(second_normals.begin(), second_normals.end(), normals_.begin() + out);
+  return out;
+}
+
+// The node's two boxes. The frame: the principal axes of its points (the least-spread one
+// first: a flat patch's normal), from one pass of sums about the first point (the box in the
+// same pass), then the points' range along each axis, rounded outwards. Any orthonormal frame
+// gives a valid bound; this one makes a flat patch's box as thin as the patch.
+SurfaceTree::Bounds<double> SurfaceTree::fit_bounds(uint32_t begin, uint32_t end) const {
+  Bounds<double> b;
+  const float* origin = &points_[begin].x;
+  double sum[3] = {0, 0, 0}, sum2[6] = {0, 0, 0, 0, 0, 0};  // xx yy zz xy xz yz
+  for (int k = 0; k < 3; ++k) b.lo[k] = b.hi[k] = origin[k];
+  for (uint32_t i = begin; i < end; ++i) {
+    const float* p = &points_[i].x;
+    for (int k = 0; k < 3; ++k) b.lo[k] = std::min(b.lo[k], double(p[k])), b.hi[k] = std::max(b.hi[k], double(p[k]));
+    const double x = double(p[0]) - origin[0], y = double(p[1]) - origin[1], z = double(p[2]) - origin[2];
+    sum[0] += x, sum[1] += y, sum[2] += z;
+    sum2[0] += x * x, sum2[1] += y * y, sum2[2] += z * z, sum2[3] += x * y, sum2[4] += x * z, sum2[5] += y * z;
+  }
+  const double count = double(end - begin);
+  const double m[3] = {sum[0] / count, sum[1] / count, sum[2] / count};
+  Eigen::Matrix3d cov;
+  cov(0, 0) = sum2[0] - m[0] * sum[0], cov(1, 1) = sum2[1] - m[1] * sum[1], cov(2, 2) = sum2[2] - m[2] * sum[2];
+  cov(0, 1) = cov(1, 0) = sum2[3] - m[0] * sum[1];
+  cov(0, 2) = cov(2, 0) = sum2[4] - m[0] * sum[2];
+  cov(1, 2) = cov(2, 1) = sum2[5] - m[1] * sum[2];
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  Eigen::Matrix3d frame = eig.eigenvectors();
+  if (!frame.allFinite() || !(std::abs(frame.determinant()) > 0.999)) frame = Eigen::Matrix3d::Identity();
+  for (int a = 0; a < 3; ++a) {
+    b.centre[a] = origin[a] + m[a];
+    for (int k = 0; k < 3; ++k) b.axis[a][k] = frame(k, a);
+    b.extent_lo[a] = b.extent_hi[a] = 0;
+  }
+  for (uint32_t i = begin; i < end; ++i) {
+    const float* p = &points_[i].x;
+    const double v[3] = {p[0] - b.centre[0], p[1] - b.centre[1], p[2] - b.centre[2]};
+    for (int a = 0; a < 3; ++a) {
+      const double t = v[0] * b.axis[a][0] + v[1] * b.axis[a][1] + v[2] * b.axis[a][2];
+      b.extent_lo[a] = std::min(b.extent_lo[a], t), b.extent_hi[a] = std::max(b.extent_hi[a], t);
+    }
+  }
+  for (int a = 0; a < 3; ++a) b.extent_lo[a] *= kRoundUp, b.extent_hi[a] *= kRoundUp;
+  return b;
+}
+
+// A lower bound on the squared distance from q to a node's points, in each lane: the larger of
+// the distances to the axis-aligned box and to the box in the node's frame (their
+// intersection holds the points), each lowered by its rounding margin (a few ulps of the
+// coordinates' size). `Lane` is double for one node or a pair of doubles for two siblings.
+template <class Lane>
+Lane SurfaceTree::lower_bound_d2(const Bounds<Lane>& b, const double q[3]) {
+  const Lane zero = Lane{} * 0;
+  Lane box = zero, framed = zero, size = zero;
+  Lane v[3];
+  for (int k = 0; k < 3; ++k) {
+    const Lane below = b.lo[k] - q[k], above = q[k] - b.hi[k];
+    const Lane d = below > above ? below : above;
+    const Lane clamped = d > zero ? d : zero;
+    box += clamped * clamped;
+    v[k] = q[k] - b.centre[k];
+    size += v[k] > zero ? v[k] : -v[k];
+  }
+  for (int a = 0; a < 3; ++a) {
+    const Lane t = v[0] * b.axis[a][0] + v[1] * b.axis[a][1] + v[2] * b.axis[a][2];
+    const Lane below = b.extent_lo[a] - t, above = t - b.extent_hi[a];
+    const Lane d = below > above ? below : above;
+    const Lane clamped = d > zero ? d : zero;
+    framed += clamped * clamped;
+    size += b.extent_hi[a] - b.extent_lo[a];
+  }
+  // The true distance is at least sqrt(framed) - e, e = kRelativeSlack * size; squared, at
+  // least (1 - 1e-9) framed - e^2 / 1e-9 (as 2 e x <= 1e-9 x^2 + e^2 / 1e-9): no square root.
+  const Lane e = size * kRelativeSlack;
+  const Lane lowered_box = box * (1 - kRelativeSlack), lowered_framed = framed * (1 - 1e-9) - e * e * 1e9;
+  return lowered_box > lowered_framed ? lowered_box : lowered_framed;
+}
+
+void SurfaceTree::visit(uint32_t index, const double q[3], size_t& best, double& best_d2) const {
+  const Link& node = links_[index];
+  if (node.left == 0) {
+    for (uint32_t i = node.begin; i < node.end; ++i) {
+      const Point& p = points_[i];
+      const double dx = double(p.x) - q[0], dy = double(p.y) - q[1], dz = double(p.z) - q[2];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 < best_d2 || (d2 == best_d2 && p.index < best)) best_d2 = d2, best = p.index;
+    }
+    return;
+  }
+  const Pair bound = lower_bound_d2(siblings_[(node.left - 1) / 2], q);
+  const double bl = bound[0], br = bound[1];
+  const uint32_t near = bl <= br ? node.left : node.left + 1;
+  const double far_bound = bl <= br ? br : bl;
+  if (std::min(bl, br) <= best_d2) visit(near, q, best, best_d2);
+  if (far_bound <= best_d2) visit(near == node.left ? node.left + 1 : node.left, q, best, best_d2);
+}
+
+// With a known point, from its leaf up: every other point lies in a sibling of the leaf or of
+// one of its ancestors, each searched unless its bound rules it out. A known point is usually
+// near the answer, so this skips most of the descent from the root.
+void SurfaceTree::nearest(const double q[3], size_t& best, double& best_d2) const {
+  if (!(best_d2 < std::numeric_limits<double>::infinity()) || best >= leaf_of_.size()) {
+    if (lower_bound_d2(root_, q) <= best_d2) visit(0, q, best, best_d2);
+    return;
+  }
+  uint32_t node = leaf_of_[best];
+  visit(node, q, best, best_d2);
+  while (node != 0) {
+    const bool is_left = node & 1;  // children: 2k + 1 (left), 2k + 2
+    const uint32_t sibling = is_left ? node + 1 : node - 1;
+    if (lower_bound_d2(siblings_[(node - 1) / 2], q)[is_left ? 1 : 0] <= best_d2) visit(sibling, q, best, best_d2);
+    node = parent_[node];
+  }
+}
+
+}  // namespace edgebench::detail
