@@ -18,6 +18,7 @@ constexpr double kCreaseNormalSpread = 0.01;  // variance of the normals (about 
 // rounding (a few ulps of the coordinates' size), so pruning never drops a nearer point or a tie.
 constexpr double kRoundUp = 1 + 1e-12;
 constexpr double kRelativeSlack = 1e-12;
+constexpr double kHalfSqrt2 = 0.70710678118654752440;
 
 }  // namespace
 
@@ -92,9 +93,9 @@ void SurfaceTree::build(uint32_t self) {
     const int lane = (self & 1) ? 0 : 1;
     for (int k = 0; k < 3; ++k) {
       pair.lo[k][lane] = bounds.lo[k], pair.hi[k][lane] = bounds.hi[k], pair.centre[k][lane] = bounds.centre[k];
-      pair.extent_lo[k][lane] = bounds.extent_lo[k], pair.extent_hi[k][lane] = bounds.extent_hi[k];
       for (int j = 0; j < 3; ++j) pair.axis[k][j][lane] = bounds.axis[k][j];
     }
+    for (int a = 0; a < 5; ++a) pair.extent_lo[a][lane] = bounds.extent_lo[a], pair.extent_hi[a][lane] = bounds.extent_hi[a];
   }
   const double thickness = bounds.extent_hi[0] - bounds.extent_lo[0];
   const double width = std::max(bounds.extent_hi[2] - bounds.extent_lo[2], bounds.extent_hi[1] - bounds.extent_lo[1]);
@@ -187,17 +188,17 @@ SurfaceTree::Bounds<double> SurfaceTree::fit_bounds(uint32_t begin, uint32_t end
   for (int a = 0; a < 3; ++a) {
     b.centre[a] = origin[a] + m[a];
     for (int k = 0; k < 3; ++k) b.axis[a][k] = frame(k, a);
-    b.extent_lo[a] = b.extent_hi[a] = 0;
   }
+  for (int a = 0; a < 5; ++a) b.extent_lo[a] = b.extent_hi[a] = 0;
   for (uint32_t i = begin; i < end; ++i) {
     const float* p = &points_[i].x;
     const double v[3] = {p[0] - b.centre[0], p[1] - b.centre[1], p[2] - b.centre[2]};
-    for (int a = 0; a < 3; ++a) {
-      const double t = v[0] * b.axis[a][0] + v[1] * b.axis[a][1] + v[2] * b.axis[a][2];
-      b.extent_lo[a] = std::min(b.extent_lo[a], t), b.extent_hi[a] = std::max(b.extent_hi[a], t);
-    }
+    double t[5];
+    for (int a = 0; a < 3; ++a) t[a] = v[0] * b.axis[a][0] + v[1] * b.axis[a][1] + v[2] * b.axis[a][2];
+    t[3] = (t[1] + t[2]) * kHalfSqrt2, t[4] = (t[1] - t[2]) * kHalfSqrt2;  // as lower_bound_d2 computes them
+    for (int a = 0; a < 5; ++a) b.extent_lo[a] = std::min(b.extent_lo[a], t[a]), b.extent_hi[a] = std::max(b.extent_hi[a], t[a]);
   }
-  for (int a = 0; a < 3; ++a) b.extent_lo[a] *= kRoundUp, b.extent_hi[a] *= kRoundUp;
+  for (int a = 0; a < 5; ++a) b.extent_lo[a] *= kRoundUp, b.extent_hi[a] *= kRoundUp;
   return b;
 }
 
@@ -208,7 +209,7 @@ SurfaceTree::Bounds<double> SurfaceTree::fit_bounds(uint32_t begin, uint32_t end
 template <class Lane>
 Lane SurfaceTree::lower_bound_d2(const Bounds<Lane>& b, const double q[3]) {
   const Lane zero = Lane{} * 0;
-  Lane box = zero, framed = zero, size = zero;
+  Lane box = zero, size = zero;
   Lane v[3];
   for (int k = 0; k < 3; ++k) {
     const Lane below = b.lo[k] - q[k], above = q[k] - b.hi[k];
@@ -218,14 +219,20 @@ Lane SurfaceTree::lower_bound_d2(const Bounds<Lane>& b, const double q[3]) {
     v[k] = q[k] - b.centre[k];
     size += v[k] > zero ? v[k] : -v[k];
   }
-  for (int a = 0; a < 3; ++a) {
-    const Lane t = v[0] * b.axis[a][0] + v[1] * b.axis[a][1] + v[2] * b.axis[a][2];
-    const Lane below = b.extent_lo[a] - t, above = t - b.extent_hi[a];
+  Lane t[5], d2[5];
+  for (int a = 0; a < 3; ++a) t[a] = v[0] * b.axis[a][0] + v[1] * b.axis[a][1] + v[2] * b.axis[a][2];
+  t[3] = (t[1] + t[2]) * kHalfSqrt2, t[4] = (t[1] - t[2]) * kHalfSqrt2;
+  for (int a = 0; a < 5; ++a) {
+    const Lane below = b.extent_lo[a] - t[a], above = t[a] - b.extent_hi[a];
     const Lane d = below > above ? below : above;
     const Lane clamped = d > zero ? d : zero;
-    framed += clamped * clamped;
+    d2[a] = clamped * clamped;
     size += b.extent_hi[a] - b.extent_lo[a];
   }
+  // In the plane, the points lie in two rectangles (the axes', and the one turned by 45
+  // degrees, which cuts the first's corners): the distance to both is at least the larger.
+  const Lane square = d2[1] + d2[2], turned = d2[3] + d2[4];
+  const Lane framed = d2[0] + (square > turned ? square : turned);
   // The true distance is at least sqrt(framed) - e, e = kRelativeSlack * size; squared, at
   // least (1 - 1e-9) framed - e^2 / 1e-9 (as 2 e x <= 1e-9 x^2 + e^2 / 1e-9): no square root.
   const Lane e = size * kRelativeSlack;
