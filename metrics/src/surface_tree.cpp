@@ -1,6 +1,9 @@
 #include "surface_tree.h"
 
 #include <Eigen/Eigenvalues>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -206,38 +209,49 @@ SurfaceTree::Bounds<double> SurfaceTree::fit_bounds(uint32_t begin, uint32_t end
 // the distances to the axis-aligned box and to the box in the node's frame (their
 // intersection holds the points), each lowered by its rounding margin (a few ulps of the
 // coordinates' size). `Lane` is double for one node or a pair of doubles for two siblings.
+namespace {
+
+// Per-lane larger value and magnitude: one instruction each on SSE2 (a vector `a > b ? a : b`
+// compiles to four).
+double lane_max(double a, double b) { return a > b ? a : b; }
+double lane_abs(double a) { return std::abs(a); }
+DoublePair lane_max(DoublePair a, DoublePair b) {
+#if defined(__SSE2__)
+  return _mm_max_pd(a, b);
+#else
+  return a > b ? a : b;
+#endif
+}
+DoublePair lane_abs(DoublePair a) { return lane_max(a, -a); }
+
+}  // namespace
+
 template <class Lane>
 Lane SurfaceTree::lower_bound_d2(const Bounds<Lane>& b, const double q[3]) {
   const Lane zero = Lane{} * 0;
   Lane box = zero, size = zero;
   Lane v[3];
   for (int k = 0; k < 3; ++k) {
-    const Lane below = b.lo[k] - q[k], above = q[k] - b.hi[k];
-    const Lane d = below > above ? below : above;
-    const Lane clamped = d > zero ? d : zero;
-    box += clamped * clamped;
+    const Lane d = lane_max(lane_max(b.lo[k] - q[k], q[k] - b.hi[k]), zero);
+    box += d * d;
     v[k] = q[k] - b.centre[k];
-    size += v[k] > zero ? v[k] : -v[k];
+    size += lane_abs(v[k]);
   }
   Lane t[5], d2[5];
   for (int a = 0; a < 3; ++a) t[a] = v[0] * b.axis[a][0] + v[1] * b.axis[a][1] + v[2] * b.axis[a][2];
   t[3] = (t[1] + t[2]) * kHalfSqrt2, t[4] = (t[1] - t[2]) * kHalfSqrt2;
   for (int a = 0; a < 5; ++a) {
-    const Lane below = b.extent_lo[a] - t[a], above = t[a] - b.extent_hi[a];
-    const Lane d = below > above ? below : above;
-    const Lane clamped = d > zero ? d : zero;
-    d2[a] = clamped * clamped;
+    const Lane d = lane_max(lane_max(b.extent_lo[a] - t[a], t[a] - b.extent_hi[a]), zero);
+    d2[a] = d * d;
     size += b.extent_hi[a] - b.extent_lo[a];
   }
   // In the plane, the points lie in two rectangles (the axes', and the one turned by 45
   // degrees, which cuts the first's corners): the distance to both is at least the larger.
-  const Lane square = d2[1] + d2[2], turned = d2[3] + d2[4];
-  const Lane framed = d2[0] + (square > turned ? square : turned);
+  const Lane framed = d2[0] + lane_max(d2[1] + d2[2], d2[3] + d2[4]);
   // The true distance is at least sqrt(framed) - e, e = kRelativeSlack * size; squared, at
   // least (1 - 1e-9) framed - e^2 / 1e-9 (as 2 e x <= 1e-9 x^2 + e^2 / 1e-9): no square root.
   const Lane e = size * kRelativeSlack;
-  const Lane lowered_box = box * (1 - kRelativeSlack), lowered_framed = framed * (1 - 1e-9) - e * e * 1e9;
-  return lowered_box > lowered_framed ? lowered_box : lowered_framed;
+  return lane_max(box * (1 - kRelativeSlack), framed * (1 - 1e-9) - e * e * 1e9);
 }
 
 void SurfaceTree::visit(uint32_t index, const double q[3], size_t& best, double& best_d2) const {

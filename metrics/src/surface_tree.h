@@ -18,6 +18,8 @@
 
 namespace edgebench::detail {
 
+using DoublePair = double __attribute__((vector_size(16)));  // two siblings' values, one per lane
+
 class SurfaceTree {
  public:
   // `cloud`: n x 6 floats (xyz, normal), n > 0, finite. The frames come from the points; the
@@ -34,7 +36,7 @@ class SurfaceTree {
   void nearest(const double q[3], size_t& best, double& best_d2) const;
 
  private:
-  using Pair = double __attribute__((vector_size(16)));  // two siblings' values, one per lane
+  using Pair = DoublePair;
   template <class Lane>
   struct Bounds {
     Lane lo[3], hi[3];              // axis-aligned box of the node's points
