@@ -91,6 +91,7 @@ void SurfaceTree::build(uint32_t self) {
   const Bounds<double> bounds = fit_bounds(begin, end);
   if (self == 0) {
     root_ = bounds;
+    span_ = (bounds.hi[0] - bounds.lo[0]) + (bounds.hi[1] - bounds.lo[1]) + (bounds.hi[2] - bounds.lo[2]);
   } else {  // node 2k + 1 is lane 0 of siblings_[k], node 2k + 2 lane 1
     Bounds<Pair>& pair = siblings_[(self - 1) / 2];
     const int lane = (self & 1) ? 0 : 1;
@@ -211,10 +212,9 @@ SurfaceTree::Bounds<double> SurfaceTree::fit_bounds(uint32_t begin, uint32_t end
 // coordinates' size). `Lane` is double for one node or a pair of doubles for two siblings.
 namespace {
 
-// Per-lane larger value and magnitude: one instruction each on SSE2 (a vector `a > b ? a : b`
-// compiles to four).
+// The larger value in each lane: one instruction on SSE2 (a vector `a > b ? a : b` compiles
+// to four).
 double lane_max(double a, double b) { return a > b ? a : b; }
-double lane_abs(double a) { return std::abs(a); }
 DoublePair lane_max(DoublePair a, DoublePair b) {
 #if defined(__SSE2__)
   return _mm_max_pd(a, b);
@@ -222,20 +222,18 @@ DoublePair lane_max(DoublePair a, DoublePair b) {
   return a > b ? a : b;
 #endif
 }
-DoublePair lane_abs(DoublePair a) { return lane_max(a, -a); }
 
 }  // namespace
 
 template <class Lane>
-Lane SurfaceTree::lower_bound_d2(const Bounds<Lane>& b, const double q[3]) {
+Lane SurfaceTree::lower_bound_d2(const Bounds<Lane>& b, const double q[3], double slack) {
   const Lane zero = Lane{} * 0;
-  Lane box = zero, size = zero;
+  Lane box = zero;
   Lane v[3];
   for (int k = 0; k < 3; ++k) {
     const Lane d = lane_max(lane_max(b.lo[k] - q[k], q[k] - b.hi[k]), zero);
     box += d * d;
     v[k] = q[k] - b.centre[k];
-    size += lane_abs(v[k]);
   }
   Lane t[5], d2[5];
   for (int a = 0; a < 3; ++a) t[a] = v[0] * b.axis[a][0] + v[1] * b.axis[a][1] + v[2] * b.axis[a][2];
@@ -243,18 +241,14 @@ Lane SurfaceTree::lower_bound_d2(const Bounds<Lane>& b, const double q[3]) {
   for (int a = 0; a < 5; ++a) {
     const Lane d = lane_max(lane_max(b.extent_lo[a] - t[a], t[a] - b.extent_hi[a]), zero);
     d2[a] = d * d;
-    size += b.extent_hi[a] - b.extent_lo[a];
   }
   // In the plane, the points lie in two rectangles (the axes', and the one turned by 45
   // degrees, which cuts the first's corners): the distance to both is at least the larger.
   const Lane framed = d2[0] + lane_max(d2[1] + d2[2], d2[3] + d2[4]);
-  // The true distance is at least sqrt(framed) - e, e = kRelativeSlack * size; squared, at
-  // least (1 - 1e-9) framed - e^2 / 1e-9 (as 2 e x <= 1e-9 x^2 + e^2 / 1e-9): no square root.
-  const Lane e = size * kRelativeSlack;
-  return lane_max(box * (1 - kRelativeSlack), framed * (1 - 1e-9) - e * e * 1e9);
+  return lane_max(box * (1 - kRelativeSlack), framed * (1 - 1e-9) - slack);
 }
 
-void SurfaceTree::visit(uint32_t index, const double q[3], size_t& best, double& best_d2) const {
+void SurfaceTree::visit(uint32_t index, const double q[3], double slack, size_t& best, double& best_d2) const {
   const Link& node = links_[index];
   if (node.left == 0) {
     for (uint32_t i = node.begin; i < node.end; ++i) {
@@ -265,28 +259,36 @@ void SurfaceTree::visit(uint32_t index, const double q[3], size_t& best, double&
     }
     return;
   }
-  const Pair bound = lower_bound_d2(siblings_[(node.left - 1) / 2], q);
+  const Pair bound = lower_bound_d2(siblings_[(node.left - 1) / 2], q, slack);
   const double bl = bound[0], br = bound[1];
   const uint32_t near = bl <= br ? node.left : node.left + 1;
   const double far_bound = bl <= br ? br : bl;
-  if (std::min(bl, br) <= best_d2) visit(near, q, best, best_d2);
-  if (far_bound <= best_d2) visit(near == node.left ? node.left + 1 : node.left, q, best, best_d2);
+  if (std::min(bl, br) <= best_d2) visit(near, q, slack, best, best_d2);
+  if (far_bound <= best_d2) visit(near == node.left ? node.left + 1 : node.left, q, slack, best, best_d2);
 }
 
 // With a known point, from its leaf up: every other point lies in a sibling of the leaf or of
 // one of its ancestors, each searched unless its bound rules it out. A known point is usually
 // near the answer, so this skips most of the descent from the root.
 void SurfaceTree::nearest(const double q[3], size_t& best, double& best_d2) const {
+  // The bounds' rounding margin: a distance of e = kRelativeSlack * (the size of the numbers
+  // involved: q's offset from the cloud plus the cloud's extent, which bounds every node's
+  // centre and extents), far above the few ulps double arithmetic loses. The true distance is
+  // at least sqrt(framed) - e; squared, at least (1 - 1e-9) framed - e^2 / 1e-9 (as
+  // 2 e x <= 1e-9 x^2 + e^2 / 1e-9), which needs no square root.
+  double size = 3 * span_;
+  for (int k = 0; k < 3; ++k) size += std::abs(q[k] - root_.centre[k]);
+  const double e = kRelativeSlack * size, slack = e * e * 1e9;
   if (!(best_d2 < std::numeric_limits<double>::infinity()) || best >= leaf_of_.size()) {
-    if (lower_bound_d2(root_, q) <= best_d2) visit(0, q, best, best_d2);
+    if (lower_bound_d2(root_, q, slack) <= best_d2) visit(0, q, slack, best, best_d2);
     return;
   }
   uint32_t node = leaf_of_[best];
-  visit(node, q, best, best_d2);
+  visit(node, q, slack, best, best_d2);
   while (node != 0) {
     const bool is_left = node & 1;  // children: 2k + 1 (left), 2k + 2
     const uint32_t sibling = is_left ? node + 1 : node - 1;
-    if (lower_bound_d2(siblings_[(node - 1) / 2], q)[is_left ? 1 : 0] <= best_d2) visit(sibling, q, best, best_d2);
+    if (lower_bound_d2(siblings_[(node - 1) / 2], q, slack)[is_left ? 1 : 0] <= best_d2) visit(sibling, q, slack, best, best_d2);
     node = parent_[node];
   }
 }

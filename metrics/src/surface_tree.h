@@ -57,12 +57,13 @@ class SurfaceTree {
   void build(uint32_t self);
   uint32_t split_at_crease(uint32_t begin, uint32_t end, const Bounds<double>& bounds);
   Bounds<double> fit_bounds(uint32_t begin, uint32_t end) const;
-  void visit(uint32_t node, const double q[3], size_t& best, double& best_d2) const;
+  void visit(uint32_t node, const double q[3], double slack, size_t& best, double& best_d2) const;
   template <class Lane>
-  static Lane lower_bound_d2(const Bounds<Lane>& bounds, const double q[3]);
+  static Lane lower_bound_d2(const Bounds<Lane>& bounds, const double q[3], double slack);
 
   std::vector<Normal> normals_;        // while building, by position in points_
   Bounds<double> root_;
+  double span_ = 0;  // the root box's width + depth + height
   std::vector<Bounds<Pair>> siblings_;  // nodes 2k + 1 and 2k + 2 in siblings_[k]
   std::vector<Link> links_;            // by node
   std::vector<Point> points_;
