@@ -245,7 +245,7 @@ Lane SurfaceTree::lower_bound_d2(const Bounds<Lane>& b, const double q[3], doubl
   // In the plane, the points lie in two rectangles (the axes', and the one turned by 45
   // degrees, which cuts the first's corners): the distance to both is at least the larger.
   const Lane framed = d2[0] + lane_max(d2[1] + d2[2], d2[3] + d2[4]);
-  return lane_max(box * (1 - kRelativeSlack), framed * (1 - 1e-9) - slack);
+  return lane_max(box * (1 - kRelativeSlack), framed * (1 - kRelativeSlack) - slack);
 }
 
 void SurfaceTree::visit(uint32_t index, const double q[3], double slack, size_t& best, double& best_d2) const {
@@ -271,14 +271,14 @@ void SurfaceTree::visit(uint32_t index, const double q[3], double slack, size_t&
 // one of its ancestors, each searched unless its bound rules it out. A known point is usually
 // near the answer, so this skips most of the descent from the root.
 void SurfaceTree::nearest(const double q[3], size_t& best, double& best_d2) const {
-  // The bounds' rounding margin: a distance of e = kRelativeSlack * (the size of the numbers
-  // involved: q's offset from the cloud plus the cloud's extent, which bounds every node's
-  // centre and extents), far above the few ulps double arithmetic loses. The true distance is
-  // at least sqrt(framed) - e; squared, at least (1 - 1e-9) framed - e^2 / 1e-9 (as
-  // 2 e x <= 1e-9 x^2 + e^2 / 1e-9), which needs no square root.
+  // The bounds' rounding margin: a distance of e = kRelativeSlack * size, size that of the
+  // numbers involved (q's offset from the cloud plus the cloud's extent, which bounds every
+  // node's centre and extents), far above the few ulps double arithmetic loses. The true
+  // distance is at least sqrt(framed) - e; squared, at least (1 - d) framed - e^2 / d for any
+  // d > 0 (as 2 e x <= d x^2 + e^2 / d), which needs no square root: d = kRelativeSlack.
   double size = 3 * span_;
   for (int k = 0; k < 3; ++k) size += std::abs(q[k] - root_.centre[k]);
-  const double e = kRelativeSlack * size, slack = e * e * 1e9;
+  const double slack = kRelativeSlack * size * size;
   if (!(best_d2 < std::numeric_limits<double>::infinity()) || best >= leaf_of_.size()) {
     if (lower_bound_d2(root_, q, slack) <= best_d2) visit(0, q, slack, best, best_d2);
     return;
