@@ -2,7 +2,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(edgebench_metrics
   src/tokenizer_stats.cpp
   src/corpus.cpp
-  src/geometry.cpp src/point_grid.cpp src/surface_tree.cpp
+  src/geometry.cpp src/point_grid.cpp src/surface_tree.cpp src/z_order.cpp
   src/mesh_quality.cpp
   src/input_quality.cpp
 )

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "surface_tree.h"
+#include "z_order.h"
 
 namespace edgebench::detail {
 namespace {
@@ -118,43 +119,6 @@ bool PointGrid::search(const float* qf, size_t& best, double& best_d2) const {
   return false;
 }
 
-namespace {
-
-// Spreads the low 10 bits of v to every third bit.
-uint64_t spread_bits(uint64_t v) {
-  v &= 0x3ff;
-  v = (v | (v << 16)) & 0x30000ff;
-  v = (v | (v << 8)) & 0x300f00f;
-  v = (v | (v << 4)) & 0x30c30c3;
-  v = (v | (v << 2)) & 0x9249249;
-  return v;
-}
-
-// The queries in Z order over their own box (1024 steps a side), so that neighbours in the list
-// are neighbours in space: cell order does not serve queries outside the grid, which all fall
-// into its border cells.
-void sort_along_curve(const std::vector<float>& queries, std::vector<uint32_t>& which) {
-  float lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = queries[6 * size_t(which[0]) + size_t(k)];
-  for (uint32_t i : which)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], queries[6 * size_t(i) + size_t(k)]), hi[k] = std::max(hi[k], queries[6 * size_t(i) + size_t(k)]);
-  const double side = std::max({double(hi[0]) - lo[0], double(hi[1]) - lo[1], double(hi[2]) - lo[2]});
-  const double scale = side > 0 ? 1023.0 / side : 0;
-  std::vector<uint64_t> keyed(which.size());
-  for (size_t j = 0; j < which.size(); ++j) {
-    const float* q = &queries[6 * size_t(which[j])];
-    uint64_t code = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double t = (double(q[k]) - lo[k]) * scale;  // in [0, 1023] for finite queries
-      code |= spread_bits(t >= 0 ? uint64_t(std::min(t, 1023.0)) : 0) << k;
-    }
-    keyed[j] = code << 32 | which[j];
-  }
-  std::sort(keyed.begin(), keyed.end());
-  for (size_t j = 0; j < which.size(); ++j) which[j] = uint32_t(keyed[j]);
-}
-
-}  // namespace
 
 void PointGrid::nearest(const std::vector<float>& queries, std::vector<size_t>& index, std::vector<double>& dist2) const {
   const size_t n = queries.size() / 6;
@@ -184,7 +148,7 @@ void PointGrid::nearest(const std::vector<float>& queries, std::vector<size_t>& 
   for (size_t k = 0; k < n; ++k)
     if (far[k]) rest.push_back(order[k]);
   if (rest.empty()) return;
-  sort_along_curve(queries, rest);
+  sort_in_z_order(queries, rest);  // cell order does not serve queries outside the grid: they all fall in its border cells
   const SurfaceTree tree(cloud_);
   // The far queries in Z order: each starts from its predecessor's answer, a point near
   // its own nearest, so the tree prunes from the root on (the answer is the same without it).

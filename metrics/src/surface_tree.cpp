@@ -10,12 +10,14 @@
 #include <cmath>
 #include <limits>
 
+#include "z_order.h"
+
 namespace edgebench::detail {
 namespace {
 
 constexpr uint32_t kLeafPoints = 16;  // measured: 8 to 32 within 10%
 constexpr uint32_t kCreaseLeafPoints = 2;
-constexpr double kCreaseThickness = 0.05;     // half-height / radius above which a node is not flat
+constexpr double kCreaseThickness = 0.05;     // thickness / width above which a node is bent (not flat)
 constexpr double kCreaseNormalSpread = 0.01;  // variance of the normals (about 6 degrees) above which they disagree
 // Bounds are computed in double; these margins keep them at or below the true distance despite
 // rounding (a few ulps of the coordinates' size), so pruning never drops a nearer point or a tie.
@@ -25,46 +27,19 @@ constexpr double kHalfSqrt2 = 0.70710678118654752440;
 
 }  // namespace
 
-namespace {
-
-// Spreads the low 21 bits of v to every third bit.
-uint64_t spread_bits(uint64_t v) {
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffff;
-  v = (v | v << 16) & 0x1f0000ff0000ff;
-  v = (v | v << 8) & 0x100f00f00f00f00f;
-  v = (v | v << 4) & 0x10c30c30c30c30c3;
-  v = (v | v << 2) & 0x1249249249249249;
-  return v;
-}
-
-}  // namespace
 
 // The points in Z order over their box (2^21 steps a side, ties by index): a node is then a
 // run of that order, split in the middle, which needs no partitioning per level.
 SurfaceTree::SurfaceTree(const std::vector<float>& cloud) {
   const size_t n = cloud.size() / 6;
-  float lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = cloud[size_t(k)];
-  for (size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], cloud[6 * i + size_t(k)]), hi[k] = std::max(hi[k], cloud[6 * i + size_t(k)]);
-  const double side = std::max({double(hi[0]) - lo[0], double(hi[1]) - lo[1], double(hi[2]) - lo[2]});
-  const double scale = side > 0 ? double((1 << 21) - 1) / side : 0;
-  std::vector<std::pair<uint64_t, uint32_t>> order(n);
-  for (size_t i = 0; i < n; ++i) {
-    uint64_t code = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double t = (double(cloud[6 * i + size_t(k)]) - lo[k]) * scale;  // in [0, 2^21 - 1] for a finite cloud
-      code |= spread_bits(t >= 0 ? uint64_t(std::min(t, double((1 << 21) - 1))) : 0) << k;
-    }
-    order[i] = {code, uint32_t(i)};
-  }
-  std::sort(order.begin(), order.end());
+  std::vector<uint32_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
+  sort_in_z_order(cloud, order);
   points_.resize(n);
   normals_.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    const float* c = &cloud[6 * size_t(order[i].second)];
-    points_[i] = {c[0], c[1], c[2], order[i].second};
+    const float* c = &cloud[6 * size_t(order[i])];
+    points_[i] = {c[0], c[1], c[2], order[i]};
     normals_[i] = {c[3], c[4], c[5]};
   }
   links_.reserve(2 * (n / (kLeafPoints / 2) + 1));
