@@ -149,22 +149,34 @@ void PointGrid::nearest(const std::vector<float>& queries, std::vector<size_t>& 
     if (far[k]) rest.push_back(order[k]);
   if (rest.empty()) return;
   sort_in_z_order(queries, rest);  // cell order does not serve queries outside the grid: they all fall in its border cells
-  const SurfaceTree tree(cloud_);
-  // The far queries in Z order: each starts from its predecessor's answer, a point near
-  // its own nearest, so the tree prunes from the root on (the answer is the same without it).
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, rest.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+  // Gathered in that order first: independent loads the processor overlaps, where inside the
+  // search each would stall it.
+  const size_t m = rest.size();
+  std::vector<double> far_xyz(3 * m), far_d2(m);
+  std::vector<size_t> far_index(m);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 8192), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t k = r.begin(); k < r.end(); ++k) {
-      const uint32_t i = rest[k];
-      const double q[3] = {queries[6 * i], queries[6 * i + 1], queries[6 * i + 2]};
-      if (k > r.begin()) {
-        const size_t guess = index[rest[k - 1]];
-        const float* p = &cloud_[6 * guess];
-        const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2], d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 < dist2[i] || (d2 == dist2[i] && guess < index[i])) index[i] = guess, dist2[i] = d2;
-      }
-      tree.nearest(q, index[i], dist2[i]);
+      const size_t i = rest[k];
+      for (int c = 0; c < 3; ++c) far_xyz[3 * k + size_t(c)] = queries[6 * i + size_t(c)];
+      far_index[k] = index[i], far_d2[k] = dist2[i];
     }
   });
+  const SurfaceTree tree(cloud_);
+  // Each far query starts from its predecessor's answer, a point near its own nearest, so the
+  // tree search is short (the answer is the same without it).
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 256), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t k = r.begin(); k < r.end(); ++k) {
+      const double* q = &far_xyz[3 * k];
+      if (k > r.begin()) {
+        const size_t guess = far_index[k - 1];
+        const float* p = &cloud_[6 * guess];
+        const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2], d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < far_d2[k] || (d2 == far_d2[k] && guess < far_index[k])) far_index[k] = guess, far_d2[k] = d2;
+      }
+      tree.nearest(q, far_index[k], far_d2[k]);
+    }
+  });
+  for (size_t k = 0; k < m; ++k) index[rest[k]] = far_index[k], dist2[rest[k]] = far_d2[k];
 }
 
 }  // namespace edgebench::detail
