@@ -137,16 +137,16 @@ void PointGrid::nearest(const std::vector<float>& queries, std::vector<size_t>& 
   for (size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
   for (size_t i = 0; i < n; ++i) order[start[block[i]]++] = uint32_t(i);
 
-  std::vector<uint8_t> far(n, 0);  // by position in `order`, so the far queries stay in cell order
+  std::vector<uint8_t> far(n, 0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t k = r.begin(); k < r.end(); ++k) {
       const uint32_t i = order[k];
-      far[k] = !search(&queries[6 * i], index[i], dist2[i]);
+      far[i] = !search(&queries[6 * i], index[i], dist2[i]);
     }
   });
-  std::vector<uint32_t> rest;
-  for (size_t k = 0; k < n; ++k)
-    if (far[k]) rest.push_back(order[k]);
+  std::vector<uint32_t> rest;  // in memory order, which the Z-order sort reads fastest
+  for (size_t i = 0; i < n; ++i)
+    if (far[i]) rest.push_back(uint32_t(i));
   if (rest.empty()) return;
   sort_in_z_order(queries, rest);  // cell order does not serve queries outside the grid: they all fall in its border cells
   // Gathered in that order first: independent loads the processor overlaps, where inside the
