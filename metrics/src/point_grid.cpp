@@ -152,7 +152,8 @@ void PointGrid::nearest(const std::vector<float>& queries, std::vector<size_t>& 
   // Gathered in that order first: independent loads the processor overlaps, where inside the
   // search each would stall it.
   const size_t m = rest.size();
-  std::vector<double> far_xyz(3 * m), far_d2(m);
+  std::vector<float> far_xyz(3 * m);
+  std::vector<double> far_d2(m);
   std::vector<size_t> far_index(m);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 8192), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t k = r.begin(); k < r.end(); ++k) {
@@ -166,7 +167,7 @@ void PointGrid::nearest(const std::vector<float>& queries, std::vector<size_t>& 
   // tree search is short (the answer is the same without it).
   tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 256), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t k = r.begin(); k < r.end(); ++k) {
-      const double* q = &far_xyz[3 * k];
+      const double q[3] = {far_xyz[3 * k], far_xyz[3 * k + 1], far_xyz[3 * k + 2]};
       if (k > r.begin()) {
         const size_t guess = far_index[k - 1];
         const float* p = &cloud_[6 * guess];
