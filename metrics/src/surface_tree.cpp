@@ -23,7 +23,6 @@ constexpr double kCreaseNormalSpread = 0.01;  // variance of the normals (about 
 // rounding (a few ulps of the coordinates' size), so pruning never drops a nearer point or a tie.
 constexpr double kRoundUp = 1 + 1e-12;
 constexpr double kRelativeSlack = 1e-12;
-constexpr double kHalfSqrt2 = 0.70710678118654752440;
 
 }  // namespace
 
@@ -174,7 +173,7 @@ SurfaceTree::Bounds<double> SurfaceTree::fit_bounds(uint32_t begin, uint32_t end
     const double v[3] = {p[0] - b.centre[0], p[1] - b.centre[1], p[2] - b.centre[2]};
     double t[5];
     for (int a = 0; a < 3; ++a) t[a] = v[0] * b.axis[a][0] + v[1] * b.axis[a][1] + v[2] * b.axis[a][2];
-    t[3] = (t[1] + t[2]) * kHalfSqrt2, t[4] = (t[1] - t[2]) * kHalfSqrt2;  // as lower_bound_d2 computes them
+    t[3] = t[1] + t[2], t[4] = t[1] - t[2];  // as lower_bound_d2 computes them
     for (int a = 0; a < 5; ++a) b.extent_lo[a] = std::min(b.extent_lo[a], t[a]), b.extent_hi[a] = std::max(b.extent_hi[a], t[a]);
   }
   for (int a = 0; a < 5; ++a) b.extent_lo[a] *= kRoundUp, b.extent_hi[a] *= kRoundUp;
@@ -212,15 +211,16 @@ Lane SurfaceTree::lower_bound_d2(const Bounds<Lane>& b, const double q[3], doubl
   }
   Lane t[5], d2[5];
   for (int a = 0; a < 3; ++a) t[a] = v[0] * b.axis[a][0] + v[1] * b.axis[a][1] + v[2] * b.axis[a][2];
-  t[3] = (t[1] + t[2]) * kHalfSqrt2, t[4] = (t[1] - t[2]) * kHalfSqrt2;
+  t[3] = t[1] + t[2], t[4] = t[1] - t[2];
   for (int a = 0; a < 5; ++a) {
     const Lane d = lane_max(lane_max(b.extent_lo[a] - t[a], t[a] - b.extent_hi[a]), zero);
     d2[a] = d * d;
   }
   // In the plane, the points lie in two rectangles (the axes', and the one turned by 45
-  // degrees, which cuts the first's corners): the distance to both is at least the larger.
-  const Lane framed = d2[0] + lane_max(d2[1] + d2[2], d2[3] + d2[4]);
-  return lane_max(box * (1 - kRelativeSlack), framed * (1 - kRelativeSlack) - slack);
+  // degrees, which cuts the first's corners; its coordinates are sqrt 2 times the distances,
+  // hence the half): the distance to both is at least the larger.
+  const Lane framed = d2[0] + lane_max(d2[1] + d2[2], (d2[3] + d2[4]) * 0.5);
+  return lane_max(box, framed) * (1 - kRelativeSlack) - slack;
 }
 
 void SurfaceTree::visit(uint32_t index, const double q[3], double slack, size_t& best, double& best_d2) const {

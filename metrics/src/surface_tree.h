@@ -42,8 +42,9 @@ class SurfaceTree {
     Lane lo[3], hi[3];              // axis-aligned box of the node's points
     Lane centre[3];                 // the box in the node's frame: the points' mean,
     Lane axis[3][3];                //   their principal axes (axis[0] the least spread),
-    Lane extent_lo[5], extent_hi[5];  //   their range along each, and along axis[1] +- axis[2]
-                                      //   turned 45 degrees (3, 4), all rounded outwards
+    Lane extent_lo[5], extent_hi[5];  //   their range along each, and of t1 + t2 and t1 - t2
+                                      //   (t the coordinates: a square turned 45 degrees, scaled
+                                      //   by sqrt 2), all rounded outwards
   };
   struct Link {
     uint32_t begin, end;  // the node's points in points_
