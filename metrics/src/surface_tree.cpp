@@ -10,8 +10,6 @@
 #include <cmath>
 #include <limits>
 
-#include "z_order.h"
-
 namespace edgebench::detail {
 namespace {
 
@@ -27,19 +25,12 @@ constexpr double kRelativeSlack = 1e-12;
 }  // namespace
 
 
-// The points in Z order over their box (2^21 steps a side, ties by index): a node is then a
-// run of that order, split in the middle, which needs no partitioning per level.
 SurfaceTree::SurfaceTree(const std::vector<float>& cloud) {
   const size_t n = cloud.size() / 6;
-  std::vector<uint32_t> order(n);
-  for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
-  sort_in_z_order(cloud, order);
-  points_.resize(n);
-  normals_.resize(n);
+  samples_.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    const float* c = &cloud[6 * size_t(order[i])];
-    points_[i] = {c[0], c[1], c[2], order[i]};
-    normals_[i] = {c[3], c[4], c[5]};
+    const float* c = &cloud[6 * i];
+    samples_[i] = {c[0], c[1], c[2], uint32_t(i), c[3], c[4], c[5]};
   }
   links_.reserve(2 * (n / (kLeafPoints / 2) + 1));
   siblings_.reserve(links_.capacity() / 2);
@@ -47,7 +38,9 @@ SurfaceTree::SurfaceTree(const std::vector<float>& cloud) {
   links_.push_back({0, uint32_t(n), 0});
   parent_.push_back(0);
   build(0);
-  std::vector<Normal>().swap(normals_);
+  points_.resize(n);
+  for (size_t i = 0; i < n; ++i) points_[i] = {samples_[i].x, samples_[i].y, samples_[i].z, samples_[i].index};
+  std::vector<Sample>().swap(samples_);
   leaf_of_.resize(n);
   for (uint32_t node = 0; node < links_.size(); ++node)
     if (links_[node].left == 0)
@@ -56,9 +49,8 @@ SurfaceTree::SurfaceTree(const std::vector<float>& cloud) {
 
 // A node is split across a crease when it has one (its points are not flat and their normals
 // disagree): the two sides become flat children. Otherwise, or when that split would peel off
-// fewer than 1/16 of the points (which keeps the depth logarithmic), in the middle of its run
-// of the Z order (crease splits keep that order on each side). Leaves hold at most kLeafPoints
-// points, fewer where bent. A node's children sit side by side (left, left + 1) and are
+// fewer than 1/16 of the points (which keeps the depth logarithmic), at the median along its
+// box's longest side. Leaves hold at most kLeafPoints points, fewer where bent. A node's children sit side by side (left, left + 1) and are
 // appended before either subtree, so a node's index depends only on the cloud.
 void SurfaceTree::build(uint32_t self) {
   const uint32_t begin = links_[self].begin, end = links_[self].end, count = end - begin;
@@ -80,7 +72,16 @@ void SurfaceTree::build(uint32_t self) {
   const bool bent = thickness > kCreaseThickness * width;
   if (count <= (bent ? kCreaseLeafPoints : kLeafPoints)) return;
   uint32_t mid = bent ? split_at_crease(begin, end, bounds) : begin;
-  if (mid == begin) mid = begin + count / 2;
+  if (mid == begin) {  // the median along the box's longest side
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (bounds.hi[k] - bounds.lo[k] > bounds.hi[axis] - bounds.lo[axis]) axis = k;
+    mid = begin + count / 2;
+    std::nth_element(samples_.begin() + begin, samples_.begin() + mid, samples_.begin() + end, [axis](const Sample& a, const Sample& b) {
+      const float pa = (&a.x)[axis], pb = (&b.x)[axis];
+      return pa < pb || (pa == pb && a.index < b.index);
+    });
+  }
   const uint32_t left = uint32_t(links_.size());
   links_[self].left = left;
   links_.push_back({begin, mid, 0});
@@ -94,21 +95,20 @@ void SurfaceTree::build(uint32_t self) {
 
 // Partitions the node's points by their normals along the normals' widest spread, at the mean
 // (which lies between the two sides of a crease), each normal first turned to the side of the
-// node's least-spread axis (a normal and its opposite describe the same plane); stable, so
-// each side keeps the Z order. Returns the first point of the second side, or `begin` (the
-// points untouched) when the normals hardly differ (or the cloud has none), or when a side
+// node's least-spread axis (a normal and its opposite describe the same plane). Returns the
+// first point of the second side, or `begin` (the points untouched) when the normals hardly differ (or the cloud has none), or when a side
 // would hold fewer than 1/16 of the points (which keeps the depth logarithmic).
 uint32_t SurfaceTree::split_at_crease(uint32_t begin, uint32_t end, const Bounds<double>& bounds) {
   const uint32_t count = end - begin;
   const Eigen::Vector3d axis(bounds.axis[0][0], bounds.axis[0][1], bounds.axis[0][2]);
-  auto turned = [&](uint32_t i) {
-    const Eigen::Vector3d v(normals_[i][0], normals_[i][1], normals_[i][2]);
+  auto turned = [&](const Sample& p) {
+    const Eigen::Vector3d v(p.nx, p.ny, p.nz);
     return v.dot(axis) < 0 ? Eigen::Vector3d(-v) : v;
   };
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sum2 = Eigen::Matrix3d::Zero();
   for (uint32_t i = begin; i < end; ++i) {
-    const Eigen::Vector3d v = turned(i);
+    const Eigen::Vector3d v = turned(samples_[i]);
     mean += v, sum2 += v * v.transpose();
   }
   mean /= double(count);
@@ -118,22 +118,11 @@ uint32_t SurfaceTree::split_at_crease(uint32_t begin, uint32_t end, const Bounds
   if (!(eig.eigenvalues()[2] > kCreaseNormalSpread)) return begin;
   const Eigen::Vector3d spread = eig.eigenvectors().col(2);
   const double threshold = mean.dot(spread);
-  std::vector<uint8_t> first_side(count);
+  auto first_side = [&](const Sample& p) { return turned(p).dot(spread) < threshold; };
   uint32_t first = 0;
-  for (uint32_t i = begin; i < end; ++i) first += first_side[i - begin] = turned(i).dot(spread) < threshold;
+  for (uint32_t i = begin; i < end; ++i) first += first_side(samples_[i]);
   if (std::min(first, count - first) < std::max(count / 16, 1u)) return begin;
-  std::vector<Point> second_points;
-  std::vector<Normal> second_normals;
-  second_points.reserve(count - first), second_normals.reserve(count - first);
-  uint32_t out = begin;
-  for (uint32_t i = begin; i < end; ++i)
-    if (first_side[i - begin])
-      points_[out] = points_[i], normals_[out++] = normals_[i];
-    else
-      second_points.push_back(points_[i]), second_normals.push_back(normals_[i]);
-  std::copy(second_points.begin(), second_points.end(), points_.begin() + out);
-  std::copy(second_normals.begin(), second_normals.end(), normals_.begin() + out);
-  return out;
+  return uint32_t(std::partition(samples_.begin() + begin, samples_.begin() + end, first_side) - samples_.begin());
 }
 
 // The node's two boxes. The frame: the principal axes of its points (the least-spread one
@@ -142,11 +131,11 @@ uint32_t SurfaceTree::split_at_crease(uint32_t begin, uint32_t end, const Bounds
 // gives a valid bound; this one makes a flat patch's box as thin as the patch.
 SurfaceTree::Bounds<double> SurfaceTree::fit_bounds(uint32_t begin, uint32_t end) const {
   Bounds<double> b;
-  const float* origin = &points_[begin].x;
+  const float* origin = &samples_[begin].x;
   double sum[3] = {0, 0, 0}, sum2[6] = {0, 0, 0, 0, 0, 0};  // xx yy zz xy xz yz
   for (int k = 0; k < 3; ++k) b.lo[k] = b.hi[k] = origin[k];
   for (uint32_t i = begin; i < end; ++i) {
-    const float* p = &points_[i].x;
+    const float* p = &samples_[i].x;
     for (int k = 0; k < 3; ++k) b.lo[k] = std::min(b.lo[k], double(p[k])), b.hi[k] = std::max(b.hi[k], double(p[k]));
     const double x = double(p[0]) - origin[0], y = double(p[1]) - origin[1], z = double(p[2]) - origin[2];
     sum[0] += x, sum[1] += y, sum[2] += z;
@@ -169,7 +158,7 @@ SurfaceTree::Bounds<double> SurfaceTree::fit_bounds(uint32_t begin, uint32_t end
   }
   for (int a = 0; a < 5; ++a) b.extent_lo[a] = b.extent_hi[a] = 0;
   for (uint32_t i = begin; i < end; ++i) {
-    const float* p = &points_[i].x;
+    const float* p = &samples_[i].x;
     const double v[3] = {p[0] - b.centre[0], p[1] - b.centre[1], p[2] - b.centre[2]};
     double t[5];
     for (int a = 0; a < 3; ++a) t[a] = v[0] * b.axis[a][0] + v[1] * b.axis[a][1] + v[2] * b.axis[a][2];

@@ -11,7 +11,6 @@
 // node that straddles a crease (a sharp edge: not flat, normals in two groups) is split between
 // the two sides first, so that its children are flat again.
 #pragma once
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -54,7 +53,11 @@ class SurfaceTree {
     float x, y, z;
     uint32_t index;  // in the cloud
   };
-  using Normal = std::array<float, 3>;
+  struct Sample {  // while building: a point and its normal
+    float x, y, z;
+    uint32_t index;
+    float nx, ny, nz;
+  };
   void build(uint32_t self);
   uint32_t split_at_crease(uint32_t begin, uint32_t end, const Bounds<double>& bounds);
   Bounds<double> fit_bounds(uint32_t begin, uint32_t end) const;
@@ -62,7 +65,7 @@ class SurfaceTree {
   template <class Lane>
   static Lane lower_bound_d2(const Bounds<Lane>& bounds, const double q[3], double slack);
 
-  std::vector<Normal> normals_;        // while building, by position in points_
+  std::vector<Sample> samples_;        // while building
   Bounds<double> root_;
   double span_ = 0;  // the root box's width + depth + height
   std::vector<Bounds<Pair>> siblings_;  // nodes 2k + 1 and 2k + 2 in siblings_[k]
