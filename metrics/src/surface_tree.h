@@ -5,11 +5,13 @@
 // samples finds its nearest sample near the foot of its perpendicular, but an axis-aligned box
 // of side R around a tilted patch comes within about d - R of the query, so the tree opens every
 // leaf within sqrt(2 d R) of the foot: thousands of points per query when the two clouds of a
-// Chamfer lie a unit apart (nanoflann: 22 s for 400k points against 0.33 s overlapping,
-// docs/BENCHMARKS.md). The box in a flat patch's own frame is as thin as the patch, so its
-// distance to the query grows with the in-plane offset and only leaves near the foot open. A
-// node that straddles a crease (a sharp edge: not flat, normals in two groups) is split between
-// the two sides first, so that its children are flat again.
+// Chamfer lie a unit apart (nanoflann's tree: 23 s for two 400k-point tetrahedra facing each
+// other, against 0.38 s overlapping; docs/BENCHMARKS.md). The box in a flat patch's own frame
+// is as thin as the patch, so its distance to the query grows with the in-plane offset and only
+// leaves near the foot open; in the plane a second rectangle, turned 45 degrees, cuts the
+// corners the first overhangs beyond a triangle's edge. A node that straddles a crease (a sharp
+// edge: not flat, normals in two groups) is split between the two sides first, so that its
+// children are flat again.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -22,9 +24,10 @@ using DoublePair = double __attribute__((vector_size(16)));  // two siblings' va
 class SurfaceTree {
  public:
   // `cloud`: n x 6 floats (xyz, normal), n > 0, finite. The frames come from the points; the
-  // normals only tell the two sides of a crease apart (a cloud without them still gets exact
-  // answers, a little slower at sharp edges). Cost: O(n log n) time (one sort, then two passes
-  // over a node's points per node, a depth of O(log n)); about 60 bytes per point.
+  // normals only tell the two sides of a crease apart (a cloud without them gets the same
+  // answers, slower where sharp edges face the queries: 1.5x for two tetrahedra facing each
+  // other). Cost: O(n log n) time (per node a median split and two passes over its points, a
+  // depth of O(log n)); about 50 bytes per point, 80 while building.
   explicit SurfaceTree(const std::vector<float>& cloud);
 
   // The nearest cloud point to q: the least squared distance (in double from the floats), ties

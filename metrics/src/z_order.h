@@ -1,4 +1,5 @@
-// Z order (Morton order): the spatial sort the metrics' nearest-neighbour searches share.
+// Z order (Morton order): the order PointGrid answers its far queries in, each starting from
+// its predecessor's answer.
 #pragma once
 #include <cstdint>
 #include <vector>
