@@ -38,13 +38,13 @@ SurfaceTree::SurfaceTree(const std::vector<float>& cloud) {
   links_.push_back({0, uint32_t(n), 0});
   parent_.push_back(0);
   build(0);
-  points_.resize(n);
-  for (size_t i = 0; i < n; ++i) points_[i] = {samples_[i].x, samples_[i].y, samples_[i].z, samples_[i].index};
+  xs_.resize(n), ys_.resize(n), zs_.resize(n), indices_.resize(n);
+  for (size_t i = 0; i < n; ++i) xs_[i] = samples_[i].x, ys_[i] = samples_[i].y, zs_[i] = samples_[i].z, indices_[i] = samples_[i].index;
   std::vector<Sample>().swap(samples_);
   leaf_of_.resize(n);
   for (uint32_t node = 0; node < links_.size(); ++node)
     if (links_[node].left == 0)
-      for (uint32_t i = links_[node].begin; i < links_[node].end; ++i) leaf_of_[points_[i].index] = node;
+      for (uint32_t i = links_[node].begin; i < links_[node].end; ++i) leaf_of_[indices_[i]] = node;
 }
 
 // A node is split across a crease when it has one (its points are not flat and their normals
@@ -215,12 +215,19 @@ Lane SurfaceTree::lower_bound_d2(const Bounds<Lane>& b, const double q[3], doubl
 void SurfaceTree::visit(uint32_t index, const double q[3], double slack, size_t& best, double& best_d2) const {
   const Link& node = links_[index];
   if (node.left == 0) {
-    for (uint32_t i = node.begin; i < node.end; ++i) {
-      const Point& p = points_[i];
-      const double dx = double(p.x) - q[0], dy = double(p.y) - q[1], dz = double(p.z) - q[2];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 < best_d2 || (d2 == best_d2 && p.index < best)) best_d2 = d2, best = p.index;
+    // The distances first (a loop the compiler vectorizes), then the least, ties to the lower index.
+    double d2[kLeafPoints];
+    const uint32_t count = node.end - node.begin;
+    const float *x = &xs_[node.begin], *y = &ys_[node.begin], *z = &zs_[node.begin];
+    for (uint32_t i = 0; i < count; ++i) {
+      const double dx = double(x[i]) - q[0], dy = double(y[i]) - q[1], dz = double(z[i]) - q[2];
+      d2[i] = dx * dx + dy * dy + dz * dz;
     }
+    for (uint32_t i = 0; i < count; ++i)
+      if (d2[i] <= best_d2) {
+        const uint32_t index = indices_[node.begin + i];
+        if (d2[i] < best_d2 || index < best) best_d2 = d2[i], best = index;
+      }
     return;
   }
   const Pair bound = lower_bound_d2(siblings_[(node.left - 1) / 2], q, slack);

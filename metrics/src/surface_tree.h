@@ -49,12 +49,8 @@ class SurfaceTree {
                                       //   by sqrt 2), all rounded outwards
   };
   struct Link {
-    uint32_t begin, end;  // the node's points in points_
+    uint32_t begin, end;  // the node's points in xs_, ys_, zs_, indices_
     uint32_t left;        // children left, left + 1 (always odd); 0 for a leaf
-  };
-  struct Point {
-    float x, y, z;
-    uint32_t index;  // in the cloud
   };
   struct Sample {  // while building: a point and its normal
     float x, y, z;
@@ -73,7 +69,8 @@ class SurfaceTree {
   double span_ = 0;  // the root box's width + depth + height
   std::vector<Bounds<Pair>> siblings_;  // nodes 2k + 1 and 2k + 2 in siblings_[k]
   std::vector<Link> links_;            // by node
-  std::vector<Point> points_;
+  std::vector<float> xs_, ys_, zs_;  // the points, by leaf
+  std::vector<uint32_t> indices_;    // and their indices in the cloud
   std::vector<uint32_t> parent_;   // by node (the root's is 0)
   std::vector<uint32_t> leaf_of_;  // by cloud index
 };
