@@ -2,8 +2,9 @@
 // normal consistency and F-score, on samples of two close surfaces (spheres of different
 // tessellation); and Chamfer's worst placements: two 400k-point samples of a tetrahedron,
 // overlapping and then one copy moved 1 unit (beside an edge, facing a face) or 100 units away,
-// in process CPU time (both directions run on all cores).
-// Run: build/bin/bench_metrics [--benchmark_filter=Apart]
+// in process CPU time (both directions run on all cores); and two nested spheres, the inner
+// one's queries nearly equidistant from the outer (the case that stays slow).
+// Run: build/bin/bench_metrics [--benchmark_filter='Apart|Nested']
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -73,6 +74,20 @@ void BM_Chamfer400kTetrahedraApart(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(compare_point_clouds(a, b, p).chamfer);
 }
 
+// Arg: the second sphere's scale in percent, about the common centre: 100 overlapping; below,
+// its queries lie inside the first, nearly as far from all of it the nearer the centre.
+void BM_Chamfer400kSpheresNested(benchmark::State& state) {
+  static const Mesh sphere = dequantize_mesh(testing::lattice_sphere(80, 160));
+  static const std::vector<float> a = sample_surface(sphere, 400000, 1), copy = sample_surface(sphere, 400000, 2);
+  const double scale = double(state.range(0)) / 100;
+  std::vector<float> b = copy;
+  for (size_t i = 0; i < b.size(); i += 6)
+    for (int k = 0; k < 3; ++k) b[i + size_t(k)] = float(b[i + size_t(k)] * scale);
+  ChamferPreset p = *find_chamfer_preset("mav2");
+  p.points = 400000;
+  for (auto _ : state) benchmark::DoNotOptimize(compare_point_clouds(a, b, p).chamfer);
+}
+
 BENCHMARK(BM_Ndc100kChamferNormalsFscore)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Ndc100kWithEdgeMetrics)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Sample100k)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -82,6 +97,18 @@ BENCHMARK(BM_Chamfer400kTetrahedraApart)
     ->MeasureProcessCPUTime()
     ->Iterations(1)
     ->Repetitions(7)
+    ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
+    ->ComputeStatistics("max", [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); })
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_Chamfer400kSpheresNested)
+    ->Arg(100)
+    ->Arg(50)
+    ->Arg(10)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->Iterations(1)
+    ->Repetitions(5)
     ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
     ->ComputeStatistics("max", [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); })
     ->ReportAggregatesOnly(true);

@@ -17,6 +17,8 @@ constexpr uint32_t kLeafPoints = 16;  // measured: 8 to 32 within 10%
 constexpr uint32_t kCreaseLeafPoints = 2;
 constexpr double kCreaseThickness = 0.05;     // thickness / width above which a node is bent (not flat)
 constexpr double kCreaseNormalSpread = 0.01;  // variance of the normals (about 6 degrees) above which they disagree
+constexpr double kCreaseTightness = 0.2;      // the two sides' spread / the whole's, below which they are two groups
+                                              // (an even spread split in half: 0.25)
 // Bounds are computed in double; these margins keep them at or below the true distance despite
 // rounding (a few ulps of the coordinates' size), so pruning never drops a nearer point or a tie.
 constexpr double kRoundUp = 1 + 1e-12;
@@ -96,7 +98,8 @@ void SurfaceTree::build(uint32_t self) {
 // Partitions the node's points by their normals along the normals' widest spread, at the mean
 // (which lies between the two sides of a crease), each normal first turned to the side of the
 // node's least-spread axis (a normal and its opposite describe the same plane). Returns the
-// first point of the second side, or `begin` (the points untouched) when the normals hardly differ (or the cloud has none), or when a side
+// first point of the second side, or `begin` (the points untouched) when the normals hardly
+// differ (or the cloud has none), spread evenly rather than in two groups, or when a side
 // would hold fewer than 1/16 of the points (which keeps the depth logarithmic).
 uint32_t SurfaceTree::split_at_crease(uint32_t begin, uint32_t end, const Bounds<double>& bounds) {
   const uint32_t count = end - begin;
@@ -119,9 +122,18 @@ uint32_t SurfaceTree::split_at_crease(uint32_t begin, uint32_t end, const Bounds
   const Eigen::Vector3d spread = eig.eigenvectors().col(2);
   const double threshold = mean.dot(spread);
   auto first_side = [&](const Sample& p) { return turned(p).dot(spread) < threshold; };
+  // Two groups of normals, each tight (a crease), or a smooth spread (a curved surface, where a
+  // split by the normals would cut rings out of a sphere, whose boxes hold its inside)?
   uint32_t first = 0;
-  for (uint32_t i = begin; i < end; ++i) first += first_side(samples_[i]);
+  double side_sum[2] = {0, 0}, side_sum2[2] = {0, 0};
+  for (uint32_t i = begin; i < end; ++i) {
+    const double key = turned(samples_[i]).dot(spread) - threshold;
+    const int side = key < 0 ? 0 : 1;
+    first += 1 - side, side_sum[side] += key, side_sum2[side] += key * key;
+  }
   if (std::min(first, count - first) < std::max(count / 16, 1u)) return begin;
+  const double within = side_sum2[0] - side_sum[0] * side_sum[0] / first + side_sum2[1] - side_sum[1] * side_sum[1] / (count - first);
+  if (!(within < kCreaseTightness * eig.eigenvalues()[2] * count)) return begin;
   return uint32_t(std::partition(samples_.begin() + begin, samples_.begin() + end, first_side) - samples_.begin());
 }
 
