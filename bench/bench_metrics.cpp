@@ -91,27 +91,14 @@ void BM_Chamfer400kSpheresNested(benchmark::State& state) {
 BENCHMARK(BM_Ndc100kChamferNormalsFscore)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Ndc100kWithEdgeMetrics)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Sample100k)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Chamfer400kTetrahedraApart)
-    ->DenseRange(0, 4)
-    ->Unit(benchmark::kMillisecond)
-    ->MeasureProcessCPUTime()
-    ->Iterations(1)
-    ->Repetitions(7)
-    ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
-    ->ComputeStatistics("max", [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); })
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_Chamfer400kSpheresNested)
-    ->Arg(100)
-    ->Arg(50)
-    ->Arg(10)
-    ->Arg(1)
-    ->Unit(benchmark::kMillisecond)
-    ->MeasureProcessCPUTime()
-    ->Iterations(1)
-    ->Repetitions(5)
-    ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
-    ->ComputeStatistics("max", [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); })
-    ->ReportAggregatesOnly(true);
+// One Chamfer a repetition, in the process's CPU time; median, min and max over the repetitions.
+void once_per_repetition(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->Iterations(1)->Repetitions(7)->ReportAggregatesOnly(true);
+  b->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
+  b->ComputeStatistics("max", [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); });
+}
+BENCHMARK(BM_Chamfer400kTetrahedraApart)->DenseRange(0, 4)->Apply(once_per_repetition);
+BENCHMARK(BM_Chamfer400kSpheresNested)->Arg(100)->Arg(50)->Arg(10)->Arg(1)->Apply(once_per_repetition);
 
 }  // namespace
 }  // namespace edgebench
