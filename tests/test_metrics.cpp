@@ -176,6 +176,13 @@ TEST(Metrics, FarNearestNeighboursMatchBruteForceWhateverThePlacement) {
       }
     }
   EXPECT_GT(far_queries, size_t(4 * 4 * 1000 / 3)) << "the placements put most queries far from the cloud";
+  // Coordinates the searches cannot order are refused, not searched.
+  std::vector<float> broken = placements[0], bad_cloud = tetra;
+  broken[6 * 7 + 1] = NAN, bad_cloud[6 * 3] = INFINITY;
+  std::vector<size_t> index;
+  std::vector<double> dist2;
+  EXPECT_THROW(nearest_points(tetra, broken, index, dist2), std::invalid_argument);
+  EXPECT_THROW(nearest_points(bad_cloud, placements[0], index, dist2), std::invalid_argument);
 }
 
 Mesh box(double half) {

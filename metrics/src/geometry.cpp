@@ -104,26 +104,20 @@ const ChamferPreset* find_chamfer_preset(const std::string& name) {
   return nullptr;
 }
 
-void nearest_points(const std::vector<float>& cloud, const std::vector<float>& points, std::vector<size_t>& index,
-                    std::vector<double>& dist2) {
-  if (cloud.empty()) {
-    index.assign(points.size() / 6, 0);
-    dist2.assign(points.size() / 6, std::numeric_limits<double>::infinity());
-    return;
-  }
-  detail::PointGrid(cloud).nearest(points, index, dist2);
-}
-
 namespace {
 
 // A point set the metrics can score: some points, 6 floats each, every one finite (a NaN would
 // make every distance NaN, an infinity a Chamfer of 1e150; nanoflann crashes on an empty set).
-void check_point_set(const std::vector<float>& points, const char* name) {
-  if (points.empty()) throw std::invalid_argument(std::string("point set ") + name + " is empty");
-  if (points.size() % 6 != 0) throw std::invalid_argument(std::string("point set ") + name + " is not 6 floats (xyz + normal) per point");
+void check_finite(const std::vector<float>& points, const char* name) {
   for (size_t i = 0; i < points.size(); ++i)
     if (!std::isfinite(points[i]))
       throw std::invalid_argument(std::string("point set ") + name + " has a NaN or infinite value (point " + std::to_string(i / 6) + ")");
+}
+
+void check_point_set(const std::vector<float>& points, const char* name) {
+  if (points.empty()) throw std::invalid_argument(std::string("point set ") + name + " is empty");
+  if (points.size() % 6 != 0) throw std::invalid_argument(std::string("point set ") + name + " is not 6 floats (xyz + normal) per point");
+  check_finite(points, name);
 }
 
 // A mesh the metrics can sample: finite coordinates and some area (a mesh without faces, or
@@ -137,15 +131,33 @@ void check_surface(const Mesh& m, const char* name) {
   if (f == m.face_count()) throw std::invalid_argument(std::string("mesh ") + name + " has no area (every face is collapsed)");
 }
 
+// nearest_points on coordinates known to be finite.
+void nearest_of_finite(const std::vector<float>& cloud, const std::vector<float>& points, std::vector<size_t>& index,
+                       std::vector<double>& dist2) {
+  if (cloud.empty()) {
+    index.assign(points.size() / 6, 0);
+    dist2.assign(points.size() / 6, std::numeric_limits<double>::infinity());
+    return;
+  }
+  detail::PointGrid(cloud).nearest(points, index, dist2);
+}
+
 }  // namespace
+
+void nearest_points(const std::vector<float>& cloud, const std::vector<float>& points, std::vector<size_t>& index,
+                    std::vector<double>& dist2) {
+  check_finite(cloud, "cloud");  // the searches sort and split points by their coordinates
+  check_finite(points, "points");
+  nearest_of_finite(cloud, points, index, dist2);
+}
 
 GeometryScores compare_point_clouds(const std::vector<float>& a, const std::vector<float>& b, const ChamferPreset& p) {
   check_point_set(a, "a");
   check_point_set(b, "b");
   GeometryScores s;
   Direction ab, ba;
-  tbb::parallel_invoke([&] { nearest_points(b, a, ab.index, ab.dist2); },  // the two tree builds overlap
-                       [&] { nearest_points(a, b, ba.index, ba.dist2); });
+  tbb::parallel_invoke([&] { nearest_of_finite(b, a, ab.index, ab.dist2); },  // the two searches overlap
+                       [&] { nearest_of_finite(a, b, ba.index, ba.dist2); });
   const Terms t_ab = direction_terms(a, b, ab, p.squared, p.fscore_tau);
   const Terms t_ba = direction_terms(b, a, ba, p.squared, p.fscore_tau);
   s.chamfer_ab = t_ab.mean;

@@ -6,26 +6,25 @@
 #endif
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
 namespace edgebench::detail {
 namespace {
 
-constexpr uint32_t kLeafPoints = 16;  // measured: 8 to 32 within 10%
+constexpr uint32_t kLeafPoints = 16;  // measured: 12 and 24 2-5% slower, 8 and 32 about 10%
 constexpr uint32_t kCreaseLeafPoints = 2;
 constexpr double kCreaseThickness = 0.05;     // thickness / width above which a node is bent (not flat)
 constexpr double kCreaseNormalSpread = 0.01;  // variance of the normals (about 6 degrees) above which they disagree
 constexpr double kCreaseTightness = 0.2;      // the two sides' spread / the whole's, below which they are two groups
                                               // (an even spread split in half: 0.25)
 // Bounds are computed in double; these margins keep them at or below the true distance despite
-// rounding (a few ulps of the coordinates' size), so pruning never drops a nearer point or a tie.
+// rounding (a few ulps of the coordinates' size), so pruning never drops a nearer point or a
+// tie: extents widened by kRoundUp, distances lowered as nearest() derives.
 constexpr double kRoundUp = 1 + 1e-12;
 constexpr double kRelativeSlack = 1e-12;
 
 }  // namespace
-
 
 SurfaceTree::SurfaceTree(const std::vector<float>& cloud) {
   const size_t n = cloud.size() / 6;
@@ -52,8 +51,9 @@ SurfaceTree::SurfaceTree(const std::vector<float>& cloud) {
 // A node is split across a crease when it has one (its points are not flat and their normals
 // disagree): the two sides become flat children. Otherwise, or when that split would peel off
 // fewer than 1/16 of the points (which keeps the depth logarithmic), at the median along its
-// box's longest side. Leaves hold at most kLeafPoints points, fewer where bent. A node's children sit side by side (left, left + 1) and are
-// appended before either subtree, so a node's index depends only on the cloud.
+// box's longest side. Leaves hold at most kLeafPoints points, fewer where bent. A node's
+// children sit side by side (left, left + 1) and are appended before either subtree, so a
+// node's index depends only on the cloud.
 void SurfaceTree::build(uint32_t self) {
   const uint32_t begin = links_[self].begin, end = links_[self].end, count = end - begin;
   const Bounds<double> bounds = fit_bounds(begin, end);
@@ -181,10 +181,6 @@ SurfaceTree::Bounds<double> SurfaceTree::fit_bounds(uint32_t begin, uint32_t end
   return b;
 }
 
-// A lower bound on the squared distance from q to a node's points, in each lane: the larger of
-// the distances to the axis-aligned box and to the box in the node's frame (their
-// intersection holds the points), each lowered by its rounding margin (a few ulps of the
-// coordinates' size). `Lane` is double for one node or a pair of doubles for two siblings.
 namespace {
 
 // The larger value in each lane: one instruction on SSE2 (a vector `a > b ? a : b` compiles
@@ -200,6 +196,10 @@ DoublePair lane_max(DoublePair a, DoublePair b) {
 
 }  // namespace
 
+// A lower bound on the squared distance from q to a node's points, in each lane: the larger of
+// the distances to the axis-aligned box and to the box in the node's frame (their intersection
+// holds the points), lowered by the rounding margin (nearest() says why it suffices). `Lane`
+// is double for one node or a pair of doubles for two siblings.
 template <class Lane>
 Lane SurfaceTree::lower_bound_d2(const Bounds<Lane>& b, const double q[3], double slack) {
   const Lane zero = Lane{} * 0;
@@ -237,8 +237,8 @@ void SurfaceTree::visit(uint32_t index, const double q[3], double slack, size_t&
     }
     for (uint32_t i = 0; i < count; ++i)
       if (d2[i] <= best_d2) {
-        const uint32_t index = indices_[node.begin + i];
-        if (d2[i] < best_d2 || index < best) best_d2 = d2[i], best = index;
+        const uint32_t at = indices_[node.begin + i];
+        if (d2[i] < best_d2 || at < best) best_d2 = d2[i], best = at;
       }
     return;
   }

@@ -27,7 +27,7 @@ class SurfaceTree {
   // normals only tell the two sides of a crease apart (a cloud without them gets the same
   // answers, slower where sharp edges face the queries: 1.5x for two tetrahedra facing each
   // other). Cost: O(n log n) time (per node a median split and two passes over its points, a
-  // depth of O(log n)); about 50 bytes per point, 80 while building.
+  // depth of O(log n)); about 60 bytes per point, 90 while building.
   explicit SurfaceTree(const std::vector<float>& cloud);
 
   // The nearest cloud point to q: the least squared distance (in double from the floats), ties
@@ -64,15 +64,15 @@ class SurfaceTree {
   template <class Lane>
   static Lane lower_bound_d2(const Bounds<Lane>& bounds, const double q[3], double slack);
 
-  std::vector<Sample> samples_;        // while building
-  Bounds<double> root_;
-  double span_ = 0;  // the root box's width + depth + height
+  std::vector<Sample> samples_;         // while building
+  Bounds<double> root_;                 // node 0
   std::vector<Bounds<Pair>> siblings_;  // nodes 2k + 1 and 2k + 2 in siblings_[k]
-  std::vector<Link> links_;            // by node
-  std::vector<float> xs_, ys_, zs_;  // the points, by leaf
-  std::vector<uint32_t> indices_;    // and their indices in the cloud
-  std::vector<uint32_t> parent_;   // by node (the root's is 0)
-  std::vector<uint32_t> leaf_of_;  // by cloud index
+  double span_ = 0;                     // the root box's width + depth + height
+  std::vector<Link> links_;             // by node
+  std::vector<uint32_t> parent_;        // by node (the root's is 0)
+  std::vector<float> xs_, ys_, zs_;     // the points, leaf after leaf
+  std::vector<uint32_t> indices_;       // and their indices in the cloud
+  std::vector<uint32_t> leaf_of_;       // by cloud index
 };
 
 }  // namespace edgebench::detail

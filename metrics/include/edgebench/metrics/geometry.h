@@ -98,7 +98,8 @@ GeometryScores compare_meshes(const Mesh& pred, const Mesh& ref, const ChamferPr
                               const ScoreOptions& options = {});
 
 // For each point of `points` (n x 6), the index of the nearest point of `cloud` and the squared
-// distance. Exposed for the orientation metric and for tests.
+// distance (exact: the least in double from the floats). Throws std::invalid_argument on a
+// NaN or infinite coordinate. Exposed for the orientation metric and for tests.
 void nearest_points(const std::vector<float>& cloud, const std::vector<float>& points, std::vector<size_t>& index,
                     std::vector<double>& dist2);
 
