@@ -106,14 +106,15 @@ const ChamferPreset* find_chamfer_preset(const std::string& name) {
 
 namespace {
 
-// A point set the metrics can score: some points, 6 floats each, every one finite (a NaN would
-// make every distance NaN, an infinity a Chamfer of 1e150; nanoflann crashes on an empty set).
+// Every coordinate finite: a NaN would make every distance NaN (and the searches, which sort
+// by coordinate, undefined), an infinity a Chamfer of 1e150.
 void check_finite(const std::vector<float>& points, const char* name) {
   for (size_t i = 0; i < points.size(); ++i)
     if (!std::isfinite(points[i]))
       throw std::invalid_argument(std::string("point set ") + name + " has a NaN or infinite value (point " + std::to_string(i / 6) + ")");
 }
 
+// A point set the metrics can score: some points, 6 floats each, every one finite.
 void check_point_set(const std::vector<float>& points, const char* name) {
   if (points.empty()) throw std::invalid_argument(std::string("point set ") + name + " is empty");
   if (points.size() % 6 != 0) throw std::invalid_argument(std::string("point set ") + name + " is not 6 floats (xyz + normal) per point");

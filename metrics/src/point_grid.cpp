@@ -119,7 +119,6 @@ bool PointGrid::search(const float* qf, size_t& best, double& best_d2) const {
   return false;
 }
 
-
 void PointGrid::nearest(const std::vector<float>& queries, std::vector<size_t>& index, std::vector<double>& dist2) const {
   const size_t n = queries.size() / 6;
   index.assign(n, 0);

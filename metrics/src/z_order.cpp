@@ -1,7 +1,6 @@
 #include "z_order.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <utility>
 
