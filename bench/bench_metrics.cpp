@@ -52,18 +52,8 @@ void BM_Sample100k(benchmark::State& state) {
 // Arg: 0 overlapping, 1 x + 1 (queries over an edge), 2 -(1, 1, 1) / sqrt 3 (a face facing a
 // face 1 unit away), 3 z + 1, 4 x + 100.
 void BM_Chamfer400kTetrahedraApart(benchmark::State& state) {
-  static const std::vector<float> a = [] {
-    Mesh tetra;
-    tetra.positions = {0.3f, 0.3f, 0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f};
-    tetra.faces = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
-    return sample_surface(tetra, 400000, 1);
-  }();
-  static const std::vector<float> copy = [] {
-    Mesh tetra;
-    tetra.positions = {0.3f, 0.3f, 0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f};
-    tetra.faces = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
-    return sample_surface(tetra, 400000, 2);
-  }();
+  static const std::vector<float> a = sample_surface(testing::tetrahedron(), 400000, 1),
+                                  copy = sample_surface(testing::tetrahedron(), 400000, 2);
   const double offsets[5][3] = {{0, 0, 0}, {1, 0, 0}, {-0.57735, -0.57735, -0.57735}, {0, 0, 1}, {100, 0, 0}};
   const double* o = offsets[state.range(0)];
   std::vector<float> b = copy;

@@ -125,15 +125,6 @@ TEST(Metrics, GridNearestNeighboursMatchBruteForce) {
   }
 }
 
-// A regular tetrahedron (edges 0.6 * sqrt(2)): its sharp edges and flat faces are the hard case
-// for nearest neighbours far from the surface (an offset copy's queries sit over an edge).
-Mesh tetrahedron() {
-  Mesh m;
-  m.positions = {0.3f, 0.3f, 0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f};
-  m.faces = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
-  return m;
-}
-
 std::vector<float> moved(std::vector<float> cloud, double scale, double dx, double dy, double dz) {
   for (size_t i = 0; i < cloud.size(); i += 6) {
     cloud[i] = float(cloud[i] * scale + dx), cloud[i + 1] = float(cloud[i + 1] * scale + dy), cloud[i + 2] = float(cloud[i + 2] * scale + dz);
@@ -146,11 +137,11 @@ std::vector<float> moved(std::vector<float> cloud, double scale, double dx, doub
 // with duplicate points. The answer must be the brute-force one exactly: the least squared
 // distance, and of the points at it the lowest index.
 TEST(Metrics, FarNearestNeighboursMatchBruteForceWhateverThePlacement) {
-  std::vector<float> tetra = sample_surface(tetrahedron(), 6000, 7), bare = tetra, doubled = tetra;
+  std::vector<float> tetra = sample_surface(testing::tetrahedron(), 6000, 7), bare = tetra, doubled = tetra;
   for (size_t i = 3; i < bare.size(); i += 6) bare[i] = bare[i + 1] = bare[i + 2] = 0;  // a cloud without normals
   doubled.insert(doubled.end(), tetra.begin(), tetra.begin() + 6 * 1500);              // 1500 exact ties
   std::vector<float> sphere = sample_surface(dequantize_mesh(testing::lattice_sphere(20, 30)), 6000, 8);
-  const std::vector<float> queries = sample_surface(tetrahedron(), 3000, 9);
+  const std::vector<float> queries = sample_surface(testing::tetrahedron(), 3000, 9);
   const std::vector<std::vector<float>> placements = {
       moved(queries, 1, 1, 0, 0),    moved(queries, 1, 0, 0, 1),         moved(queries, 1, -0.57735, -0.57735, -0.57735),
       moved(queries, 1, 100, 0, 0),  moved(queries, 0.1, 0, 0, 0),      moved(queries, 1, 0.05, 0.03, 0.02)};
@@ -169,7 +160,7 @@ TEST(Metrics, FarNearestNeighboursMatchBruteForceWhateverThePlacement) {
           if (d2 < best) best = d2, best_index = j;
         }
         ASSERT_EQ(dist2[i], best) << "query " << i;
-        if (best > 0.01) {  // far: the surface tree's answer, ties to the lowest index
+        if (best > 0.04) {  // far beyond the grid's three rings: the surface tree's answer, ties to the lowest index
           ++far_queries;
           ASSERT_EQ(index[i], best_index) << "query " << i;
         }

@@ -21,6 +21,13 @@ Mesh unit_cube() {
   return m;
 }
 
+Mesh tetrahedron() {
+  Mesh m;
+  m.positions = {0.3f, 0.3f, 0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f, -0.3f, -0.3f, -0.3f, 0.3f};
+  m.faces = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
+  return m;
+}
+
 QuantizedMesh cube_quantized() { return prepare_mesh(unit_cube()).quantized; }
 
 QuantizedMesh grid(int n, int bins) { return grid(n, n, bins); }

@@ -10,6 +10,9 @@ namespace edgebench::testing {
 
 // meto's unit cube (SPEC 3's vertices, meto test.py's faces): 8 vertices, 12 faces.
 Mesh unit_cube();
+// A regular tetrahedron, vertices at +-0.3 (edges 0.6 sqrt 2), faces outward: sharp edges
+// and flat faces, the hard case for nearest neighbours far from a surface.
+Mesh tetrahedron();
 QuantizedMesh cube_quantized();  // the cube through the standard preparation
 
 // n x n quad grid split into 2 n^2 triangles on the integer lattice (coords < bins).
