@@ -11,6 +11,7 @@
 
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/sample.h"
+#include "edgebench/core/similarity.h"
 #include "edgebench/metrics/geometry.h"
 #include "test_meshes.h"
 
@@ -57,8 +58,7 @@ void BM_Chamfer400kTetrahedraApart(benchmark::State& state) {
   const double offsets[5][3] = {{0, 0, 0}, {1, 0, 0}, {-0.57735, -0.57735, -0.57735}, {0, 0, 1}, {100, 0, 0}};
   const double* o = offsets[state.range(0)];
   std::vector<float> b = copy;
-  for (size_t i = 0; i < b.size(); i += 6)
-    for (int k = 0; k < 3; ++k) b[i + size_t(k)] = float(b[i + size_t(k)] + o[k]);
+  apply_map(Similarity{{-o[0], -o[1], -o[2]}, 1}, b, 6);
   ChamferPreset p = *find_chamfer_preset("mav2");  // no edge metrics: nearest neighbours and their terms
   p.points = 400000;
   for (auto _ : state) benchmark::DoNotOptimize(compare_point_clouds(a, b, p).chamfer);
@@ -69,10 +69,8 @@ void BM_Chamfer400kTetrahedraApart(benchmark::State& state) {
 void BM_Chamfer400kSpheresNested(benchmark::State& state) {
   static const Mesh sphere = dequantize_mesh(testing::lattice_sphere(80, 160));
   static const std::vector<float> a = sample_surface(sphere, 400000, 1), copy = sample_surface(sphere, 400000, 2);
-  const double scale = double(state.range(0)) / 100;
   std::vector<float> b = copy;
-  for (size_t i = 0; i < b.size(); i += 6)
-    for (int k = 0; k < 3; ++k) b[i + size_t(k)] = float(b[i + size_t(k)] * scale);
+  apply_map(Similarity{{0, 0, 0}, double(state.range(0)) / 100}, b, 6);
   ChamferPreset p = *find_chamfer_preset("mav2");
   p.points = 400000;
   for (auto _ : state) benchmark::DoNotOptimize(compare_point_clouds(a, b, p).chamfer);

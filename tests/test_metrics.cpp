@@ -11,6 +11,7 @@
 #include "cli_runner.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/sample.h"
+#include "edgebench/core/similarity.h"
 #include "edgebench/load/write.h"
 #include "edgebench/metrics/geometry.h"
 #include "edgebench/metrics/mesh_quality.h"
@@ -125,10 +126,9 @@ TEST(Metrics, GridNearestNeighboursMatchBruteForce) {
   }
 }
 
-std::vector<float> moved(std::vector<float> cloud, double scale, double dx, double dy, double dz) {
-  for (size_t i = 0; i < cloud.size(); i += 6) {
-    cloud[i] = float(cloud[i] * scale + dx), cloud[i + 1] = float(cloud[i + 1] * scale + dy), cloud[i + 2] = float(cloud[i + 2] * scale + dz);
-  }
+// A copy of an n x 6 cloud through p' = (p - center) * scale.
+std::vector<float> mapped(std::vector<float> cloud, const Similarity& map) {
+  apply_map(map, cloud, 6);
   return cloud;
 }
 
@@ -143,8 +143,8 @@ TEST(Metrics, FarNearestNeighboursMatchBruteForceWhateverThePlacement) {
   std::vector<float> sphere = sample_surface(dequantize_mesh(testing::lattice_sphere(20, 30)), 6000, 8);
   const std::vector<float> queries = sample_surface(testing::tetrahedron(), 3000, 9);
   const std::vector<std::vector<float>> placements = {
-      moved(queries, 1, 1, 0, 0),    moved(queries, 1, 0, 0, 1),         moved(queries, 1, -0.57735, -0.57735, -0.57735),
-      moved(queries, 1, 100, 0, 0),  moved(queries, 0.1, 0, 0, 0),      moved(queries, 1, 0.05, 0.03, 0.02)};
+      mapped(queries, {{-1, 0, 0}, 1}),   mapped(queries, {{0, 0, -1}, 1}), mapped(queries, {{0.57735, 0.57735, 0.57735}, 1}),
+      mapped(queries, {{-100, 0, 0}, 1}), mapped(queries, {{0, 0, 0}, 0.1}), mapped(queries, {{-0.05, -0.03, -0.02}, 1})};
   size_t far_queries = 0;
   for (const std::vector<float>* cloud : {&tetra, &bare, &doubled, &sphere})
     for (const std::vector<float>& q : placements) {
