@@ -1,4 +1,4 @@
-// edgebench prep --input DIR|MANIFEST --out OUT [--config FILE] [--threads N] [--seed S]
+// edgebench prep --input DIR|MANIFEST|ARCHIVE --out OUT [--metadata TABLE] [--config FILE] [--threads N] [--seed S]
 //                [--shard-index I --num-shards N] [--augment K] [--tokenizer NAME] [--resume] [--quiet]
 // edgebench merge OUT1 OUT2 ... --out OUT
 // edgebench verify OUT
@@ -36,7 +36,11 @@ void add_prep(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("prep", "Prepare training shards (WebDataset tar) from raw meshes");
-  cmd->add_option("--input", a->options.input, "folder (searched recursively) or manifest (.txt: PATH[<TAB>UID]; .jsonl)")->required();
+  cmd->add_option("--input", a->options.input,
+                  "folder (searched recursively; an objaverse download's layout is recognised), archive (tar, tar.gz, zip), "
+                  "or manifest (text: PATH[<TAB>UID]; .jsonl; .csv with a header, TRELLIS's metadata.csv among them)")->required();
+  cmd->add_option("--metadata", a->options.metadata_tables,
+                  "a table joined into the inputs' metadata by uid (.csv with a uid column, Cap3D's uid,caption CSV, or .jsonl); repeatable");
   cmd->add_option("--out", a->options.out, "output folder")->required();
   cmd->add_option("--config", a->config, "config file, TOML (.toml) or JSON; see docs/PREP.md for every key and its default");
   cmd->add_option("--threads", a->options.threads, "worker threads (0 = all cores); outputs do not depend on it");

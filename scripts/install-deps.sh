@@ -11,6 +11,7 @@ PACKAGES=(
   libnanoflann-dev                   # KD-tree nearest neighbours (metrics)
   nlohmann-json3-dev libcli11-dev    # JSON I/O, command line
   libtomlplusplus-dev                # TOML prep configs
+  libpcre2-dev                       # prep's filters: regular expressions on captions and names
   libxxhash-dev                      # shard checksums (index.json, edgebench verify)
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev  # tests, property tests, benchmarks
   libopenmesh-dev libcgal-dev libembree-dev libopenimageio-dev libopenexr-dev libarchive-dev

@@ -1,11 +1,11 @@
 #include "edgebench/batch/inputs.h"
 
+#include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
 
-#include "edgebench/load/load.h"
 #include "edgebench/core/mesh.h"
+#include "edgebench/load/load.h"
+#include "input_sources.h"
 
 namespace edgebench {
 namespace fs = std::filesystem;
@@ -22,10 +22,10 @@ std::string symlink_refusal(const std::string& folder, const std::string& path) 
   return "";
 }
 
-namespace {
+namespace inputs {
 
-void refuse_symlinks_leaving(const fs::path& root, std::vector<InputItem>& items) {
-  for (InputItem& item : items) item.refusal = symlink_refusal(root.string(), item.path);
+void add_column(std::vector<std::string>& columns, const std::string& name) {
+  if (std::find(columns.begin(), columns.end(), name) == columns.end()) columns.push_back(name);
 }
 
 std::vector<InputItem> scan_folder(const fs::path& root) {
@@ -35,64 +35,68 @@ std::vector<InputItem> scan_folder(const fs::path& root) {
   if (!base.has_filename()) base = base.parent_path();  // "dir/" -> "dir"
   std::vector<InputItem> items;
   for (const std::string& path : list_mesh_files(root.string()))
-    items.push_back({fs::path(path).lexically_normal().lexically_relative(base).generic_string(), path, {}});
+    items.push_back({fs::path(path).lexically_normal().lexically_relative(base).generic_string(), path, {}, {}, {}});
   return items;
 }
 
-std::vector<InputItem> read_manifest(const fs::path& manifest) {
-  std::ifstream in(manifest);
-  if (!in) throw MeshError(manifest.string() + ": cannot open manifest");
-  const bool jsonl = manifest.extension() == ".jsonl";
-  const fs::path base = manifest.parent_path();
-  std::vector<InputItem> items;
-  std::string line;
-  for (size_t number = 1; std::getline(in, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
-    const std::string where = manifest.string() + ":" + std::to_string(number) + ": ";
-    InputItem item;
-    if (jsonl) {
-      try {
-        const auto j = nlohmann::json::parse(line);
-        item.path = j.at("path").get<std::string>();
-        if (j.contains("uid")) item.uid = j["uid"].get<std::string>();
-      } catch (const nlohmann::json::exception& e) {
-        throw MeshError(where + "expected {\"uid\": ..., \"path\": ...}: " + e.what());
-      }
-    } else {
-      const size_t tab = line.find('\t');
-      item.path = line.substr(0, tab);
-      if (tab != std::string::npos) item.uid = line.substr(tab + 1);
-    }
-    if (item.path.empty()) throw MeshError(where + "empty path");
-    // No uid given: the path as written when relative (below the manifest, as a folder's uids
-    // are below the folder), the file name when absolute (as for a single mesh file), so one
-    // file has one uid whichever way it is listed.
-    if (item.uid.empty()) item.uid = fs::path(item.path).is_absolute() ? fs::path(item.path).filename().string() : item.path;
-    if (fs::path(item.path).is_relative()) item.path = (base / item.path).string();
-    items.push_back(item);
+}  // namespace inputs
+
+namespace {
+
+InputList list_folder(const std::string& input, const ListOptions& options) {
+  InputList list;
+  list.items = inputs::scan_folder(input);
+  if (list.items.empty()) throw MeshError(input + ": no mesh file in this folder (nothing to do)");
+  if (!options.follow_symlinks)
+    for (InputItem& item : list.items) item.refusal = symlink_refusal(input, item.path);
+  if (const auto root = inputs::objaverse_root(input)) {
+    inputs::apply_objaverse_layout(*root, list.items, list.columns);
+    list.adapter = "objaverse";
   }
-  return items;
+  return list;
+}
+
+std::string kind_refusal(const std::string& input, const inputs::Sniffed& s) {
+  const std::string what = s.kind == inputs::FileKind::kCompressed ? "a " + s.what + "-compressed file"
+                           : s.kind == inputs::FileKind::kArchive  ? "a " + s.what + " archive, a format prep does not read"
+                                                                   : "a binary file (" + s.what + ")";
+  return input + ": " + what + ", not a mesh, a manifest (text, .jsonl, .csv), an archive (tar, tar.gz, zip) or "
+         "object-paths.json.gz of an objaverse download: give one of those";
 }
 
 }  // namespace
 
-std::vector<InputItem> list_inputs(const std::string& input, const ListOptions& options) {
+InputList list_input_table(const std::string& input, const ListOptions& options) {
   std::error_code ec;
+  InputList list;
   if (fs::is_directory(input, ec)) {
-    std::vector<InputItem> items = scan_folder(input);
-    if (items.empty()) throw MeshError(input + ": no mesh file in this folder (nothing to do)");
-    if (!options.follow_symlinks) refuse_symlinks_leaving(input, items);
-    return items;
+    list = list_folder(input, options);
+  } else if (fs::is_regular_file(input, ec) && is_mesh_file_for_scan(input)) {
+    list.items = {{fs::path(input).filename().string(), input, {}, {}, {}}};
+  } else if (fs::is_regular_file(input, ec)) {
+    const inputs::Sniffed sniffed = inputs::sniff_file(input);
+    if (sniffed.kind == inputs::FileKind::kArchive && (sniffed.what == "tar" || sniffed.what == "zip")) {
+      list = inputs::list_archive(input, options);
+    } else if (sniffed.kind == inputs::FileKind::kCompressed && sniffed.what != "tar" &&
+               fs::path(input).filename() == "object-paths.json.gz") {
+      list = list_folder(fs::path(input).parent_path().empty() ? "." : fs::path(input).parent_path().string(), options);
+    } else if (sniffed.kind != inputs::FileKind::kText) {
+      throw MeshError(kind_refusal(input, sniffed));
+    } else {
+      list = inputs::read_manifest(input);
+      if (list.items.empty()) throw MeshError(input + ": the manifest lists no input (nothing to do)");
+    }
+  } else {
+    throw MeshError(input + ": no such folder, manifest, archive or mesh file");
   }
-  if (fs::is_regular_file(input, ec) && is_mesh_file_for_scan(input))
-    return {{fs::path(input).filename().string(), input, {}}};
-  if (fs::is_regular_file(input, ec)) {
-    std::vector<InputItem> items = read_manifest(input);
-    if (items.empty()) throw MeshError(input + ": the manifest lists no input (nothing to do)");
-    return items;
-  }
-  throw MeshError(input + ": no such folder, manifest or mesh file");
+  if (!options.metadata_files.empty()) inputs::join_metadata(options.metadata_files, list.items, list.columns);
+  return list;
+}
+
+std::vector<InputItem> list_inputs(const std::string& input, const ListOptions& options) {
+  InputList list = list_input_table(input, options);
+  if (list.extracted) throw MeshError(input + ": an archive; its members are listed by list_input_table, which keeps them");
+  return std::move(list.items);
 }
 
 }  // namespace edgebench

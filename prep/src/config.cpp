@@ -38,6 +38,7 @@ nlohmann::json to_json(const PrepConfig& c) {
           {"max_file_bytes", c.max_file_bytes},
           {"max_input_faces", c.max_input_faces},
           {"follow_symlinks", c.follow_symlinks},
+          {"filters", filter_rules_json(c.filters)},
           {"seed", c.seed}};
 }
 
@@ -85,6 +86,7 @@ void apply_prep_config_json(PrepConfig& c, const std::string& text, const std::s
     take(j, "max_file_bytes", c.max_file_bytes);
     take(j, "max_input_faces", c.max_input_faces);
     take(j, "follow_symlinks", c.follow_symlinks);
+    if (j.contains("filters")) c.filters = parse_filter_rules(j["filters"]);
     take(j, "seed", c.seed);
   } catch (const nlohmann::json::exception& e) {
     throw MeshError(source + ": " + e.what());
@@ -127,6 +129,11 @@ void check_prep_config(const PrepConfig& c) {
   if (c.rotation_step_degrees <= 0 || c.rotation_step_degrees > 360) fail("rotation_step_degrees must lie in 1..360");
   if (c.shard_max_samples == 0 || c.shard_max_bytes == 0) fail("shard limits must be positive");
   if (!(c.near_duplicate_bins >= 0 && c.near_duplicate_bins <= 64)) fail("near_duplicate_bins must lie in [0, 64]");
+  try {
+    check_filter_rules(c.filters);
+  } catch (const MeshError& e) {
+    fail(e.what());
+  }
 }
 
 }  // namespace edgebench

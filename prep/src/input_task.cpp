@@ -61,11 +61,12 @@ ProcessedInput decode_processed_input(const std::string& bytes, size_t index, co
 ProcessedInput process_input_in_helper(size_t index, const InputItem& item, const std::string& config_json,
                                        const MeshLoader& helpers) {
   wire::Writer task;
-  task.put(uint64_t(index)), task.put(item.uid), task.put(item.path), task.put(config_json);
+  task.put(uint64_t(index)), task.put(item.uid), task.put(item.path), task.put(item.source), task.put(item.metadata);
+  task.put(config_json);
   try {
     return decode_processed_input(helpers.run_task(item.path, task.bytes), index, item);
   } catch (const MeshError& e) {  // a crash, a timeout or the memory limit: the input's doing
-    return failed_input(index, item, "load", reason_without_path(e.what(), item.path));
+    return failed_input(index, item, "load", reason_without_path(reason_without_path(e.what(), item.path), item.source_path()));
   }  // std::runtime_error (a broken helper, a malformed reply) stops the run
 }
 
@@ -81,7 +82,7 @@ std::string run_prep_input_task(const std::string& task) {
   uint64_t index = 0;
   InputItem item;
   std::string config_json;
-  r.get(index), r.get(item.uid), r.get(item.path), r.get(config_json);
+  r.get(index), r.get(item.uid), r.get(item.path), r.get(item.source), r.get(item.metadata), r.get(config_json);
   if (config_json != last_json) {
     PrepConfig config;
     apply_prep_config_json(config, config_json, "the prep task");

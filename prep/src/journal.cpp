@@ -16,6 +16,7 @@ nlohmann::json record_json(const SampleRecord& r, bool with_shape) {
   put_name_field(j, "uid", r.uid);
   put_name_field(j, "path", r.path);
   j.update({{"input", r.input}, {"variant", r.variant}, {"content_hash", r.content_hash}, {"faces", r.faces}});
+  if (!r.metadata.empty()) j["metadata"] = nlohmann::json::parse(r.metadata);
   if (with_shape && !r.shape.empty()) j["shape"] = r.shape;
   if (with_shape && !r.geometry.empty()) j["geometry"] = base64_encode(r.geometry);
   return j;
@@ -67,7 +68,8 @@ std::vector<JournalEntry> read_journal(const std::string& path, uint64_t* valid_
         std::optional<std::string> geometry = base64_decode(r.value("geometry", ""));
         if (!geometry) throw MeshError("a record's geometry is not base64");
         e.records.push_back({r.at("key"), name_field(r, "uid"), name_field(r, "path"), r.at("input"), r.at("variant"),
-                             r.at("content_hash"), r.at("faces"), r.value("shape", std::vector<double>()), std::move(*geometry)});
+                             r.at("content_hash"), r.at("faces"), r.value("shape", std::vector<double>()), std::move(*geometry),
+                             r.contains("metadata") ? r["metadata"].dump() : std::string()});
       }
       e.line_bytes = line.size() + 1;
       entries.push_back(std::move(e));

@@ -17,6 +17,7 @@ struct SampleRecord {
   std::vector<double> shape;  // variant 0: the original's shape_signature (empty in journals before 0.4)
   std::string geometry;       // variant 0, near duplicates on: encode_quantized_mesh of the original
                               // (base64 in the journal; empty in journals before 0.5)
+  std::string metadata;       // the input's metadata (a JSON object's text), "" when it has none
 };
 
 struct JournalEntry {

@@ -94,9 +94,11 @@ std::vector<std::pair<size_t, std::string>> read_failures(const fs::path& file,
     const auto j = nlohmann::json::parse(line);
     const size_t input = j.at("input").get<size_t>();
     const auto kept = j.contains("content_hash") ? first_copy.find(j["content_hash"].get<std::string>()) : first_copy.end();
-    if (j.value("stage", "") == "dedupe" && kept != first_copy.end())
-      lines.emplace_back(input, failure_json_line(duplicate_failure(input, name_field(j, "uid"), name_field(j, "path"), kept->second)));
-    else
+    if (j.value("stage", "") == "dedupe" && kept != first_copy.end()) {
+      Failure f = duplicate_failure(input, name_field(j, "uid"), name_field(j, "path"), kept->second);
+      if (j.contains("metadata")) f.metadata = j["metadata"].dump();
+      lines.emplace_back(input, failure_json_line(f));
+    } else
       lines.emplace_back(input, line + "\n");
   }
   return lines;
@@ -132,7 +134,9 @@ PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json des
         }
         first_copy.emplace(r.content_hash, *m);
         dropped_inputs.insert(r.input);
-        failures.emplace_back(r.input, failure_json_line(duplicate_failure(r.input, r.uid, r.path, *m)));
+        Failure f = duplicate_failure(r.input, r.uid, r.path, *m);
+        f.metadata = r.metadata;
+        failures.emplace_back(r.input, failure_json_line(f));
       }
     for (auto& f : read_failures(part / "failures.jsonl", first_copy))
       if (!dropped_inputs.count(f.first)) failures.push_back(std::move(f));
@@ -169,7 +173,8 @@ PrepSummary merge_into(const std::vector<std::string>& parts, nlohmann::json des
   for (const JournalEntry& e : merged) journal += journal_line(e);
   write_file_atomically((out / "journal.jsonl").string(), journal);
   write_file_atomically((out / "run.json").string(), description.dump(2));
-  write_prep_index(out, description.dump(2), merged, total);
+  const nlohmann::json first_index = nlohmann::json::parse(read_whole_file((fs::path(parts[0]) / "index.json").string()));
+  write_prep_index(out, description.dump(2), merged, total, status_layout_from_json(first_index.value("status_table", nlohmann::json())));
   summary.inputs = total;
   summary.failures = failures.size();
   summary.shards = merged.size() - 1;

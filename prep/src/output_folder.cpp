@@ -21,7 +21,8 @@ bool is_temporary_name(const std::string& name) { return name.size() > 4 && name
 bool is_prep_file_name(const std::string& name) {
   std::string base = name;
   if (is_temporary_name(base)) base.resize(base.size() - 4);
-  static const std::set<std::string> fixed = {"run.json", "index.json", "samples.jsonl", "failures.jsonl", "journal.jsonl"};
+  static const std::set<std::string> fixed = {"run.json",      "index.json",   "samples.jsonl", "failures.jsonl",
+                                                  "journal.jsonl", "status.jsonl", "status.csv"};
   if (fixed.count(base)) return true;
   if (base.size() != 16 || base.rfind("shard-", 0) != 0 || base.compare(12, 4, ".tar") != 0) return false;
   return std::all_of(base.begin() + 6, base.begin() + 12, [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });

@@ -18,6 +18,7 @@
 #include "edgebench/batch/output_lock.h"
 #include "edgebench/batch/path_text.h"
 #include "edgebench/batch/progress.h"
+#include "edgebench/prep/filters.h"
 #include "edgebench/core/version.h"
 #include "edgebench/prep/shard.h"
 #include "duplicates.h"
@@ -134,17 +135,18 @@ class OrderedWriter {
     if (p.accepted && config_.dedupe) {
       // The line carries the kept mesh's hash: a merge names the run's first copy by it.
       if (const auto m = kept_.find(hash, p.shape, split_ ? std::string() : p.geometry)) {
-        log(duplicate_failure(p.index, p.item.uid, p.item.path, *m));
+        log(duplicate_failure(p.index, p.item.uid, p.item.source_path(), *m), p.item);
         return advance(p.index);
       }
     }
-    for (const auto& f : p.failures) log(f);
+    for (const auto& f : p.failures) log(f, p.item);
     bool original_written = false;
     for (const auto& s : p.samples) {
       if (!shard_) shard_ = std::make_unique<ShardWriter>((out_ / shard_name(shards_)).string());
       for (const auto& [name, bytes] : s.members) shard_->add(name, bytes);
-      records_.push_back({s.key, p.item.uid, p.item.path, p.index, s.variant, hash, s.faces,
-                          s.variant == 0 ? p.shape : std::vector<double>(), s.variant == 0 ? p.geometry : std::string()});
+      records_.push_back({s.key, p.item.uid, p.item.source_path(), p.index, s.variant, hash, s.faces,
+                          s.variant == 0 ? p.shape : std::vector<double>(), s.variant == 0 ? p.geometry : std::string(),
+                          p.item.metadata});
       original_written |= s.variant == 0;
     }
     // Only a mesh that is in a shard can be what later copies are duplicates of.
@@ -166,7 +168,8 @@ class OrderedWriter {
   const std::vector<JournalEntry>& entries() const { return entries_; }
 
  private:
-  void log(const Failure& f) {
+  void log(Failure f, const InputItem& item) {
+    f.metadata = item.metadata;
     failures_.write(failure_json_line(f));
     ++failure_lines_;
   }
@@ -206,11 +209,12 @@ class OrderedWriter {
 
 std::string run_description(const PrepOptions& o, size_t begin, size_t end, size_t total) {
   nlohmann::json j = nlohmann::json::parse(prep_config_json(o.config));
-  return nlohmann::json{{"input", o.input},
+  nlohmann::json run = {{"input", o.input},
                         {"inputs_total", total},
                         {"part", {{"index", o.part.index}, {"count", o.part.count}, {"begin", begin}, {"end", end}}},
-                        {"config", j}}
-             .dump(2);
+                        {"config", j}};
+  if (!o.metadata_tables.empty()) run["metadata_tables"] = o.metadata_tables;  // absent before 0.9: resumable
+  return run.dump(2);
 }
 
 // The input a run.json records ("" when it records none as text).
@@ -275,7 +279,7 @@ Claim claim_output(const PrepOptions& o, const std::string& description) {
 
 namespace prep {
 void write_prep_index(const fs::path& out, const std::string& description, const std::vector<JournalEntry>& entries,
-                      size_t inputs) {
+                      size_t inputs, const StatusLayout& status) {
   nlohmann::json index = nlohmann::json::parse(description);
   index["version"] = std::string("edgebench ") + kVersion;
   index["format"] = "webdataset: KEY.tokens.npy (int16 model ids, no BOS/EOS), KEY.points.npy (float32 N x 6), "
@@ -293,6 +297,10 @@ void write_prep_index(const fs::path& out, const std::string& description, const
   }
   index["samples"] = samples;
   index["failures"] = failures;
+  index["status_table"] = status_layout_json(status);
+  const nlohmann::json& part = index.at("part");
+  write_file_atomically((out / status.file_name()).string(),
+                        status_table(status, entries, out / "failures.jsonl", part.at("begin"), part.at("end")));
   write_file_atomically((out / "samples.jsonl").string(), sample_lines);
   write_file_atomically((out / "index.json").string(), index.dump(2) + "\n");
 }
@@ -305,8 +313,9 @@ PrepSummary run_prep(const PrepOptions& o) {
   const MeshLoader loader(o.isolation);
   loader.start_helpers(size_t(threads));  // they start while the inputs are listed
   tbb::task_arena arena(threads);
-  std::vector<InputItem> inputs = arena.execute([&] { return list_inputs(o.input, {o.config.follow_symlinks}); });
-  const auto range = part_range(inputs.size(), o.part);
+  const ListOptions listing{o.config.follow_symlinks, o.metadata_tables, o.config.max_file_bytes};
+  InputList list = arena.execute([&] { return list_input_table(o.input, listing); });
+  const auto range = part_range(list.items.size(), o.part);
   const size_t begin = range.first, end = range.second;  // plain names: lambdas below capture them
   const fs::path out(o.out);
   // The dedupe_against outputs' samples. Read before the folder is touched (a folder that
@@ -318,13 +327,15 @@ PrepSummary run_prep(const PrepOptions& o) {
   };
   DuplicateIndex kept = kept_before(o.config);
   const OutputLock lock(o.out, o.resume ? "prep --resume" : "prep");
-  const Claim claim = claim_output(o, run_description(o, begin, end, inputs.size()));
+  const Claim claim = claim_output(o, run_description(o, begin, end, list.items.size()));
   const std::string& description = claim.description;
   // A resumed run goes on with the input as the folder spells it ("in", "in/", "in/./" and a
   // relative or absolute path are one input): the paths its samples record stay those of the
   // run it continues.
   if (const std::string spelled = recorded_input(description); !spelled.empty() && spelled != o.input)
-    inputs = arena.execute([&] { return list_inputs(spelled, {o.config.follow_symlinks}); });
+    list = arena.execute([&] { return list_input_table(spelled, listing); });
+  const std::vector<InputItem>& inputs = list.items;
+  const StatusLayout status{list.csv, list.columns};
   const ResumeState state = recover(out, begin);
   if (claim.config.near_duplicates != o.config.near_duplicates || claim.config.near_duplicate_bins != o.config.near_duplicate_bins)
     kept = kept_before(claim.config);
@@ -338,8 +349,10 @@ PrepSummary run_prep(const PrepOptions& o) {
     size_t next = state.next_input;
     const PrepConfig& config = claim.config;
     const std::string config_json = prep_config_json(config);
+    const FieldFilter field_filter(config.filters);
     auto process = [&](size_t i) {
       if (!inputs[i].refusal.empty()) return failed_input(i, inputs[i], "load", inputs[i].refusal);
+      if (std::string why = field_filter.refusal(inputs[i]); !why.empty()) return failed_input(i, inputs[i], "filter", why);
       return loader.isolated() ? process_input_in_helper(i, inputs[i], config_json, loader)
                                : process_input(i, inputs[i], config, loader);
     };
@@ -377,7 +390,7 @@ PrepSummary run_prep(const PrepOptions& o) {
     writer.finish();
   }
   progress.finish(end - begin, writer.failures());
-  write_prep_index(out, description, writer.entries(), end - begin);
+  write_prep_index(out, description, writer.entries(), end - begin, status);
   summary.samples = writer.samples();
   summary.failures = writer.failures();
   summary.shards = writer.shards();

@@ -10,6 +10,7 @@
 #include "edgebench/tokenizer/tokenizer.h"
 #include "duplicates.h"
 #include "journal.h"
+#include "status_table.h"
 #include <filesystem>
 
 namespace edgebench::prep {
@@ -21,6 +22,7 @@ struct Failure {
   std::string content_hash;  // dedupe lines: the kept mesh's hash, so a merge can name the run's first copy
   std::string duplicate;     // dedupe lines: "exact" or "near"
   double hausdorff_bins = 0; // near: the distance to the kept mesh is at most this
+  std::string metadata;      // the input's metadata (JSON object text), set by the writer; "" for none
 };
 
 struct Sample {
@@ -59,8 +61,9 @@ Failure duplicate_failure(size_t input, const std::string& uid, const std::strin
 std::string hex64(uint64_t v);
 std::string shard_name(size_t n);  // shard-NNNNNN.tar
 // index.json and samples.jsonl from the journal entries; `description` is run.json's text.
+// The status table too (status_table.h), laid out as `status`.
 void write_prep_index(const std::filesystem::path& out, const std::string& description,
-                      const std::vector<JournalEntry>& entries, size_t inputs);
+                      const std::vector<JournalEntry>& entries, size_t inputs, const StatusLayout& status);
 
 // verify_prep_output without the lock check (merge verifies its own output while holding it).
 std::vector<std::string> verify_output_files(const std::filesystem::path& out);

@@ -86,7 +86,8 @@ Sample make_sample(size_t index, const InputItem& item, const PrepConfig& c, Tok
   };
   j.update(input_facts);  // "surface", and "load_notes" when the loader converted or ignored something
   put_name_field(j, "uid", item.uid);
-  put_name_field(j, "source", item.path);
+  put_name_field(j, "source", item.source_path());
+  if (!item.metadata.empty()) j["metadata"] = nlohmann::json::parse(item.metadata);
   s.members.emplace_back(s.key + ".tokens.npy", npy_bytes_int16(tokens));
   s.members.emplace_back(s.key + ".points.npy", npy_bytes_float32(points, c.points, 6));
   s.members.emplace_back(s.key + ".json", j.dump() + "\n");
@@ -124,18 +125,19 @@ std::string failure_json_line(const Failure& f) {
   if (!f.content_hash.empty()) j["content_hash"] = f.content_hash;
   if (!f.duplicate.empty()) j["duplicate"] = f.duplicate;
   if (f.duplicate == "near") j["hausdorff_bins"] = f.hausdorff_bins;
+  if (!f.metadata.empty()) j["metadata"] = nlohmann::json::parse(f.metadata);
   return j.dump() + "\n";
 }
 
 Failure duplicate_failure(size_t input, const std::string& uid, const std::string& path, const DuplicateIndex::Match& m) {
   return {input, uid, path, "dedupe", duplicate_reason(m), -1, m.kept->content_hash, m.exact ? "exact" : "near",
-          m.exact ? 0.0 : m.distance.upper};
+          m.exact ? 0.0 : m.distance.upper, {}};
 }
 
 ProcessedInput failed_input(size_t index, const InputItem& item, const std::string& stage, const std::string& reason) {
   ProcessedInput p;
   p.index = index, p.item = item;
-  p.failures.push_back({index, item.uid, item.path, stage, reason, -1, {}, {}, 0});
+  p.failures.push_back({index, item.uid, item.source_path(), stage, reason, -1, {}, {}, 0, {}});
   return p;
 }
 
@@ -144,13 +146,15 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
   out.index = index;
   out.item = item;
   auto fail = [&](const std::string& stage, const std::string& reason, int variant = -1) {
-    out.failures.push_back({index, item.uid, item.path, stage, reason, variant, {}, {}, 0});
+    out.failures.push_back({index, item.uid, item.source_path(), stage, reason, variant, {}, {}, 0, {}});
   };
   const TokenizerKind kind = *parse_tokenizer_name(c.tokenizer);
   Mesh welded;
+  nlohmann::json measured = nlohmann::json::object();  // what `measure` filter rules read
   try {
     std::error_code ec;
     const auto size = std::filesystem::file_size(item.path, ec);
+    if (!ec) measured["file_bytes"] = size;
     if (!ec && size > c.max_file_bytes) {
       fail("load", "file too large (" + std::to_string(size) + " bytes > max_file_bytes " + std::to_string(c.max_file_bytes) + ")");
       return out;
@@ -161,6 +165,7 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
       return out;
     }
     validate_mesh(welded);
+    measured["input_faces"] = welded.face_count();
   } catch (const MeshError& e) {
     fail("load", reason_without_path(e.what(), item.path));
     return out;
@@ -176,10 +181,12 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
     // the large meshes the filter refuses.
     Mesh copy = welded;
     normalize_mesh(copy, c.prepare.bound);
-    if (const std::string problem = face_count_problem(quantize_mesh(copy, c.prepare.bins), c); !problem.empty()) {
+    const QuantizedMesh quantized = quantize_mesh(copy, c.prepare.bins);
+    if (const std::string problem = face_count_problem(quantized, c); !problem.empty()) {
       fail("filter", problem);
       return out;
     }
+    measured["faces"] = quantized.face_count(), measured["vertices"] = quantized.vertex_count();
   }
   nlohmann::json surface;
   try {
@@ -190,6 +197,12 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
   }
   if (surface.contains("refused")) {
     fail("filter", surface["refused"].get<std::string>());
+    return out;
+  }
+  for (const char* m : {"components", "closed_components", "boundary_loops", "non_manifold_edges", "non_manifold_vertices"})
+    measured[m] = surface[m];
+  if (const std::string why = measure_refusal(c.filters, measured); !why.empty()) {
+    fail("filter", why);
     return out;
   }
   nlohmann::json input_facts = {{"surface", surface}};

@@ -199,6 +199,16 @@ std::vector<std::string> verify_output_files(const fs::path& out) {
   } catch (const std::exception& e) {
     problems.push_back(std::string("run.json: ") + e.what());
   }
+  if (index.is_object() && index.contains("status_table")) {
+    try {
+      const StatusLayout layout = status_layout_from_json(index["status_table"]);
+      const std::string want = status_table(layout, entries, out / "failures.jsonl", run.at("part").at("begin"), run.at("part").at("end"));
+      if (read_whole_file_or_empty(out / layout.file_name()) != want)
+        problems.push_back(layout.file_name() + ": differs from the samples and failures it lists (or is missing)");
+    } catch (const std::exception& e) {
+      problems.push_back(std::string("status table: ") + e.what());
+    }
+  }
   for (const auto& e : entries)
     if (!e.shard.empty()) check_shard(out, e, problems);
   return problems;

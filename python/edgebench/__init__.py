@@ -113,10 +113,12 @@ def _shard_paths(source):
 def read_shards(source):
     """Yields one dict per sample of `edgebench prep` shards (plain tarfile + numpy).
 
-    Keys: "key", "tokens" (int16), "points" (float32 N x 6), "meta" (the sample's JSON) and,
-    when present, "mesh_ply" (bytes). `source` is a prep or merge output folder (the shards its
-    index.json lists: the documented way), or a path, a glob, or a list of paths of shard files;
-    a file that the index.json beside it does not list raises ValueError.
+    Keys: "key", "tokens" (int16), "points" (float32 N x 6), "meta" (the sample's JSON),
+    "metadata" (the input's manifest columns and joined metadata: caption, license, ...; {} when
+    it has none; the same as meta["metadata"]) and, when present, "mesh_ply" (bytes). `source`
+    is a prep or merge output folder (the shards its index.json lists: the documented way), or a
+    path, a glob, or a list of paths of shard files; a file that the index.json beside it does
+    not list raises ValueError.
     """
     paths = _shard_paths(source)
     for path in paths:
@@ -138,6 +140,7 @@ def read_shards(source):
                     sample["points"] = np.load(io.BytesIO(data))
                 elif field == "json":
                     sample["meta"] = json.loads(data)
+                    sample["metadata"] = sample["meta"].get("metadata", {})
                 elif field == "mesh.ply":
                     sample["mesh_ply"] = data
             if sample:

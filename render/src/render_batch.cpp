@@ -71,7 +71,7 @@ json options_json(const RenderBatchOptions& o) {
 // uid and path by the file-name rule of batch/path_text.h (exact bytes, also when not UTF-8).
 void put_input_names(json& j, const InputItem& item) {
   put_name_field(j, "uid", item.uid);
-  put_name_field(j, "path", item.path);
+  put_name_field(j, "path", item.source_path());
 }
 
 struct ObjectResult {
@@ -228,7 +228,7 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
     warnings = once_each(warnings);
     for (std::string& w : warnings) {
       w = printable_name(w);
-      std::fprintf(stderr, "render: warning: %s: %s\n", printable_name(item.path).c_str(), w.c_str());
+      std::fprintf(stderr, "render: warning: %s: %s\n", printable_name(item.source_path()).c_str(), w.c_str());
     }
     r.entry["warnings"] = warnings;
     if (!o.contact_sheet.empty()) {
@@ -241,7 +241,7 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
     std::error_code ec;
     fs::remove_all(folder.string() + ".partial", ec);
     r.failure_stage = stage;
-    r.failure_reason = reason_without_path(e.what(), item.path);
+    r.failure_reason = reason_without_path(reason_without_path(e.what(), item.path), item.source_path());
   } catch (const std::bad_alloc&) {
     r.failure_stage = stage;
     r.failure_reason = "ran out of memory";
@@ -275,7 +275,10 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const MeshLoader loader(o.isolation);
   loader.start_helpers(1);  // objects load one after another; its start-up overlaps ours
-  const std::vector<InputItem> inputs = list_inputs(o.input, {o.follow_symlinks});
+  ListOptions listing;
+  listing.follow_symlinks = o.follow_symlinks;
+  const InputList list = list_input_table(o.input, listing);  // holds an archive's extracted files
+  const std::vector<InputItem>& inputs = list.items;
   const auto fixed = cameras_from_files(o.camera_files, o.layout.resolution);
   make_view_cameras(o.views, "", o.layout);  // checks the layout options before any work
   const fs::path out(o.out);
@@ -312,7 +315,7 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
       json line = {{"stage", r.failure_stage}, {"reason", printable_name(r.failure_reason)}};
       put_input_names(line, item);
       failures += line.dump() + "\n";
-      std::fprintf(stderr, "render: skipped %s: %s\n", printable_name(item.path).c_str(), printable_name(r.failure_reason).c_str());
+      std::fprintf(stderr, "render: skipped %s: %s\n", printable_name(item.source_path()).c_str(), printable_name(r.failure_reason).c_str());
       ++summary.failures;
     } else {
       summary.views += r.entry.contains("views") ? r.entry["views"].size() : 0;

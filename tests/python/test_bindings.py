@@ -254,6 +254,24 @@ def test_bins_above_the_int16_range_raise():
         eb.tokenize(v, f, bins=32763)
 
 
+def test_read_shards_yields_the_manifest_metadata():
+    out = TMP / "metadata"
+    subprocess.run(["rm", "-rf", str(out)], check=True)
+    inputs = TMP / "metadata_in"
+    inputs.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for i in range(3):
+        (inputs / f"m{i}.obj").write_text(f"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 {i + 1}\nf 1 2 3\nf 1 3 4\nf 1 4 2\n")
+        rows.append({"uid": f"u{i}", "path": f"m{i}.obj", "caption": f"a tetrahedron, {i + 1} tall", "license": "cc0",
+                     "score": 5.5 + i, "tags": ["a", str(i)]})
+    (inputs / "list.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    subprocess.run([CLI, "prep", "--quiet", "--input", str(inputs / "list.jsonl"), "--out", str(out), "--points", "16"], check=True)
+    got = {s["meta"]["uid"]: s["metadata"] for s in eb.read_shards(str(out))}
+    assert got == {r["uid"]: {k: v for k, v in r.items() if k not in ("uid", "path")} for r in rows}
+    status = [json.loads(line) for line in (out / "status.jsonl").read_text().splitlines()]
+    assert [(r["uid"], r["prep_outcome"], r["caption"]) for r in status] == [(r["uid"], "sample", r["caption"]) for r in rows]
+
+
 def test_read_shards_takes_the_index_and_refuses_stray_shards():
     out = TMP / "stray"
     subprocess.run(["rm", "-rf", str(out)], check=True)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "edgebench/core/quantize.h"
+#include "edgebench/prep/filters.h"
 
 namespace edgebench {
 
@@ -35,6 +36,7 @@ struct PrepConfig {
   uint64_t max_file_bytes = 512ull << 20;  // inputs above this are refused before loading
   size_t max_input_faces = 5'000'000;      // triangles in the file, before cleaning
   bool follow_symlinks = false;            // read symlinks in the input folder that lead out of it
+  std::vector<FilterRule> filters;         // rules on metadata, names and measures (filters.h)
   uint64_t seed = 0;
 };
 

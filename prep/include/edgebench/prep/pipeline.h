@@ -14,7 +14,8 @@
 namespace edgebench {
 
 struct PrepOptions {
-  std::string input;   // folder or manifest
+  std::string input;   // folder, manifest, archive or mesh file (list_input_table)
+  std::vector<std::string> metadata_tables;  // joined into the inputs' metadata by uid (--metadata)
   std::string out;     // output folder
   PrepConfig config;
   // Config keys the user set (config file, flags). On --resume of a folder an earlier version
@@ -39,8 +40,10 @@ struct PrepSummary {
   double seconds = 0;
 };
 
-// Writes OUT/shard-NNNNNN.tar, OUT/index.json, OUT/failures.jsonl, OUT/samples.jsonl and
-// OUT/journal.jsonl (one line per finished shard, what --resume reads). Holds OUT's lock for
+// Writes OUT/shard-NNNNNN.tar, OUT/index.json, OUT/failures.jsonl, OUT/samples.jsonl,
+// OUT/journal.jsonl (one line per finished shard, what --resume reads) and the status table
+// (OUT/status.csv for a CSV manifest, else OUT/status.jsonl: one row per input, its metadata
+// and what became of it). Holds OUT's lock for
 // the whole run. A fresh run needs an empty or new OUT (or `force`); --resume needs the same
 // input, part and config. Only files prep names and its journal lists are ever removed.
 // Throws MeshError for problems with the run itself (another run holds OUT, unwritable
