@@ -15,6 +15,7 @@
 
 #include "cli_runner.h"
 #include "edgebench/batch/csv.h"
+#include "edgebench/load/load.h"
 #include "edgebench/prep/config.h"
 #include "edgebench/prep/filters.h"
 #include "edgebench/prep/shard.h"
@@ -375,6 +376,31 @@ TEST_F(PrepMetadata, AMergeOfPartsWritesTheStatusTableOfOneRun) {
   const auto v = run_cli("verify " + (work / "full").string());
   EXPECT_NE(v.code, 0);
   EXPECT_NE(v.output.find("status.jsonl"), std::string::npos) << v.output;
+}
+
+TEST_F(PrepMetadata, AGlbDeclaringMoreFacesThanMaxInputFacesIsRefusedFromItsJson) {
+  const MockObjaverse& mock = mock_objaverse();
+  const std::string config = scratch("declared_config") + "/c.json";
+  std::ofstream(config) << R"({"points": 64, "dedupe": false, "max_input_faces": 60})";
+  const std::string out = scratch("declared_prep");
+  const auto r = run_cli("prep --quiet --threads 2 --input " + mock.root.string() + " --config " + config + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::map<std::string, std::string> reasons;
+  for (const auto& f : json_lines(read_file(out + "/failures.jsonl"))) reasons[f["uid"]] = f["reason"];
+  size_t refused = 0;
+  for (const MockObject& o : mock.objects) {
+    const std::string glb = (mock.root / "glbs" / o.group / (o.uid + ".glb")).string();
+    const size_t triangles = load_mesh(glb, {.keep_attributes = false}).face_count();  // assimp's count
+    const std::string declared = "too many faces in the file (" + std::to_string(triangles) + " declared > 60)";
+    if (triangles > 60) {
+      EXPECT_EQ(reasons[o.uid], declared) << o.uid;
+      ++refused;
+    } else {
+      EXPECT_EQ(reasons[o.uid].find("declared"), std::string::npos) << reasons[o.uid];
+    }
+  }
+  EXPECT_GE(refused, 8u);
+  EXPECT_LT(refused, mock.objects.size());
 }
 
 TEST(PrepFilters, TheExampleConfigLoadsAndBadRulesAreRefusedByNumber) {

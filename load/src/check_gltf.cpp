@@ -184,6 +184,64 @@ std::optional<GltfFile> check_gltf_structure(const std::string& path, const std:
   return file;
 }
 
+namespace {
+
+uint64_t saturating_add(uint64_t a, uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; }
+uint64_t saturating_mul(uint64_t a, uint64_t b) { return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b; }
+
+uint64_t accessor_count(const nlohmann::json& gltf, const nlohmann::json& index) {
+  const auto accessors = gltf.find("accessors");
+  const size_t i = json_number<size_t>(index, "accessor index");
+  if (accessors == gltf.end() || !accessors->is_array() || i >= accessors->size() || !(*accessors)[i].is_object()) return 0;
+  return json_number_or<uint64_t>((*accessors)[i], "count", 0);
+}
+
+uint64_t mesh_triangles(const nlohmann::json& gltf, const nlohmann::json& mesh) {
+  uint64_t total = 0;
+  if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) return 0;
+  for (const nlohmann::json& p : mesh["primitives"]) {
+    if (!p.is_object()) continue;
+    const int mode = json_number_or<int>(p, "mode", 4);
+    uint64_t n = 0;
+    if (p.contains("indices")) n = accessor_count(gltf, p["indices"]);
+    else if (p.contains("attributes") && p["attributes"].is_object() && p["attributes"].contains("POSITION"))
+      n = accessor_count(gltf, p["attributes"]["POSITION"]);
+    total = saturating_add(total, mode == 4 ? n / 3 : (mode == 5 || mode == 6) && n >= 3 ? n - 2 : 0);
+  }
+  return total;
+}
+
+}  // namespace
+
+uint64_t declared_triangles(const nlohmann::json& gltf) {
+  const auto meshes = gltf.find("meshes");
+  if (meshes == gltf.end() || !meshes->is_array()) return 0;
+  std::vector<uint64_t> per_mesh;
+  for (const nlohmann::json& m : *meshes) per_mesh.push_back(mesh_triangles(gltf, m));
+  uint64_t total = 0;
+  bool any_node = false;
+  if (gltf.contains("nodes") && gltf["nodes"].is_array())
+    for (const nlohmann::json& node : gltf["nodes"]) {
+      if (!node.is_object() || !node.contains("mesh")) continue;
+      const size_t m = json_number<size_t>(node["mesh"], "node mesh");
+      if (m >= per_mesh.size()) continue;
+      any_node = true;
+      uint64_t instances = 1;
+      if (node.contains("extensions") && node["extensions"].is_object() && node["extensions"].contains("EXT_mesh_gpu_instancing")) {
+        const nlohmann::json& ext = node["extensions"]["EXT_mesh_gpu_instancing"];
+        if (ext.is_object() && ext.contains("attributes") && ext["attributes"].is_object())
+          for (const auto& [name, index] : ext["attributes"].items()) {
+            instances = accessor_count(gltf, index);
+            break;  // every attribute has the instance count
+          }
+      }
+      total = saturating_add(total, saturating_mul(per_mesh[m], instances));
+    }
+  if (!any_node)
+    for (uint64_t t : per_mesh) total = saturating_add(total, t);
+  return total;
+}
+
 std::string read_glb_bin(const std::string& path, const GltfFile& file) {
   std::string bin(file.bin_bytes, '\0');
   std::ifstream in(path, std::ios::binary);

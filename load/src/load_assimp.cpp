@@ -271,6 +271,12 @@ Mesh load_mesh(const std::string& path, const LoadOptions& options) try {
   std::vector<std::string> notes;
   std::optional<PlainGltf> plain;
   if (const std::optional<GltfFile> gltf = check_gltf_structure(path, lower_extension(path))) {
+    if (options.max_declared_faces > 0) {
+      const uint64_t declared = declared_triangles(gltf->json);
+      if (declared > options.max_declared_faces)
+        throw MeshError("too many faces in the file (" + std::to_string(declared) + " declared > " +
+                        std::to_string(options.max_declared_faces) + ")");
+    }
     notes = gltf_notes(gltf->json);
     plain = plain_gltf(path, *gltf);
     if (plain) notes.insert(notes.end(), plain->notes.begin(), plain->notes.end());

@@ -22,6 +22,13 @@ struct GltfFile {
 // parsed file for glTF 2.0; nothing for 1.0 files and other extensions.
 std::optional<GltfFile> check_gltf_structure(const std::string& path, const std::string& ext);
 
+// The triangles a glTF 2.0 file's JSON declares for what load_mesh reads: every node's mesh,
+// times its EXT_mesh_gpu_instancing count; a triangle-list primitive count/3 of its indices (or
+// of POSITION without indices), a strip or fan count - 2, points and lines none; the meshes
+// once each when no node names one. Saturates at UINT64_MAX. What prep's max_input_faces
+// compares before anything is decoded. Cost: one walk over the JSON.
+uint64_t declared_triangles(const nlohmann::json& gltf);
+
 // The BIN chunk of a GLB (empty for a .gltf). Cost: one read of that chunk.
 std::string read_glb_bin(const std::string& path, const GltfFile& file);
 

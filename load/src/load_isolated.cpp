@@ -240,6 +240,7 @@ Mesh MeshLoader::load(const std::string& path, const LoadOptions& options) const
   if (!pool_) return load_mesh(path, options);
   Writer request;
   request.put(path), request.put(uint8_t(options.keep_attributes ? load_with_attributes : load_plain));
+  request.put(uint64_t(options.max_declared_faces));
   const std::string payload = exchange(path, request.bytes, "loading");
   try {
     return decode_mesh(payload);
@@ -271,10 +272,11 @@ void injected_fault(const std::string& path) {
 }
 
 // One request's reply payload; throws what load_mesh or the task throws.
-std::string serve(const std::string& path, uint8_t kind, const std::string& task, const HelperTask& run) {
+std::string serve(const std::string& path, uint8_t kind, uint64_t max_declared_faces, const std::string& task,
+                  const HelperTask& run) {
   injected_fault(path);
   if (kind == run_task_request) return run(task);
-  return encode_mesh(load_mesh(path, {.keep_attributes = kind == load_with_attributes}));
+  return encode_mesh(load_mesh(path, {.keep_attributes = kind == load_with_attributes, .max_declared_faces = max_declared_faces}));
 }
 
 }  // namespace
@@ -301,10 +303,14 @@ int run_load_worker(int in_fd, int out_fd, size_t memory_limit_mb, const HelperT
     if (got != got_string) return got == end_of_input ? 0 : 2;
     if (recv_all(in_fd, reinterpret_cast<char*>(&kind), 1, nullptr) != Received::ok) return 2;
     if (kind == run_task_request && (!run || read_string(task, 64 << 20) != got_string)) return 2;  // not ours
+    uint64_t max_declared_faces = 0;
+    if (kind != run_task_request &&
+        recv_all(in_fd, reinterpret_cast<char*>(&max_declared_faces), sizeof max_declared_faces, nullptr) != Received::ok)
+      return 2;
     uint8_t status = 0;
     std::string payload;
     try {
-      payload = serve(path, kind, task, run);
+      payload = serve(path, kind, max_declared_faces, task, run);
     } catch (const MeshError& e) {
       status = 1, payload = e.what();
     } catch (const std::bad_alloc&) {

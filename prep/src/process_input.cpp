@@ -159,7 +159,7 @@ ProcessedInput process_input(size_t index, const InputItem& item, const PrepConf
       fail("load", "file too large (" + std::to_string(size) + " bytes > max_file_bytes " + std::to_string(c.max_file_bytes) + ")");
       return out;
     }
-    welded = loader.load(item.path, {.keep_attributes = false});
+    welded = loader.load(item.path, {.keep_attributes = false, .max_declared_faces = c.max_input_faces});
     if (welded.face_count() > c.max_input_faces) {
       fail("load", "too many faces in the file (" + std::to_string(welded.face_count()) + " > max_input_faces)");
       return out;

@@ -11,6 +11,9 @@ namespace edgebench {
 
 struct LoadOptions {
   bool keep_attributes = true;  // normals, UVs, vertex colours, materials
+  // > 0: a glTF whose JSON declares more triangles than this (declared_triangles: instances
+  // included) is refused before any buffer, texture or assimp import is touched.
+  uint64_t max_declared_faces = 0;
 };
 
 // Loads every triangle of the scene in `path`. Vertices are not welded (see weld_positions).
