@@ -128,7 +128,8 @@ Sniffed sniff_file(const std::string& path) {
     if (opens_as_archive(path)) return {FileKind::kArchive, "tar"};
     return {FileKind::kCompressed, filter};
   }
-  if (head.find('\0') != std::string::npos) return {FileKind::kBinary, "it holds NUL bytes"};
+  if (head.find('\0') != std::string::npos)  // an old (v7) tar has no "ustar" magic
+    return opens_as_archive(path) ? Sniffed{FileKind::kArchive, "tar"} : Sniffed{FileKind::kBinary, "it holds NUL bytes"};
   return {FileKind::kText, ""};
 }
 
