@@ -8,6 +8,7 @@ add_library(edgebench_batch
   src/objaverse_folder.cpp
   src/archive_inputs.cpp
   src/csv.cpp
+  src/tar_file.cpp
   src/list_mesh_files.cpp
   src/output_lock.cpp
   src/progress.cpp
@@ -15,4 +16,5 @@ add_library(edgebench_batch
 )
 target_include_directories(edgebench_batch PUBLIC include)
 find_package(LibArchive REQUIRED)
-target_link_libraries(edgebench_batch PUBLIC edgebench_load PRIVATE nlohmann_json::nlohmann_json TBB::tbb LibArchive::LibArchive)
+find_library(XXHASH_LIBRARY xxhash REQUIRED)
+target_link_libraries(edgebench_batch PUBLIC edgebench_load PRIVATE nlohmann_json::nlohmann_json TBB::tbb LibArchive::LibArchive ${XXHASH_LIBRARY})

@@ -24,6 +24,11 @@ void add_render(CLI::App& app) {
   auto* cmd = &app;
   cmd->add_option("--input", a->options.input, "mesh file, folder (searched recursively) or manifest")->required();
   cmd->add_option("--out", a->options.out, "output folder: OUT/<object>/NNNNN{.png,_albedo.png,_nd.exr,.json}")->required();
+  cmd->add_option("--layout", a->options.folder_layout,
+                  "edgebench (OUT/<object>/NNNNN.png, default) or gobjaverse (OUT/<object>/campos_512_v4/NNNNN/NNNNN.png, "
+                  "as G-Objaverse loaders read it; a uid GROUP/INDEX is kept)")
+      ->check(CLI::IsMember({"edgebench", "gobjaverse"}));
+  cmd->add_flag("--tar", a->options.tar, "one tar per object (OUT/<object>.tar holding <object's last part>/...) instead of a folder");
   cmd->add_option("--views", a->views, "all (40), front (12-23, 33-39) or a list such as 0,5,12-23");
   cmd->add_option("--res", a->options.layout.resolution, "image width and height in pixels (default 512)");
   cmd->add_option("--spp", a->options.render.spp, "jittered samples per pixel for colour and alpha (default 4)");

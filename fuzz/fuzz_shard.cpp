@@ -3,7 +3,7 @@
 #include <string>
 
 #include "edgebench/core/mesh.h"
-#include "edgebench/prep/shard.h"
+#include "edgebench/batch/tar_file.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

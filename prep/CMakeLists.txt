@@ -12,7 +12,6 @@ add_library(edgebench_prep
   src/inputs.cpp
   src/augment.cpp
   src/decimate_openmesh.cpp
-  src/shard.cpp
   src/process_input.cpp
   src/input_task.cpp
   src/pipeline.cpp

@@ -20,7 +20,7 @@
 #include "edgebench/load/write.h"
 #include "edgebench/prep/config.h"
 #include "edgebench/prep/inputs.h"
-#include "edgebench/prep/shard.h"
+#include "edgebench/batch/tar_file.h"
 #include "edgebench/tokenizer/tokenizer.h"
 #include "test_meshes.h"
 

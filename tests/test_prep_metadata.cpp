@@ -18,7 +18,7 @@
 #include "edgebench/load/load.h"
 #include "edgebench/prep/config.h"
 #include "edgebench/prep/filters.h"
-#include "edgebench/prep/shard.h"
+#include "edgebench/batch/tar_file.h"
 
 namespace edgebench {
 namespace {

@@ -11,11 +11,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
 #include "edgebench/batch/inputs.h"
+#include "edgebench/batch/tar_file.h"
 #include "edgebench/load/load.h"
 #include "edgebench/load/load_isolated.h"
 #include "edgebench/core/orient.h"
@@ -568,6 +570,67 @@ TEST(RenderBatch, RefusesAFolderThatIsNotARenderOutput) {
   }
   fs::remove(mine / ".edgebench-render");  // a render of an earlier version: no marker, its index.json
   EXPECT_EQ(run_cli("render --quiet --views 0 --res 32 --resume --input " + in.string() + " --out " + mine.string()).code, 0);
+}
+
+// EdgeRunner's core/provider_dit.py reads G-Objaverse as: tar = GOBJ/<gobj_uid>.tar, member
+// <gobj_uid's last part>/campos_512_v4/{vid:05d}/{vid:05d}.png, mask = alpha > 0.5. Read so, the
+// mask must hold the object: >= 99% of the mesh's vertices, projected with the view's camera
+// JSON from the same tar, fall inside it.
+TEST(RenderBatch, TheGobjaverseTarLayoutIsWhatEdgeRunnersLoaderReads) {
+  std::vector<std::string> meshes;
+  for (const auto& e : fs::recursive_directory_iterator(EDGEBENCH_CORPUS))
+    if (e.is_regular_file() && e.path().extension() == ".obj" && e.file_size() < 80'000) meshes.push_back(e.path().string());
+  std::sort(meshes.begin(), meshes.end());
+  ASSERT_GE(meshes.size(), 3u);
+  const fs::path dir = tmp_dir("gobjaverse");
+  const std::vector<std::string> uids = {"0/10005", "7/4321.glb", "not a/gobjaverse/uid"};
+  std::ofstream manifest(dir / "list.txt");
+  for (size_t i = 0; i < uids.size(); ++i) manifest << meshes[i * 7] << "\t" << uids[i] << "\n";
+  manifest.close();
+  const auto r = testing::run_cli("render --quiet --input " + (dir / "list.txt").string() + " --out " + (dir / "out").string() +
+                                  " --layout gobjaverse --tar --views front");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::vector<std::string> gobj_uids = {"0/10005", "7/4321", gobjaverse_object_path(uids[2])};
+  EXPECT_EQ(gobj_uids[2].find('/'), std::string::npos);  // not two safe parts: one hashed name
+  const nlohmann::json index = nlohmann::json::parse(read_file(dir / "out" / "index.json"));
+  ASSERT_EQ(index["objects"].size(), 3u);
+  for (size_t i = 0; i < uids.size(); ++i) {
+    const std::string& gobj_uid = gobj_uids[i];
+    EXPECT_EQ(index["objects"][i]["tar"], gobj_uid + ".tar");
+    const std::string last = gobj_uid.substr(gobj_uid.find('/') + 1);
+    std::map<std::string, std::string> members;
+    for (ShardMember& m : read_shard((dir / "out" / (gobj_uid + ".tar")).string())) members[m.name] = std::move(m.data);
+    EXPECT_FALSE(fs::exists(dir / "out" / gobj_uid)) << "a tar, not a folder";
+    const Mesh mesh = to_render_frame(load_mesh(meshes[i * 7]));
+    for (int vid : parse_views("front")) {
+      char view[8];
+      std::snprintf(view, sizeof view, "%05d", vid);
+      const std::string base = last + "/campos_512_v4/" + view + "/" + view;
+      for (const char* suffix : {".png", ".json", "_albedo.png", "_nd.exr"}) ASSERT_TRUE(members.count(base + suffix)) << base + suffix;
+      const fs::path png = dir / "view.png";
+      std::ofstream(png, std::ios::binary) << members[base + ".png"];
+      auto in = OIIO::ImageInput::open(png.string());
+      ASSERT_TRUE(in);
+      ASSERT_EQ(in->spec().width, 512);
+      ASSERT_EQ(in->spec().nchannels, 4);  // read IMREAD_UNCHANGED: RGBA
+      std::vector<uint8_t> rgba(size_t(512) * 512 * 4);
+      ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, rgba.data()));
+      const Camera cam = camera_from_json(members[base + ".json"], 512);
+      size_t inside = 0;
+      for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+        double p[3], q[3] = {0, 0, 0};
+        for (int k = 0; k < 3; ++k) p[k] = mesh.positions[3 * v + k] - cam.origin[k];
+        for (int k = 0; k < 3; ++k) q[0] += p[k] * cam.x[k], q[1] += p[k] * cam.y[k], q[2] += p[k] * cam.z[k];
+        const int u = int(std::floor(cam.fx * q[0] / q[2] + cam.cx)), w = int(std::floor(cam.fy * q[1] / q[2] + cam.cy));
+        bool masked = false;  // alpha / 255 > 0.5 at the pixel or a neighbour (a vertex on the silhouette's edge)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+            if (u + dx >= 0 && u + dx < 512 && w + dy >= 0 && w + dy < 512) masked |= rgba[4 * (size_t(w + dy) * 512 + u + dx) + 3] > 127;
+        inside += masked;
+      }
+      EXPECT_GE(double(inside), 0.99 * double(mesh.vertex_count())) << gobj_uid << " view " << vid;
+    }
+  }
 }
 
 TEST(RenderBatch, ObjectFolderNamesStaySafe) {

@@ -14,7 +14,7 @@
 #include "edgebench/core/json_number.h"
 #include "edgebench/core/text_file.h"
 #include "edgebench/prep/pipeline.h"
-#include "edgebench/prep/shard.h"
+#include "edgebench/batch/tar_file.h"
 #include "duplicates.h"
 #include "output_folder.h"
 #include "prep_internal.h"

@@ -20,7 +20,7 @@
 #include "edgebench/batch/progress.h"
 #include "edgebench/prep/filters.h"
 #include "edgebench/core/version.h"
-#include "edgebench/prep/shard.h"
+#include "edgebench/batch/tar_file.h"
 #include "duplicates.h"
 #include "journal.h"
 #include "output_folder.h"

@@ -10,7 +10,7 @@
 #include "edgebench/batch/output_lock.h"
 #include "edgebench/batch/path_text.h"
 #include "edgebench/prep/pipeline.h"
-#include "edgebench/prep/shard.h"
+#include "edgebench/batch/tar_file.h"
 #include "output_folder.h"
 #include "prep_internal.h"
 

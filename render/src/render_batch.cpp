@@ -21,6 +21,7 @@
 #include "edgebench/batch/inputs.h"
 #include "edgebench/batch/output_lock.h"
 #include "edgebench/batch/path_text.h"
+#include "edgebench/batch/tar_file.h"
 #include "edgebench/load/load.h"
 #include "edgebench/batch/progress.h"
 #include "edgebench/core/random.h"
@@ -65,6 +66,8 @@ json options_json(const RenderBatchOptions& o) {
   j["spp"] = o.render.spp;
   j["preview"] = o.render.preview;
   j["exr_half"] = o.exr_half;
+  j["layout"] = o.folder_layout;
+  j["tar"] = o.tar;
   return j;
 }
 
@@ -170,9 +173,35 @@ void claim_render_folder(const fs::path& out) {
   write_file_atomically((out / kRenderMarker).string(), "{\"written_by\": \"edgebench render\"}\n");
 }
 
+// Where view `index` of an object goes inside its (partial) folder: the folder itself, or
+// G-Objaverse's campos_<res>_v4/NNNNN/.
+fs::path view_folder(const fs::path& partial, int index, const RenderBatchOptions& o) {
+  if (o.folder_layout != "gobjaverse") return partial;
+  return partial / ("campos_" + std::to_string(o.layout.resolution) + "_v4") / view_name(index);
+}
+
+// The finished folder as one tar at `tar_path` (written as .tmp and renamed): members
+// <root>/<path below the folder>, sorted, reproducible (mode 0644, owner 0, mtime 0). A write
+// error is the run's (std::runtime_error), not the input's.
+void write_object_tar(const fs::path& folder, const fs::path& tar_path, const std::string& root) {
+  std::vector<std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(folder))
+    if (e.is_regular_file()) files.push_back(e.path().lexically_relative(folder).generic_string());
+  std::sort(files.begin(), files.end());
+  try {
+    ShardWriter tar(tar_path.string());
+    for (const std::string& f : files) tar.add(root + "/" + f, read_whole_file((folder / f).string()));
+    tar.finish();
+  } catch (const MeshError& e) {
+    throw std::runtime_error(e.what());
+  }
+}
+
 // Renders one object into `folder`.partial and renames it into place.
-ObjectResult render_object(const InputItem& item, const fs::path& folder, const std::vector<std::pair<int, Camera>>& fixed,
-                           const RenderBatchOptions& o, const MeshLoader& loader, RenderTimes& times) {
+ObjectResult render_object(const InputItem& item, const fs::path& out, const std::string& object_name,
+                           const std::vector<std::pair<int, Camera>>& fixed, const RenderBatchOptions& o, const MeshLoader& loader,
+                           RenderTimes& times) {
+  const fs::path folder = out / object_name;
   ObjectResult r;
   std::string stage = "load";
   try {
@@ -200,7 +229,9 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
       cropped += touches_border(*images) ? 1 : 0;
       empty += covers_no_pixel(*images) ? 1 : 0;
       const auto t0 = std::chrono::steady_clock::now();
-      write_view(partial.string(), cameras[i].first, cameras[i].second, *images, scene, o.render.preview, o.exr_half);
+      const fs::path views = view_folder(partial, cameras[i].first, o);
+      if (views != partial) fs::create_directories(views);
+      write_view(views.string(), cameras[i].first, cameras[i].second, *images, scene, o.render.preview, o.exr_half);
       times.encode_ns += elapsed_ns(t0);
       pool.give(std::move(images));
     });
@@ -211,10 +242,16 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
       throw MeshError(text);
     }
     fs::remove_all(folder);
-    fs::rename(partial, folder);
+    if (o.tar) {
+      write_object_tar(partial, folder.string() + ".tar", folder.filename().string());
+      fs::remove_all(partial);
+    } else {
+      fs::rename(partial, folder);
+    }
     json views = json::array();
     for (const auto& [index, camera] : cameras) views.push_back(index);
-    r.entry = {{"folder", folder.filename().string()}, {"views", views}, {"cropped_views", cropped.load()}};
+    r.entry = {{"folder", object_name}, {"views", views}, {"cropped_views", cropped.load()}};
+    if (o.tar) r.entry["tar"] = object_name + ".tar";
     put_input_names(r.entry, item);
     if (cropped > 0) {
       char text[160];
@@ -257,6 +294,23 @@ ObjectResult render_object(const InputItem& item, const fs::path& folder, const 
 
 }  // namespace
 
+std::string gobjaverse_object_path(const std::string& uid) {
+  std::vector<std::string> parts;
+  for (size_t start = 0;;) {
+    const size_t slash = uid.find('/', start);
+    parts.push_back(uid.substr(start, slash == std::string::npos ? std::string::npos : slash - start));
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  if (is_supported_mesh_file(parts.back())) parts.back() = fs::path(parts.back()).stem().string();
+  const auto safe = [](const std::string& p) {
+    return !p.empty() && p.size() <= 100 &&
+           std::all_of(p.begin(), p.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; });
+  };
+  if (parts.size() <= 2 && std::all_of(parts.begin(), parts.end(), safe)) return parts.size() == 1 ? parts[0] : parts[0] + "/" + parts[1];
+  return object_folder_name(uid);
+}
+
 std::string object_folder_name(const std::string& uid) {
   std::string name;
   for (char c : uid) name += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ? c : '_';
@@ -272,6 +326,8 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   if (o.views.empty() && o.camera_files.empty()) o.views = parse_views("all");
   if (o.render.spp < 1 || o.render.spp > 1024) throw std::runtime_error("--spp must be 1..1024");
   if (o.sheet_resolution < 8 || o.sheet_resolution > 4096) throw std::runtime_error("--sheet-res must be 8..4096");
+  if (o.folder_layout != "edgebench" && o.folder_layout != "gobjaverse")
+    throw std::runtime_error("--layout must be edgebench or gobjaverse, not '" + o.folder_layout + "'");
   const auto start = std::chrono::steady_clock::now();
   const MeshLoader loader(o.isolation);
   loader.start_helpers(1);  // objects load one after another; its start-up overlaps ours
@@ -298,18 +354,19 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   Progress progress("render", "objects", inputs.size(), 0, o.quiet);
   for (size_t i = 0; i < inputs.size(); ++i) {
     const InputItem& item = inputs[i];
-    const std::string name = object_folder_name(item.uid);
+    const std::string name = o.folder_layout == "gobjaverse" ? gobjaverse_object_path(item.uid) : object_folder_name(item.uid);
     ObjectResult r;
     if (!item.refusal.empty()) {
       r.failure_stage = "load", r.failure_reason = item.refusal;
     } else if (!folders.insert(name).second) {
       r.failure_stage = "input", r.failure_reason = "duplicate uid '" + printable_name(item.uid) + "' (its folder is taken)";
-    } else if (o.resume && fs::is_directory(out / name) && o.contact_sheet.empty()) {
+    } else if (o.resume && (o.tar ? fs::is_regular_file(out / (name + ".tar")) : fs::is_directory(out / name)) &&
+               o.contact_sheet.empty()) {
       ++summary.skipped;
       r.entry = {{"folder", name}, {"resumed", true}};
       put_input_names(r.entry, item);
     } else {
-      r = render_object(item, out / name, fixed, o, loader, times);
+      r = render_object(item, out, name, fixed, o, loader, times);
     }
     if (!r.failure_stage.empty()) {
       json line = {{"stage", r.failure_stage}, {"reason", printable_name(r.failure_reason)}};

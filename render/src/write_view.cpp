@@ -7,15 +7,10 @@
 #include "label_text.h"
 
 namespace edgebench::render {
-namespace {
-
-// "00007" for view 7 (G-Objaverse's five digits; indices are never negative).
 std::string view_name(int index) {
   const std::string digits = std::to_string(index);
   return std::string(digits.size() < 5 ? 5 - digits.size() : 0, '0') + digits;
 }
-
-}  // namespace
 
 void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba) {
   if (rgba.size() != size_t(width) * size_t(height) * 4) throw std::invalid_argument(path + ": pixel count does not match the size");

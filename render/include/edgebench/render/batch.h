@@ -1,6 +1,9 @@
-// `edgebench render`: views of every input (a mesh, a folder or a manifest) written in the
-// G-Objaverse layout OUT/<object>/NNNNN{.png,_albedo.png,_nd.exr,.json}, plus OUT/index.json
-// (objects, their views and warnings, the effective options) and OUT/failures.jsonl.
+// `edgebench render`: views of every input (a mesh, a folder, a manifest or an archive) written
+// as OUT/<object>/NNNNN{.png,_albedo.png,_nd.exr,.json}, or in G-Objaverse's layout
+// OUT/<object>/campos_512_v4/NNNNN/NNNNN{...} (`layout = "gobjaverse"`), either as folders or
+// as one tar per object (OUT/<object>.tar holding <last part of object>/...), plus
+// OUT/index.json (objects, their views and warnings, the effective options) and
+// OUT/failures.jsonl. docs/RENDER.md, "Layouts".
 #pragma once
 #include <string>
 #include <vector>
@@ -22,6 +25,8 @@ struct RenderBatchOptions {
   bool follow_symlinks = false;           // read symlinks in the input folder that lead out of it
   bool quiet = false;
   bool exr_half = false;                  // NNNNN_nd.exr as float16 (half the bytes; depth to ~1e-3 relative)
+  std::string folder_layout = "edgebench";  // or "gobjaverse": <object>/campos_<res>_v4/NNNNN/NNNNN...
+  bool tar = false;                       // one tar per object (OUT/<object>.tar) instead of a folder
   std::string contact_sheet;              // PNG path: one preview tile per object
   int sheet_resolution = 256;
   IsolationOptions isolation;             // loading in helper processes (the CLI turns it on)
@@ -49,5 +54,11 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options);
 // OUT/<folder> of a uid: the uid where it is a safe file name ([A-Za-z0-9._-], not starting
 // with '.'), otherwise a cleaned form (dots too) plus 8 hex digits of its hash.
 std::string object_folder_name(const std::string& uid);
+
+// The object's path below OUT in the gobjaverse layout: G-Objaverse names objects GROUP/INDEX
+// ("0/10005", read by loaders as <gobj_uid>.tar holding INDEX/campos_512_v4/...), so a uid of
+// one or two parts of [A-Za-z0-9_-] (a mesh file extension of the last part dropped:
+// "0/10005.glb" -> "0/10005") is kept as it is; any other uid becomes object_folder_name(uid).
+std::string gobjaverse_object_path(const std::string& uid);
 
 }  // namespace edgebench::render

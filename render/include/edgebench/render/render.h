@@ -68,6 +68,9 @@ class ObjectScene {
   std::unique_ptr<Impl> impl_;
 };
 
+// "00007" for view 7: G-Objaverse's five digits (indices are never negative).
+std::string view_name(int index);
+
 // Writes `folder/NNNNN.png`, `NNNNN_albedo.png`, `NNNNN_nd.exr` and `NNNNN.json` for view
 // `index` (the preview writes only `NNNNN_preview.png` and the JSON); the EXR holds float32,
 // or float16 with `exr_half`. Throws std::runtime_error naming the file on a write failure.

@@ -1,4 +1,4 @@
-#include "edgebench/prep/shard.h"
+#include "edgebench/batch/tar_file.h"
 
 #include <archive.h>
 #include <archive_entry.h>
@@ -15,10 +15,15 @@
 #include <filesystem>
 
 #include "edgebench/core/mesh.h"
-#include "prep_internal.h"
 
 namespace edgebench {
 namespace {
+std::string hex64(uint64_t v) {
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
 std::string error_of(archive* a) {
   const char* e = archive_error_string(a);
   std::string out = e ? e : "unknown error";
@@ -106,7 +111,7 @@ void ShardWriter::add(const std::string& name, const std::string& bytes) {
 void ShardWriter::finish() {
   const bool ok = archive_write_close(archive_->a) == ARCHIVE_OK;
   const std::string error = ok ? "" : error_of(archive_->a);
-  xxh3_ = prep::hex64(XXH3_64bits_digest(archive_->hash));
+  xxh3_ = hex64(XXH3_64bits_digest(archive_->hash));
   archive_.reset();
   if (!ok) {
     std::remove(tmp_path_.c_str());
@@ -125,7 +130,7 @@ std::string file_xxh3(const std::string& path) {
   std::vector<char> block(1 << 20);
   for (size_t n; (n = std::fread(block.data(), 1, block.size(), f.get())) > 0;) XXH3_64bits_update(state.get(), block.data(), n);
   if (std::ferror(f.get())) throw MeshError(path + ": read error");
-  return prep::hex64(XXH3_64bits_digest(state.get()));
+  return hex64(XXH3_64bits_digest(state.get()));
 }
 
 std::vector<ShardMember> read_shard(const std::string& path, uint64_t max_member_bytes) {

@@ -1,4 +1,5 @@
-// WebDataset shards: POSIX tar files whose members share a key per sample (SPEC 8).
+// Tar files written reproducibly and read back: prep's WebDataset shards (members sharing a key
+// per sample, SPEC 8) and render's one tar per object (--tar).
 // Written under a temporary name and renamed when complete, so a final name always holds a
 // whole shard. Entries are byte-reproducible: mode 0644, owner 0, mtime 0.
 #pragma once
