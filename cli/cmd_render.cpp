@@ -16,6 +16,7 @@ void add_render(CLI::App& app) {
     std::string views = "all";
     std::optional<double> distance;
     std::vector<double> distance_range;
+    std::string visibility = "raster";
     uint64_t seed = 0;
     bool in_process = false;
     std::optional<double> max_failure_rate;
@@ -28,12 +29,21 @@ void add_render(CLI::App& app) {
                   "edgebench (OUT/<object>/NNNNN.png, default) or gobjaverse (OUT/<object>/campos_512_v4/NNNNN/NNNNN.png, "
                   "as G-Objaverse loaders read it; a uid GROUP/INDEX is kept)")
       ->check(CLI::IsMember({"edgebench", "gobjaverse"}));
+  cmd->add_option("--visibility", a->visibility,
+                  "raster (default: faces rasterized where every vertex is in front of the camera, Embree rays elsewhere) or "
+                  "trace (every sample an Embree ray)")
+      ->check(CLI::IsMember({"raster", "trace"}));
   cmd->add_flag("--tar", a->options.tar, "one tar per object (OUT/<object>.tar holding <object's last part>/...) instead of a folder");
   cmd->add_option("--views", a->views, "all (40), front (12-23, 33-39) or a list such as 0,5,12-23");
   cmd->add_option("--res", a->options.layout.resolution, "image width and height in pixels (default 512)");
   cmd->add_option("--spp", a->options.render.spp, "jittered samples per pixel for colour and alpha (default 4)");
   auto* d = cmd->add_option("--distance", a->distance, "camera distance from the object's centre (default 2.6: no view of the normalized object, 1 across, is cropped)");
-  cmd->add_option("--distance-range", a->distance_range, "A,B: one distance per object drawn from the seed")->delimiter(',')->expected(2)->excludes(d);
+  auto* range = cmd->add_option("--distance-range", a->distance_range, "A,B: one distance per object drawn from the seed")
+                    ->delimiter(',')->expected(2)->excludes(d);
+  cmd->add_option("--fill", a->options.fill,
+                  "F in (0, 1]: each object's distance set so its bounding sphere spans F of the frame (never cropped); "
+                  "G-Objaverse-like framing is about 0.8")
+      ->check(CLI::Range(1e-6, 1.0))->excludes(d)->excludes(range);
   cmd->add_flag("--random-elevation", a->options.layout.random_elevation, "draw elevations in SPEC 6's ranges (default: ring A 20, ring B 0 degrees)");
   cmd->add_option("--seed", a->seed, "seed of distances, elevations and jitter (default 0)");
   cmd->add_option("--cameras", a->options.camera_files, "render exactly these camera JSON files (NNNNN.json names the view)");
@@ -63,6 +73,7 @@ void add_render(CLI::App& app) {
     if (a->distance) o.layout.distance_min = o.layout.distance_max = *a->distance;
     if (!a->distance_range.empty()) o.layout.distance_min = a->distance_range[0], o.layout.distance_max = a->distance_range[1];
     o.layout.seed = o.render.seed = a->seed;
+    o.render.trace_only = a->visibility == "trace";
     if (!a->in_process) o.isolation.worker_command = load_worker_command();
     const render::RenderBatchSummary s = render::render_batch(o);
     std::printf("render: %zu inputs -> %zu objects (%zu views), %zu kept from an earlier run, %zu failures (%s/failures.jsonl), %.2f s\n",

@@ -20,6 +20,7 @@
 #include "edgebench/batch/tar_file.h"
 #include "edgebench/load/load.h"
 #include "edgebench/load/load_isolated.h"
+#include "edgebench/load/write.h"
 #include "edgebench/core/orient.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/render/batch.h"
@@ -544,6 +545,23 @@ TEST(RenderBatch, FaceAndTimeBudgetsMakeFailureLinesAndEmptyViewsAWarning) {
   r = run_cli("render --views all --res 64 --input " + flat_in.string() + " --out " + flat_out.string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("views are empty (the object covers no pixel"), std::string::npos) << r.output;
+  // index.json lists them: exactly the views whose PNG has no covered pixel.
+  const nlohmann::json index = nlohmann::json::parse(read_file(flat_out / "index.json"));
+  std::vector<int> listed = index["objects"][0]["empty_views"].get<std::vector<int>>(), found;
+  for (int view = 0; view < kViewCount; ++view) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%05d.png", view);
+    auto png = OIIO::ImageInput::open((flat_out / "sheet.obj" / name).string());
+    ASSERT_TRUE(png);
+    std::vector<uint8_t> rgba(size_t(64) * 64 * 4);
+    ASSERT_TRUE(png->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, rgba.data()));
+    bool covered = false;
+    for (size_t p = 3; p < rgba.size(); p += 4) covered |= rgba[p] > 0;
+    if (!covered) found.push_back(view);
+  }
+  std::sort(listed.begin(), listed.end());
+  EXPECT_FALSE(found.empty());
+  EXPECT_EQ(listed, found);
 }
 
 // The ownership rule (issue 28): render writes into an empty folder or its own output; a prep
@@ -633,6 +651,36 @@ TEST(RenderBatch, TheGobjaverseTarLayoutIsWhatEdgeRunnersLoaderReads) {
   }
 }
 
+// --fill F: the object's bounding sphere spans F of the frame. A sphere's silhouette is that
+// sphere: its width in pixels is F x the image width, on every view, and nothing is cropped.
+TEST(RenderBatch, FillFramesTheBoundingSphereAtTheGivenShare) {
+  const fs::path dir = tmp_dir("fill");
+  write_obj((dir / "ball.obj").string(), sphere(0.3f, 96, 96));
+  for (const double fill : {0.5, 0.9}) {
+    const fs::path out = dir / ("out" + std::to_string(int(fill * 10)));
+    const auto r = testing::run_cli("render --quiet --input " + (dir / "ball.obj").string() + " --out " + out.string() +
+                                    " --res 256 --views 0,12,30,36 --fill " + std::to_string(fill));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const nlohmann::json index = nlohmann::json::parse(read_file(out / "index.json"));
+    EXPECT_EQ(index["objects"][0]["empty_views"], nlohmann::json::array());
+    EXPECT_EQ(index["objects"][0]["cropped_views"], 0);
+    for (const char* view : {"00000", "00012", "00030", "00036"}) {
+      auto in = OIIO::ImageInput::open((out / "ball.obj" / (std::string(view) + ".png")).string());
+      ASSERT_TRUE(in);
+      std::vector<uint8_t> rgba(size_t(256) * 256 * 4);
+      ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, rgba.data()));
+      double across = 0;  // the widest row's coverage, in pixels
+      for (int y = 0; y < 256; ++y) {
+        double row = 0;
+        for (int x = 0; x < 256; ++x) row += rgba[4 * (size_t(y) * 256 + x) + 3] / 255.0;
+        across = std::max(across, row);
+      }
+      EXPECT_NEAR(across, fill * 256, 2.0) << "fill " << fill << " view " << view;
+    }
+  }
+  EXPECT_NE(testing::run_cli("render --quiet --input " + (dir / "ball.obj").string() + " --out " + (dir / "bad").string() + " --fill 1.5").code, 0);
+}
+
 TEST(RenderBatch, ObjectFolderNamesStaySafe) {
   EXPECT_EQ(object_folder_name("abc-123_x.glb"), "abc-123_x.glb");
   for (const std::string& uid : std::vector<std::string>{"../up", "a/b", "..", ".", std::string("nul\0x", 5), "x.partial", ""}) {
@@ -662,6 +710,12 @@ size_t border_pixels(const ViewImages& v) {
 size_t uncovered_depth(const ViewImages& v) {  // covered at all, but no depth
   size_t n = 0;
   for (size_t p = 0; p < size_t(v.width) * v.height; ++p) n += v.color[4 * p + 3] > 0 && v.normal_depth[4 * p + 3] == 0;
+  return n;
+}
+
+size_t depth_without_alpha(const ViewImages& v) {  // a depth where no colour sample covers
+  size_t n = 0;
+  for (size_t p = 0; p < size_t(v.width) * v.height; ++p) n += v.color[4 * p + 3] == 0 && v.normal_depth[4 * p + 3] != 0;
   return n;
 }
 
@@ -735,13 +789,13 @@ IsolationOptions corpus_isolation() {
 }
 
 // Every mesh of the development corpus, all 40 views at the defaults (at 128 px): no view
-// cropped, and no covered pixel without a depth.
+// cropped, no covered pixel without a depth, and no depth where alpha is 0.
 // EDGEBENCH_RENDER_CORPUS=DIR runs the same checks on another corpus (docs/CORPUS2.md).
 TEST(RenderCorpus, NoViewIsCroppedAndEveryCoveredPixelHasADepth) {
   const char* other = std::getenv("EDGEBENCH_RENDER_CORPUS");
   const auto files = list_mesh_files(other ? other : EDGEBENCH_CORPUS);
   ASSERT_GT(files.size(), other ? 0u : 500u);
-  size_t objects = 0, cropped = 0, holes = 0, covered = 0, textured = 0, texture_warnings = 0;
+  size_t objects = 0, cropped = 0, holes = 0, covered = 0, textured = 0, texture_warnings = 0, stray_depths = 0;
   ViewLayoutOptions layout;
   layout.resolution = 128;
   const MeshLoader loader(corpus_isolation());
@@ -761,15 +815,17 @@ TEST(RenderCorpus, NoViewIsCroppedAndEveryCoveredPixelHasADepth) {
       const ViewImages v = scene.render(c, {});
       cropped += border_pixels(v) > 0;
       holes += uncovered_depth(v);
+      stray_depths += depth_without_alpha(v);
       covered += size_t(coverage(v));
     }
   }
-  std::printf("%zu objects, %zu with a texture, %zu texture warnings, %zu cropped views, %zu covered pixels without depth\n", objects,
-              textured, texture_warnings, cropped, holes);
+  std::printf("%zu objects, %zu with a texture, %zu texture warnings, %zu cropped views, %zu covered pixels without depth, "
+              "%zu depths without alpha\n", objects, textured, texture_warnings, cropped, holes, stray_depths);
   EXPECT_GT(objects, other ? 0u : 550u);
   EXPECT_GT(covered, objects * 40 * 1000) << "the objects fill the views";
   EXPECT_EQ(cropped, 0u) << "views cropped";
   EXPECT_EQ(holes, 0u) << "covered pixels without a depth";
+  EXPECT_EQ(stray_depths, 0u) << "depths where alpha is 0: masks from the PNG and the EXR would differ";
 }
 
 // The rasterized visibility (raster_visibility.h) against Embree's rays on every mesh of the

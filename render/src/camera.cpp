@@ -37,6 +37,12 @@ double view_elevation(int index, const std::string& uid, const ViewLayoutOptions
 
 }  // namespace
 
+double distance_to_fill(double radius, double fill, int resolution) {
+  if (!(fill > 0 && fill <= 1)) throw std::invalid_argument("--fill must lie in (0, 1]");
+  const double t = fill * (resolution / 2.0) / focal_pixels(resolution);  // fill x tan(FOV / 2)
+  return radius * std::sqrt(1 + 1 / (t * t));
+}
+
 double view_azimuth(int index) {
   const int pose = pose_of(index);
   if (pose < 24) return 15.0 * pose;

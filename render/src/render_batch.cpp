@@ -68,6 +68,8 @@ json options_json(const RenderBatchOptions& o) {
   j["exr_half"] = o.exr_half;
   j["layout"] = o.folder_layout;
   j["tar"] = o.tar;
+  j["fill"] = o.fill;
+  j["visibility"] = o.render.trace_only ? "trace" : "raster";
   return j;
 }
 
@@ -209,17 +211,25 @@ ObjectResult render_object(const InputItem& item, const fs::path& out, const std
     Mesh mesh = to_render_frame(loader.load(item.path));
     if (mesh.face_count() > o.max_faces)
       throw MeshError("too many faces to render (" + std::to_string(mesh.face_count()) + " > " + std::to_string(o.max_faces) + ", --max-faces)");
+    double radius = 0;  // of the sphere about the box centre (the origin: to_render_frame centres the box)
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+      const float* p = &mesh.positions[3 * v];
+      radius = std::max(radius, std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]));
+    }
     stage = "scene";
     std::vector<std::string> warnings;
     const ObjectScene scene(std::move(mesh), &warnings);
     std::vector<std::pair<int, Camera>> cameras = fixed;
+    ViewLayoutOptions layout = o.layout;
+    if (o.fill > 0) layout.distance_min = layout.distance_max = distance_to_fill(radius, o.fill, layout.resolution);
     if (cameras.empty())
-      for (const Camera& c : make_view_cameras(o.views, item.uid, o.layout)) cameras.emplace_back(c.view, c);
+      for (const Camera& c : make_view_cameras(o.views, item.uid, layout)) cameras.emplace_back(c.view, c);
     stage = "write";
     const fs::path partial = folder.string() + ".partial";
     fs::remove_all(partial);
     fs::create_directories(partial);
     std::atomic<int> cropped{0}, empty{0};
+    std::vector<uint8_t> view_empty(cameras.size(), 0);
     std::atomic<bool> out_of_time{false};
     static ImagePool pool;
     tbb::parallel_for(size_t(0), cameras.size(), [&](size_t i) {
@@ -227,7 +237,8 @@ ObjectResult render_object(const InputItem& item, const fs::path& out, const std
       std::unique_ptr<ViewImages> images = pool.take();
       scene.render(cameras[i].second, o.render, &times, *images);
       cropped += touches_border(*images) ? 1 : 0;
-      empty += covers_no_pixel(*images) ? 1 : 0;
+      view_empty[i] = covers_no_pixel(*images) ? 1 : 0;
+      empty += view_empty[i];
       const auto t0 = std::chrono::steady_clock::now();
       const fs::path views = view_folder(partial, cameras[i].first, o);
       if (views != partial) fs::create_directories(views);
@@ -252,6 +263,11 @@ ObjectResult render_object(const InputItem& item, const fs::path& out, const std
     for (const auto& [index, camera] : cameras) views.push_back(index);
     r.entry = {{"folder", object_name}, {"views", views}, {"cropped_views", cropped.load()}};
     if (o.tar) r.entry["tar"] = object_name + ".tar";
+    json empty_views = json::array();  // the object covers no pixel of these (seen edge-on, or too small)
+    for (size_t i = 0; i < cameras.size(); ++i)
+      if (view_empty[i]) empty_views.push_back(cameras[i].first);
+    r.entry["empty_views"] = empty_views;
+    if (!cameras.empty() && fixed.empty()) r.entry["distance"] = cameras.front().second.distance;
     put_input_names(r.entry, item);
     if (cropped > 0) {
       char text[160];

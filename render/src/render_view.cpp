@@ -217,7 +217,9 @@ static size_t geometry_sample(const TileSamples& t, size_t base, int spp) {
 // The tile's pixels from its samples. Colour and albedo: the mean of the covered samples
 // (straight alpha); normal and depth: the centre ray, or, when it misses a pixel some samples
 // cover (a silhouette edge, a crack between triangles that do not share vertices), the covered
-// sample nearest the centre, so alpha > 0 always comes with a depth and a normal.
+// sample nearest the centre. A pixel no colour sample covers has no depth either, even when its
+// centre ray hits (a sliver between the jittered samples): alpha > 0 exactly where depth > 0,
+// so masks from the PNG and from the EXR agree.
 void ObjectScene::Impl::resolve(const ViewShading& v, const ViewVisibility& seen, const TileSamples& t, ViewImages& img) const {
   const int spp = v.options.spp;
   const uint8_t* srgb = srgb_table();
@@ -242,6 +244,7 @@ void ObjectScene::Impl::resolve(const ViewShading& v, const ViewVisibility& seen
           img.color[4 * p + k] = to_srgb8(srgb, color[k] / covered), img.albedo[4 * p + k] = to_srgb8(srgb, albedo[k] / covered);
         img.color[4 * p + 3] = img.albedo[4 * p + 3] = alpha[covered];
       }
+      if (covered == 0) continue;
       const size_t g = geometry_sample(t, base, spp);
       const Hit& h = t.hits[g];
       if (h.t >= 0) {

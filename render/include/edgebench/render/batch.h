@@ -27,6 +27,9 @@ struct RenderBatchOptions {
   bool exr_half = false;                  // NNNNN_nd.exr as float16 (half the bytes; depth to ~1e-3 relative)
   std::string folder_layout = "edgebench";  // or "gobjaverse": <object>/campos_<res>_v4/NNNNN/NNNNN...
   bool tar = false;                       // one tar per object (OUT/<object>.tar) instead of a folder
+  // > 0: each object's distance is set so that its bounding sphere (about the centre of its
+  // box, through its farthest vertex) spans this share of the frame's width; no view is cropped.
+  double fill = 0;
   std::string contact_sheet;              // PNG path: one preview tile per object
   int sheet_resolution = 256;
   IsolationOptions isolation;             // loading in helper processes (the CLI turns it on)

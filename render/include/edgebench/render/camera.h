@@ -34,6 +34,12 @@ inline double focal_pixels(int resolution) { return resolution * 50.0 / 36.0; }
 // no view of any normalized object is cropped (2.0 cropped 15% of the corpus's views).
 constexpr double kDefaultDistance = 2.6;
 
+// The distance from which a sphere of `radius` about the point the cameras look at spans
+// `fill` (0..1] of the frame's width: its silhouette's radius r / sqrt(d^2 - r^2) equals
+// fill x tan(FOV / 2), so d = r sqrt(1 + 1 / (fill tan(FOV / 2))^2). Anything inside the
+// sphere stays in the frame.
+double distance_to_fill(double radius, double fill, int resolution);
+
 struct ViewLayoutOptions {
   int resolution = 512;
   double distance_min = kDefaultDistance, distance_max = kDefaultDistance;  // equal: a fixed distance
