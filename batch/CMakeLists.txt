@@ -9,6 +9,7 @@ add_library(edgebench_batch
   src/archive_inputs.cpp
   src/csv.cpp
   src/tar_file.cpp
+  src/parts.cpp
   src/list_mesh_files.cpp
   src/output_lock.cpp
   src/progress.cpp

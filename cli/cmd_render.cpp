@@ -20,10 +20,16 @@ void add_render(CLI::App& app) {
     uint64_t seed = 0;
     bool in_process = false;
     std::optional<double> max_failure_rate;
+    std::optional<size_t> part_index, part_count;
+    std::vector<std::string> merge;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = &app;
-  cmd->add_option("--input", a->options.input, "mesh file, folder (searched recursively) or manifest")->required();
+  auto* input = cmd->add_option("--input", a->options.input, "mesh file, folder (searched recursively), manifest or archive");
+  cmd->add_option("--merge", a->merge, "PART... : merge the outputs of a split render (given in part order) into --out, as one run")
+      ->excludes(input);
+  cmd->add_option("--shard-index", a->part_index, "this part of a split run (also SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX)");
+  cmd->add_option("--num-shards", a->part_count, "number of parts (also EDGEBENCH_NUM_PARTS)");
   cmd->add_option("--out", a->options.out, "output folder: OUT/<object>/NNNNN{.png,_albedo.png,_nd.exr,.json}")->required();
   cmd->add_option("--layout", a->options.folder_layout,
                   "edgebench (OUT/<object>/NNNNN.png, default) or gobjaverse (OUT/<object>/campos_512_v4/NNNNN/NNNNN.png, "
@@ -65,6 +71,18 @@ void add_render(CLI::App& app) {
   add_max_failure_rate_option(cmd, a->max_failure_rate);
   cmd->callback([a] {
     render::RenderBatchOptions o = a->options;
+    if (!a->merge.empty()) {
+      const render::RenderBatchSummary s = render::merge_render_outputs(a->merge, o.out);
+      std::printf("render --merge: %zu parts -> %zu inputs, %zu objects (%zu views), %zu failures (%s/failures.jsonl)\n", a->merge.size(),
+                  s.inputs, s.objects, s.views, s.failures, o.out.c_str());
+      return;
+    }
+    if (o.input.empty()) throw CLI::RequiredError("--input");
+    try {
+      o.part = resolve_part(a->part_index, a->part_count);
+    } catch (const MeshError& e) {  // a usage error: exit 2
+      throw CLI::ValidationError(e.what());
+    }
     try {
       if (o.camera_files.empty()) o.views = render::parse_views(a->views);
     } catch (const std::invalid_argument& e) {  // a usage error: exit 2

@@ -21,6 +21,7 @@ add_library(edgebench_render
   src/label_text.cpp
   src/write_view.cpp
   src/render_batch.cpp
+  src/render_merge.cpp
 )
 target_include_directories(edgebench_render PUBLIC include PRIVATE src)
 target_link_libraries(edgebench_render PUBLIC edgebench_batch

@@ -225,6 +225,8 @@ TEST(PrepSafety, AReSubmittedPartProcessesOnlyThatPart) {
   // The shipped job scripts pass the count explicitly.
   EXPECT_TRUE(has(read_file(std::string(EDGEBENCH_SOURCE_DIR) + "/deploy/slurm/prep.sbatch"), "--num-shards \"$PARTS\""));
   EXPECT_TRUE(has(read_file(std::string(EDGEBENCH_SOURCE_DIR) + "/deploy/k8s/prep-job.yaml"), "--num-shards 16"));
+  EXPECT_TRUE(has(read_file(std::string(EDGEBENCH_SOURCE_DIR) + "/deploy/slurm/render.sbatch"), "--num-shards \"$PARTS\""));
+  EXPECT_TRUE(has(read_file(std::string(EDGEBENCH_SOURCE_DIR) + "/deploy/k8s/render-job.yaml"), "--num-shards 16"));
 }
 
 TEST(PrepSafety, ASecondWriterIsRefusedWithTheHolderNamed) {

@@ -590,16 +590,22 @@ TEST(RenderBatch, RefusesAFolderThatIsNotARenderOutput) {
   EXPECT_EQ(run_cli("render --quiet --views 0 --res 32 --resume --input " + in.string() + " --out " + mine.string()).code, 0);
 }
 
+// The development corpus's OBJ files under `bytes`, sorted: small real meshes for batch tests.
+std::vector<std::string> corpus_objs_below(uintmax_t bytes) {
+  std::vector<std::string> meshes;
+  for (const auto& e : fs::recursive_directory_iterator(EDGEBENCH_CORPUS))
+    if (e.is_regular_file() && e.path().extension() == ".obj" && e.file_size() < bytes) meshes.push_back(e.path().string());
+  std::sort(meshes.begin(), meshes.end());
+  return meshes;
+}
+
 // EdgeRunner's core/provider_dit.py reads G-Objaverse as: tar = GOBJ/<gobj_uid>.tar, member
 // <gobj_uid's last part>/campos_512_v4/{vid:05d}/{vid:05d}.png, mask = alpha > 0.5. Read so, the
 // mask must hold the object: >= 99% of the mesh's vertices, projected with the view's camera
 // JSON from the same tar, fall inside it.
 TEST(RenderBatch, TheGobjaverseTarLayoutIsWhatEdgeRunnersLoaderReads) {
-  std::vector<std::string> meshes;
-  for (const auto& e : fs::recursive_directory_iterator(EDGEBENCH_CORPUS))
-    if (e.is_regular_file() && e.path().extension() == ".obj" && e.file_size() < 80'000) meshes.push_back(e.path().string());
-  std::sort(meshes.begin(), meshes.end());
-  ASSERT_GE(meshes.size(), 3u);
+  const std::vector<std::string> meshes = corpus_objs_below(80'000);
+  ASSERT_GE(meshes.size(), 15u);
   const fs::path dir = tmp_dir("gobjaverse");
   const std::vector<std::string> uids = {"0/10005", "7/4321.glb", "not a/gobjaverse/uid"};
   std::ofstream manifest(dir / "list.txt");
@@ -679,6 +685,57 @@ TEST(RenderBatch, FillFramesTheBoundingSphereAtTheGivenShare) {
     }
   }
   EXPECT_NE(testing::run_cli("render --quiet --input " + (dir / "ball.obj").string() + " --out " + (dir / "bad").string() + " --fill 1.5").code, 0);
+}
+
+// A render split in three parts (as a job array runs it) and merged is one run, byte for byte:
+// every image, camera, tar, index.json and failures.jsonl; a uid listed in two parts and an
+// unreadable file end as the failure lines one run writes, in input order.
+TEST(RenderBatch, AThreePartSplitMergedEqualsOneRunByteForByte) {
+  const std::vector<std::string> meshes = corpus_objs_below(40'000);
+  ASSERT_GE(meshes.size(), 30u);
+  const fs::path dir = tmp_dir("split");
+  std::ofstream(dir / "broken.obj") << "v 0 0 0\nf 1 2 3\n";
+  std::ofstream list(dir / "list.txt");
+  for (size_t i = 0; i < 10; ++i) list << meshes[i * 3] << "\t" << (i == 2 || i == 9 ? "0/dup" : std::to_string(i) + "/" + std::to_string(100 + i)) << "\n";
+  list << (dir / "broken.obj").string() << "\t9/broken\n";
+  list.close();
+  for (const std::string layout : {"--layout edgebench", "--layout gobjaverse --tar"}) {
+    const std::string args = "render --quiet --views 0,12,36 --res 64 --input " + (dir / "list.txt").string() + " " + layout;
+    fs::remove_all(dir / "full");
+    const auto full = testing::run_cli(args + " --out " + (dir / "full").string());
+    ASSERT_EQ(full.code, 0) << full.output;
+    std::string parts;
+    for (int p = 0; p < 3; ++p) {
+      const fs::path part = dir / ("part" + std::to_string(p));
+      fs::remove_all(part);
+      const auto r = testing::run_cli(args + " --shard-index " + std::to_string(p) + " --num-shards 3 --out " + part.string());
+      ASSERT_EQ(r.code, 0) << r.output;
+      parts += " " + part.string();
+    }
+    fs::remove_all(dir / "merged");
+    const auto m = testing::run_cli("render --merge" + parts + " --out " + (dir / "merged").string());
+    ASSERT_EQ(m.code, 0) << m.output;
+    const auto want = testing::folder_contents(dir / "full"), got = testing::folder_contents(dir / "merged");
+    EXPECT_EQ(want.size(), got.size()) << layout;
+    for (const auto& [name, bytes] : want) {
+      ASSERT_TRUE(got.count(name)) << layout << ": " << name;
+      EXPECT_TRUE(got.at(name) == bytes) << layout << ": " << name << " differs";
+    }
+    const std::string failures = read_file(dir / "merged" / "failures.jsonl");
+    EXPECT_NE(failures.find("duplicate uid '0/dup'"), std::string::npos) << failures;
+    EXPECT_NE(failures.find("9/broken"), std::string::npos) << failures;
+  }
+  // Parts out of order, or missing one, are refused and nothing is written.
+  const auto wrong = testing::run_cli("render --merge " + (dir / "part1").string() + " " + (dir / "part0").string() + " " +
+                                      (dir / "part2").string() + " --out " + (dir / "wrong").string());
+  EXPECT_NE(wrong.code, 0);
+  EXPECT_NE(wrong.output.find("give all 3 parts, in order"), std::string::npos) << wrong.output;
+  EXPECT_FALSE(fs::exists(dir / "wrong"));
+  // A part index without the count is a usage error, as for prep.
+  const auto alone = testing::run_cli("render --quiet --input " + (dir / "list.txt").string() + " --out " + (dir / "alone").string() +
+                                      " --shard-index 1");
+  EXPECT_EQ(alone.code, 2) << alone.output;
+  EXPECT_NE(alone.output.find("--shard-index needs --num-shards"), std::string::npos) << alone.output;
 }
 
 TEST(RenderBatch, ObjectFolderNamesStaySafe) {

@@ -27,6 +27,7 @@
 #include "edgebench/core/random.h"
 #include "edgebench/core/text_file.h"
 #include "edgebench/render/batch.h"
+#include "render_output.h"
 
 namespace edgebench::render {
 namespace fs = std::filesystem;
@@ -146,9 +147,6 @@ std::vector<std::string> once_each(const std::vector<std::string>& warnings) {
   return out;
 }
 
-// What marks a folder as render's own (written when a render first takes the folder).
-constexpr const char* kRenderMarker = ".edgebench-render";
-
 // The ownership rule of every command that writes a folder: render writes into an empty or new
 // folder, or one a render made (its marker, or the index.json of a render before markers);
 // anything else is refused, naming what is there, so a prep output or unrelated files are
@@ -172,7 +170,7 @@ void claim_render_folder(const fs::path& out) {
     throw MeshError(out.string() + ": not empty and not a render output (" + listed + ")" + (prep ? ": it holds a prep run" : "") +
                     "; give render an empty or new folder");
   }
-  write_file_atomically((out / kRenderMarker).string(), "{\"written_by\": \"edgebench render\"}\n");
+  write_render_marker(out);
 }
 
 // Where view `index` of an object goes inside its (partial) folder: the folder itself, or
@@ -351,6 +349,7 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   listing.follow_symlinks = o.follow_symlinks;
   const InputList list = list_input_table(o.input, listing);  // holds an archive's extracted files
   const std::vector<InputItem>& inputs = list.items;
+  const auto [begin, end] = part_range(inputs.size(), o.part);
   const auto fixed = cameras_from_files(o.camera_files, o.layout.resolution);
   make_view_cameras(o.views, "", o.layout);  // checks the layout options before any work
   const fs::path out(o.out);
@@ -360,15 +359,15 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
   RenderBatchSummary summary;
-  summary.inputs = inputs.size();
+  summary.inputs = end - begin;
   RenderTimes times;
   json objects = json::array();
   std::string failures;
   std::set<std::string> folders;
   std::vector<ViewImages> sheet;
   std::vector<std::string> sheet_labels;  // the object folders: what a reader looks for in OUT
-  Progress progress("render", "objects", inputs.size(), 0, o.quiet);
-  for (size_t i = 0; i < inputs.size(); ++i) {
+  Progress progress("render", "objects", end - begin, 0, o.quiet);
+  for (size_t i = begin; i < end; ++i) {
     const InputItem& item = inputs[i];
     const std::string name = o.folder_layout == "gobjaverse" ? gobjaverse_object_path(item.uid) : object_folder_name(item.uid);
     ObjectResult r;
@@ -380,26 +379,31 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
                o.contact_sheet.empty()) {
       ++summary.skipped;
       r.entry = {{"folder", name}, {"resumed", true}};
+      if (o.tar) r.entry["tar"] = name + ".tar";
       put_input_names(r.entry, item);
     } else {
       r = render_object(item, out, name, fixed, o, loader, times);
     }
     if (!r.failure_stage.empty()) {
-      json line = {{"stage", r.failure_stage}, {"reason", printable_name(r.failure_reason)}};
+      json line = {{"input", i}, {"stage", r.failure_stage}, {"reason", printable_name(r.failure_reason)}};
       put_input_names(line, item);
       failures += line.dump() + "\n";
       std::fprintf(stderr, "render: skipped %s: %s\n", printable_name(item.source_path()).c_str(), printable_name(r.failure_reason).c_str());
       ++summary.failures;
     } else {
+      r.entry["input"] = i;
       summary.views += r.entry.contains("views") ? r.entry["views"].size() : 0;
       objects.push_back(r.entry);
       if (!r.sheet_tile.color.empty()) sheet.push_back(std::move(r.sheet_tile)), sheet_labels.push_back(name);
     }
-    progress.update(i + 1, summary.failures);
+    progress.update(i + 1 - begin, summary.failures);
   }
-  progress.finish(inputs.size(), summary.failures);
+  progress.finish(end - begin, summary.failures);
   summary.objects = objects.size();
-  write_file_atomically((out / "index.json").string(), json{{"options", options_json(o)}, {"objects", objects}}.dump(2) + "\n");
+  json index = {{"options", options_json(o)}, {"objects", objects}};
+  if (o.part.count > 1)  // a merge of all parts writes the index of one run, without this
+    index["part"] = {{"index", o.part.index}, {"count", o.part.count}, {"begin", begin}, {"end", end}, {"inputs_total", inputs.size()}};
+  write_file_atomically((out / "index.json").string(), index.dump(2) + "\n");
   write_file_atomically((out / "failures.jsonl").string(), failures);
   summary.failure_reasons = count_failure_reasons(failures);
   if (!sheet.empty()) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "edgebench/batch/parts.h"
 #include "edgebench/load/load_isolated.h"
 #include "edgebench/render/camera.h"
 #include "edgebench/render/render.h"
@@ -30,6 +31,7 @@ struct RenderBatchOptions {
   // > 0: each object's distance is set so that its bounding sphere (about the centre of its
   // box, through its farthest vertex) spans this share of the frame's width; no view is cropped.
   double fill = 0;
+  Part part;                              // this part of a split run: inputs part_range(n, part) (batch/parts.h)
   std::string contact_sheet;              // PNG path: one preview tile per object
   int sheet_resolution = 256;
   IsolationOptions isolation;             // loading in helper processes (the CLI turns it on)
@@ -53,6 +55,15 @@ struct RenderBatchSummary {
 // Throws std::runtime_error for a bad input list, options, an unusable output folder, a write
 // error (disk full) or a loader helper that cannot run; the objects finished before stay.
 RenderBatchSummary render_batch(const RenderBatchOptions& options);
+
+// `edgebench render --merge`: the part outputs of a split render (given in part order) as the
+// output of one run: objects and their files (hard links, else copies; the parts stay as they
+// were), failures in input order, one index.json. An object whose folder an earlier part already
+// holds (a uid listed in two parts) becomes the "duplicate uid" failure one run writes. The
+// merge is built beside OUT and renamed into place; OUT must be new or empty. Throws
+// std::runtime_error naming the part for a missing or unfinished part, parts of other runs or
+// options, or parts out of order.
+RenderBatchSummary merge_render_outputs(const std::vector<std::string>& parts, const std::string& out);
 
 // OUT/<folder> of a uid: the uid where it is a safe file name ([A-Za-z0-9._-], not starting
 // with '.'), otherwise a cleaned form (dots too) plus 8 hex digits of its hash.
