@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "cli_runner.h"
@@ -459,6 +460,44 @@ TEST(Eval, MissingUndecodableAndEmptyPredictionsAreFailuresWithReasons) {
   EXPECT_EQ(c["preset"]["points"], 500);
   EXPECT_EQ(c["preset"]["distance"], "squared L2");
   EXPECT_EQ(c["preset"]["fscore_tau"], 0.01);
+}
+
+// Files that share a uid (dup.obj + dup.npy among predictions, twin.a.obj + twin.b.obj among
+// references under --match uid) are rows of their own with status "duplicate", counted and
+// named: no file vanishes from the per-sample rows.
+TEST(Eval, FilesSharingAUidAreDuplicateRowsNotDropped) {
+  const std::string ref = scratch("eval_dup_ref"), pred = scratch("eval_dup_pred"), out = scratch("eval_dup_out");
+  const Mesh sphere = dequantize_mesh(testing::lattice_sphere(8, 12));
+  write_obj(ref + "/dup.obj", sphere);
+  write_obj(ref + "/twin.a.obj", sphere);
+  write_obj(ref + "/twin.b.obj", sphere);
+  write_obj(pred + "/dup.obj", sphere);
+  write_obj(pred + "/twin.obj", sphere);
+  HalfEdgeEncoder enc;
+  TokenFile file;
+  enc.encode(prepare_mesh(sphere).quantized, file.tokens);
+  write_token_file(pred + "/dup.npy", file);
+  const auto r = run_cli("eval --pred " + pred + " --ref " + ref + " --out " + out + " --preset bpt");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 files share a uid"), std::string::npos) << r.output;
+  const auto s = nlohmann::json::parse(read_file(out + "/summary.json"));
+  EXPECT_EQ(s["counts"]["references"], 2);  // dup and twin
+  EXPECT_EQ(s["counts"]["scored"], 2);
+  EXPECT_EQ(s["counts"]["duplicates"], 2);
+  EXPECT_EQ(s["counts"]["unmatched_predictions"], 0);
+  std::set<std::string> files;  // every file of both folders appears in a row
+  const std::string jsonl = read_file(out + "/per_sample.jsonl");
+  std::istringstream lines(jsonl);
+  for (std::string line; std::getline(lines, line);) {
+    const auto row = nlohmann::json::parse(line);
+    for (const char* side : {"pred", "ref"}) {
+      if (row[side].is_string()) files.insert(std::filesystem::path(row[side].get<std::string>()).filename().string());
+    }
+    if (row["status"] == "duplicate") {
+      EXPECT_NE(row["reason"].get<std::string>().find("duplicate uid"), std::string::npos);
+    }
+  }
+  EXPECT_EQ(files, (std::set<std::string>{"dup.obj", "dup.npy", "twin.obj", "twin.a.obj", "twin.b.obj"}));
 }
 
 }  // namespace

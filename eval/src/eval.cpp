@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -36,17 +37,33 @@ std::string match_key(const fs::path& p, const std::string& match) {
   return match == "name" ? p.stem().string() : name.substr(0, name.find('.'));
 }
 
-std::map<std::string, fs::path> list_folder(const std::string& dir, const std::string& match, bool tokens_too) {
+// Every file of `dir` by its match key, sorted by name within a key: the first is the one
+// scored, any other is a "duplicate" row (`dup.obj` + `dup.npy`, `twin.a.obj` + `twin.b.obj`
+// under --match uid), never dropped.
+std::map<std::string, std::vector<fs::path>> list_folder(const std::string& dir, const std::string& match, bool tokens_too) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw MeshError(dir + ": not a folder");
-  std::map<std::string, fs::path> files;
+  std::map<std::string, std::vector<fs::path>> files;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
     if (!is_mesh_file_for_scan(e.path().string()) && !(tokens_too && is_token_file(e.path()))) continue;
-    auto [it, inserted] = files.emplace(match_key(e.path(), match), e.path());
-    if (!inserted && e.path() < it->second) it->second = e.path();  // several files, one uid: the first by name
+    files[match_key(e.path(), match)].push_back(e.path());
   }
+  for (auto& [key, paths] : files) std::sort(paths.begin(), paths.end());
   return files;
+}
+
+// The rows of the files a key shares with the one scored.
+void add_duplicate_rows(const std::map<std::string, std::vector<fs::path>>& files, const char* side, const std::string& match,
+                        std::vector<json>& rows) {
+  for (const auto& [key, paths] : files)
+    for (size_t k = 1; k < paths.size(); ++k) {
+      json row = {{"uid", key}, {"pred", nullptr}, {"ref", nullptr}, {"status", "duplicate"},
+                  {"reason", "duplicate " + match + ": " + paths[0].filename().string() + " has this " + match +
+                                 " too and is the one scored; rename one of them"}};
+      row[side] = paths[k].string();
+      rows.push_back(row);
+    }
 }
 
 // One prediction as a mesh plus, for token files, the sequence quality and the frame it decoded in.
@@ -293,18 +310,21 @@ std::vector<json> score_all(const EvalOptions& o, const ChamferPreset& preset, A
   if (o.match != "uid" && o.match != "name") throw MeshError("--match must be uid or name");
   const auto refs = list_folder(o.ref_dir, o.match, false);
   const auto preds = list_folder(o.pred_dir, o.match, true);
-  std::vector<std::pair<std::string, fs::path>> ref_list(refs.begin(), refs.end());
+  std::vector<std::pair<std::string, fs::path>> ref_list;
+  for (const auto& [uid, paths] : refs) ref_list.emplace_back(uid, paths.front());
   std::vector<json> rows(ref_list.size());
   tbb::parallel_for(size_t(0), ref_list.size(), [&](size_t i) {
     const auto& [uid, ref] = ref_list[i];
     const auto it = preds.find(uid);
     rows[i] = it == preds.end() ? json{{"uid", uid}, {"pred", nullptr}, {"ref", ref.string()}, {"status", "failed"},
                                        {"reason", "missing prediction"}}
-                                : score(uid, it->second, ref, o, preset, align);
+                                : score(uid, it->second.front(), ref, o, preset, align);
   });
-  for (const auto& [uid, pred] : preds)
+  for (const auto& [uid, paths] : preds)
     if (!refs.count(uid))
-      rows.push_back({{"uid", uid}, {"pred", pred.string()}, {"ref", nullptr}, {"status", "unmatched"}, {"reason", "no reference with this " + o.match}});
+      rows.push_back({{"uid", uid}, {"pred", paths.front().string()}, {"ref", nullptr}, {"status", "unmatched"}, {"reason", "no reference with this " + o.match}});
+  add_duplicate_rows(refs, "ref", o.match, rows);
+  add_duplicate_rows(preds, "pred", o.match, rows);
   return rows;
 }
 
@@ -336,7 +356,12 @@ EvalSummary run_eval(const EvalOptions& o) {
   const ChamferPreset preset = chosen_preset(o);
   const Align align = parse_align(o.align);
   std::vector<json> rows = score_all(o, preset, align);
-  const size_t references = std::count_if(rows.begin(), rows.end(), [](const json& r) { return r["status"] != "unmatched"; });
+  const size_t references =
+      std::count_if(rows.begin(), rows.end(), [](const json& r) { return r["status"] != "unmatched" && r["status"] != "duplicate"; });
+  const size_t duplicates = std::count_if(rows.begin(), rows.end(), [](const json& r) { return r["status"] == "duplicate"; });
+  if (duplicates > 0)
+    std::fprintf(stderr, "eval: warning: %zu files share a %s with another file and are not scored (status \"duplicate\" in per_sample.jsonl)\n",
+                 duplicates, o.match.c_str());
 
   fs::create_directories(o.out_dir);
   std::ofstream jsonl(fs::path(o.out_dir) / "per_sample.jsonl"), csv(fs::path(o.out_dir) / "per_sample.csv");
@@ -347,7 +372,7 @@ EvalSummary run_eval(const EvalOptions& o) {
   MetricValues values;
   EvalSummary s;
   s.references = references;
-  s.predictions = rows.size() - std::count_if(rows.begin(), rows.end(), [](const json& r) { return r["pred"].is_null(); });
+  s.predictions = size_t(std::count_if(rows.begin(), rows.end(), [](const json& r) { return !r["pred"].is_null(); }));
   json failures = json::array(), reasons = json::object();
   for (const json& r : rows) {
     jsonl << r.dump(-1, ' ', false, json::error_handler_t::replace) << "\n";
@@ -368,7 +393,7 @@ EvalSummary run_eval(const EvalOptions& o) {
                   {"pred_dir", o.pred_dir}, {"ref_dir", o.ref_dir},
                   {"counts", {{"references", s.references}, {"predictions", s.predictions}, {"scored", s.scored},
                               {"truncated", s.truncated}, {"failures", s.failures}, {"warnings", s.warnings},
-                              {"unmatched_predictions", rows.size() - references}}},
+                              {"unmatched_predictions", rows.size() - references - duplicates}, {"duplicates", duplicates}}},
                   {"failures", failures}, {"failures_by_reason", reasons}, {"metric_order", eval_metric_names()},
                   {"versions", {{"edgebench", kVersion}}}};
   summary["metrics"] = metric_table(values.all);

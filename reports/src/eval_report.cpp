@@ -82,7 +82,8 @@ std::string header_html(const json& s) {
                   cell(s["seed"]) + ".</p>";
   h += "<p id=\"counts\">" + cell(c["references"]) + " references, " + cell(c["scored"]) + " scored (" +
        cell(c.value("truncated", json(0))) + " truncated), " + cell(c["failures"]) + " failures, " +
-       cell(c["unmatched_predictions"]) + " predictions without a reference, " + cell(c.value("warnings", json(0))) + " warnings.</p>";
+       cell(c["unmatched_predictions"]) + " predictions without a reference, " + cell(c.value("duplicates", json(0))) +
+       " files sharing a uid with another (listed, not scored), " + cell(c.value("warnings", json(0))) + " warnings.</p>";
   return h;
 }
 
