@@ -58,7 +58,7 @@ InputList list_folder(const std::string& input, const ListOptions& options) {
 
 std::string kind_refusal(const std::string& input, const inputs::Sniffed& s) {
   const std::string what = s.kind == inputs::FileKind::kCompressed ? "a " + s.what + "-compressed file"
-                           : s.kind == inputs::FileKind::kArchive  ? "a " + s.what + " archive, a format prep does not read"
+                           : s.kind == inputs::FileKind::kArchive  ? "a " + s.what + " archive, a format edgebench does not read"
                                                                    : "a binary file (" + s.what + ")";
   return input + ": " + what + ", not a mesh, a manifest (text, .jsonl, .csv), an archive (tar, tar.gz, zip) or "
          "object-paths.json.gz of an objaverse download: give one of those";
@@ -77,8 +77,7 @@ InputList list_input_table(const std::string& input, const ListOptions& options)
     const inputs::Sniffed sniffed = inputs::sniff_file(input);
     if (sniffed.kind == inputs::FileKind::kArchive && (sniffed.what == "tar" || sniffed.what == "zip")) {
       list = inputs::list_archive(input, options);
-    } else if (sniffed.kind == inputs::FileKind::kCompressed && sniffed.what != "tar" &&
-               fs::path(input).filename() == "object-paths.json.gz") {
+    } else if (sniffed.kind == inputs::FileKind::kCompressed && fs::path(input).filename() == "object-paths.json.gz") {
       list = list_folder(fs::path(input).parent_path().empty() ? "." : fs::path(input).parent_path().string(), options);
     } else if (sniffed.kind != inputs::FileKind::kText) {
       throw MeshError(kind_refusal(input, sniffed));
