@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -155,6 +157,10 @@ InputList list_archive(const std::string& archive_path, const ListOptions& optio
   InputList list;
   std::string root;
   list.extracted = make_extraction_folder(root);
+  const auto start = std::chrono::steady_clock::now();
+  if (!options.quiet) std::fprintf(stderr, "extracting %s into %s ...\n", printable_name(archive_path).c_str(), root.c_str());
+  uint64_t extracted_bytes = 0;
+  size_t extracted_files = 0;
   Archive a(archive_read_new(), archive_read_free);
   archive_read_support_filter_all(a.get());
   archive_read_support_format_tar(a.get());
@@ -180,7 +186,13 @@ InputList list_archive(const std::string& archive_path, const ListOptions& optio
       refuse("an archive member larger than " + std::to_string(options.max_member_bytes) + " bytes");
     else if (!extract_member(a.get(), archive_path, name, fs::path(root) / safe, options.max_member_bytes))
       refuse("an archive member larger than " + std::to_string(options.max_member_bytes) + " bytes");
+    else
+      ++extracted_files, extracted_bytes += uint64_t(archive_entry_size(e));
   }
+  if (!options.quiet)
+    std::fprintf(stderr, "extracted %zu files (%.1f MB) of %s in %.1f s\n", extracted_files, double(extracted_bytes) / 1e6,
+                 printable_name(archive_path).c_str(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   std::vector<InputItem> items = scan_folder(root);
   if (const auto layout = objaverse_root(root)) {
     apply_objaverse_layout(*layout, items, list.columns);

@@ -313,7 +313,7 @@ PrepSummary run_prep(const PrepOptions& o) {
   const MeshLoader loader(o.isolation);
   loader.start_helpers(size_t(threads));  // they start while the inputs are listed
   tbb::task_arena arena(threads);
-  const ListOptions listing{o.config.follow_symlinks, o.metadata_tables, o.config.max_file_bytes};
+  const ListOptions listing{o.config.follow_symlinks, o.metadata_tables, o.config.max_file_bytes, o.quiet};
   InputList list = arena.execute([&] { return list_input_table(o.input, listing); });
   const auto range = part_range(list.items.size(), o.part);
   const size_t begin = range.first, end = range.second;  // plain names: lambdas below capture them

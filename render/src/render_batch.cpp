@@ -347,6 +347,7 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   loader.start_helpers(1);  // objects load one after another; its start-up overlaps ours
   ListOptions listing;
   listing.follow_symlinks = o.follow_symlinks;
+  listing.quiet = o.quiet;
   const InputList list = list_input_table(o.input, listing);  // holds an archive's extracted files
   const std::vector<InputItem>& inputs = list.items;
   const auto [begin, end] = part_range(inputs.size(), o.part);

@@ -37,6 +37,8 @@ struct ListOptions {
   std::vector<std::string> metadata_files;
   // Archive members above this many bytes are not extracted (a mesh member is refused by name).
   uint64_t max_member_bytes = 512ull << 20;
+  // Extracting an archive says so on stderr (where to, then how much and how long) unless set.
+  bool quiet = false;
 };
 
 // What list_input_table found: the inputs, and how their metadata is laid out (the status
