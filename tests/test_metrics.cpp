@@ -444,6 +444,7 @@ TEST(Eval, MissingUndecodableAndEmptyPredictionsAreFailuresWithReasons) {
   const std::string html = read_file(report + "/index.html");
   EXPECT_NE(html.find("<table id=\"summary\">"), std::string::npos);
   EXPECT_NE(html.find("<svg class=\"histogram\""), std::string::npos);
+  EXPECT_NE(html.find("<p id=\"quality\">Predictions as meshes (2 scored): watertight 100%"), std::string::npos);
   const size_t failed = html.find("missing prediction"), scored = html.find("<tr class=\"ok\">");
   ASSERT_NE(failed, std::string::npos);
   ASSERT_NE(scored, std::string::npos);
@@ -542,6 +543,15 @@ TEST(Eval, TokenPredictionsScoreInTheReferencesFrameAndPartialScoresUnfinishedOn
     const auto s = nlohmann::json::parse(read_file(out + "/summary.json"));
     EXPECT_EQ(s["failures_by_reason"]["unfinished"], 1);
     EXPECT_EQ(s["metric_order"][0], "chamfer");
+    // Quality of the predictions as meshes: tokens, amt and mesh are closed spheres (the flat
+    // one failed); of the three token files read, one is unfinished.
+    const nlohmann::json& q = s["quality"];
+    EXPECT_EQ(q["scored"], 3) << q.dump();
+    EXPECT_EQ(q["watertight_rate"], 1.0) << q.dump();
+    EXPECT_EQ(q["non_manifold_rate"], 0.0);
+    EXPECT_EQ(q["token_predictions"], 3);
+    EXPECT_NEAR(q["eos_success_ratio"].get<double>(), 2.0 / 3.0, 1e-12);
+    EXPECT_NEAR(q["face_ratio"]["mean"].get<double>(), 1.0, 1e-12) << "each a copy of its reference's faces";
     // A closed sphere decoded with its winding: every closed component bounds its volume outward.
     EXPECT_EQ(rows["tokens"]["metrics"]["outward_rate"], 1.0) << preset;
     // ... and the outside sees the front of its faces (issue 34: the measure open meshes need).
@@ -557,6 +567,9 @@ TEST(Eval, TokenPredictionsScoreInTheReferencesFrameAndPartialScoresUnfinishedOn
   EXPECT_EQ(s["metrics_complete"]["chamfer"]["count"], 3);
   EXPECT_EQ(s["metrics"]["chamfer"]["count"], 4);
   EXPECT_GT(s["metrics_truncated"]["chamfer"]["mean"].get<double>(), 0.1) << "half a sphere misses the other half";
+  EXPECT_EQ(s["quality"]["scored"], 4);  // the half sphere too: open, so not every mesh is watertight
+  EXPECT_NEAR(s["quality"]["watertight_rate"].get<double>(), 0.75, 1e-12) << s["quality"].dump();
+  EXPECT_NEAR(s["quality"]["eos_success_ratio"].get<double>(), 2.0 / 3.0, 1e-12) << "scored on a prefix, still unfinished";
 }
 
 // The eval page a person reads: previews of the worst and best samples (rendered by

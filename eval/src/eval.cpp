@@ -295,6 +295,48 @@ json metric_table(std::map<std::string, std::vector<double>>& values) {
   return t;
 }
 
+// What the predictions look like as meshes, over the scored samples (their `quality`), and for
+// token predictions how many finished (MeshAnythingV2's "EOS success ratio"): every token file
+// that was read, unfinished ones counted whether they failed or were scored on a prefix.
+json quality_summary(const std::vector<json>& rows) {
+  size_t scored = 0, watertight = 0, non_manifold = 0, degenerate = 0, with_closed = 0, all_outward = 0;
+  std::vector<double> faces, vertices, face_ratio;
+  size_t token_files = 0, unfinished = 0;
+  for (const json& r : rows) {
+    const bool token = r["pred"].is_string() && is_token_file(fs::path(r["pred"].get<std::string>()));
+    const std::string reason = r.value("reason", "");
+    const bool read = r["status"] == "ok" || (r["status"] == "failed" && reason != "missing prediction" && reason.rfind("reference", 0) != 0);
+    if (token && read) {
+      ++token_files;
+      unfinished += reason.rfind("unfinished", 0) == 0 || r.value("truncation", "").rfind("unfinished", 0) == 0;
+    }
+    if (r["status"] != "ok" || !r.contains("quality")) continue;
+    const json& q = r["quality"];
+    ++scored;
+    watertight += q["watertight"].get<bool>();
+    non_manifold += q["non_manifold_edges"].get<size_t>() + q["non_manifold_vertices"].get<size_t>() > 0;
+    degenerate += q["degenerate_faces"].get<size_t>() > 0;
+    if (q["closed_components"].get<size_t>() > 0) {
+      ++with_closed;
+      all_outward += q["outward_closed_components"] == q["closed_components"];
+    }
+    faces.push_back(q["faces"].get<double>()), vertices.push_back(q["vertices"].get<double>());
+    face_ratio.push_back(q["faces"].get<double>() / q["reference_faces"].get<double>());
+  }
+  const auto rate = [](size_t k, size_t n) { return n ? json(double(k) / double(n)) : json(nullptr); };
+  return {{"scored", scored},
+          {"watertight_rate", rate(watertight, scored)},
+          {"non_manifold_rate", rate(non_manifold, scored)},
+          {"degenerate_face_rate", rate(degenerate, scored)},
+          {"outward_rate", rate(all_outward, with_closed)},
+          {"outward_of", with_closed},
+          {"faces", statistics(faces)},
+          {"vertices", statistics(vertices)},
+          {"face_ratio", statistics(face_ratio)},
+          {"token_predictions", token_files},
+          {"eos_success_ratio", rate(token_files - unfinished, token_files)}};
+}
+
 void write_csv_row(std::ostream& csv, const json& r) {
   csv << csv_field(r["uid"].get<std::string>()) << "," << r["status"].get<std::string>() << "," << csv_field(r.value("reason", ""));
   for (const auto& m : eval_metric_names()) {
@@ -397,6 +439,7 @@ EvalSummary run_eval(const EvalOptions& o) {
                   {"failures", failures}, {"failures_by_reason", reasons}, {"metric_order", eval_metric_names()},
                   {"versions", {{"edgebench", kVersion}}}};
   summary["metrics"] = metric_table(values.all);
+  summary["quality"] = quality_summary(rows);
   if (o.partial) summary["metrics_complete"] = metric_table(values.complete), summary["metrics_truncated"] = metric_table(values.truncated);
   if (preset.large_reference_faces) summary["metrics_large_references"] = metric_table(values.large);
   std::ofstream(fs::path(o.out_dir) / "summary.json") << summary.dump(2) << "\n";

@@ -1,6 +1,7 @@
 #include "edgebench/reports/eval_report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -84,6 +85,16 @@ std::string header_html(const json& s) {
        cell(c.value("truncated", json(0))) + " truncated), " + cell(c["failures"]) + " failures, " +
        cell(c["unmatched_predictions"]) + " predictions without a reference, " + cell(c.value("duplicates", json(0))) +
        " files sharing a uid with another (listed, not scored), " + cell(c.value("warnings", json(0))) + " warnings.</p>";
+  if (s.contains("quality") && s["quality"].value("scored", 0) > 0) {
+    const json& q = s["quality"];
+    const auto share = [](const json& v) { return v.is_number() ? cell(json(std::round(v.get<double>() * 1000) / 10)) + "%" : std::string("-"); };
+    h += "<p id=\"quality\">Predictions as meshes (" + cell(q["scored"]) + " scored): watertight " + share(q["watertight_rate"]) +
+         ", non-manifold " + share(q["non_manifold_rate"]) + ", with a degenerate face " + share(q["degenerate_face_rate"]) +
+         ", outward " + share(q["outward_rate"]) + " of " + cell(q["outward_of"]) + " with a closed part; faces mean " +
+         cell(q["faces"]["mean"]) + ", median " + cell(q["faces"]["median"]) + "; face ratio mean " + cell(q["face_ratio"]["mean"]) +
+         (q.value("token_predictions", 0) > 0 ? "; EOS success " + share(q["eos_success_ratio"]) + " of " + cell(q["token_predictions"]) + " token files" : "") +
+         ".</p>";
+  }
   return h;
 }
 
