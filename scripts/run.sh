@@ -17,4 +17,4 @@ build/bin/edgebench stats --tokenizer amt,edgerunner,meto,naive,edgerunner-opt -
 find "$(cd "$CORPUS" && pwd)" -iname '*.obj' | sort | head -8 > out/render-inputs.txt  # absolute: manifest paths are relative to the manifest
 rm -rf out/render
 build/bin/edgebench render --input out/render-inputs.txt --out out/render --contact-sheet out/render/sheet.png
-echo "wrote out/prep (shards, index.json, failures.jsonl), out/stats.json and out/render (views, sheet.png)"
+echo "wrote out/prep (shards, index.json, failures.jsonl, status.jsonl), out/stats.json and out/render (views, sheet.png)"
