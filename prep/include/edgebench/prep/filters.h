@@ -1,7 +1,7 @@
 // prep's `filters`: rules on an input's metadata and names (checked before it is loaded, so a
 // dropped input costs nothing) and on what prep measures (checked after cleaning and orient).
 // A dropped input is a failure-log line with stage `filter` naming the rule. docs/PREP.md,
-// "Filters"; docs/examples/edgerunner_filter.toml is the paper's filter written as rules.
+// "Filters"; docs/examples/edgerunner_filter.toml writes a filter in the manner of the paper's.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <optional>
