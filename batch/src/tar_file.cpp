@@ -14,16 +14,11 @@
 #include <cstring>
 #include <filesystem>
 
+#include "edgebench/batch/path_text.h"
 #include "edgebench/core/mesh.h"
 
 namespace edgebench {
 namespace {
-std::string hex64(uint64_t v) {
-  char b[17];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
-
 std::string error_of(archive* a) {
   const char* e = archive_error_string(a);
   std::string out = e ? e : "unknown error";

@@ -66,7 +66,7 @@ ProcessedInput process_input_in_helper(size_t index, const InputItem& item, cons
   try {
     return decode_processed_input(helpers.run_task(item.path, task.bytes), index, item);
   } catch (const MeshError& e) {  // a crash, a timeout or the memory limit: the input's doing
-    return failed_input(index, item, "load", reason_without_path(reason_without_path(e.what(), item.path), item.source_path()));
+    return failed_input(index, item, "load", reason_without_path(e.what(), item.path));
   }  // std::runtime_error (a broken helper, a malformed reply) stops the run
 }
 

@@ -58,7 +58,6 @@ ProcessedInput process_input_in_helper(size_t index, const InputItem& item, cons
 std::string failure_json_line(const Failure& f);  // one JSON object and '\n'
 // The dedupe line of an input that `m` names (its kind and distance carried along).
 Failure duplicate_failure(size_t input, const std::string& uid, const std::string& path, const DuplicateIndex::Match& m);
-std::string hex64(uint64_t v);
 std::string shard_name(size_t n);  // shard-NNNNNN.tar
 // index.json and samples.jsonl from the journal entries; `description` is run.json's text.
 // The status table too (status_table.h), laid out as `status`.

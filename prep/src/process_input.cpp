@@ -111,12 +111,6 @@ nlohmann::json orient_stage(Mesh& welded, const PrepConfig& c) {
 
 }  // namespace
 
-std::string hex64(uint64_t v) {
-  char b[17];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
-
 std::string failure_json_line(const Failure& f) {
   nlohmann::json j = {{"input", f.input}, {"stage", f.stage}, {"reason", printable_name(f.reason)}};
   put_name_field(j, "uid", f.uid);

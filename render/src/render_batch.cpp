@@ -292,7 +292,7 @@ ObjectResult render_object(const InputItem& item, const fs::path& out, const std
     std::error_code ec;
     fs::remove_all(folder.string() + ".partial", ec);
     r.failure_stage = stage;
-    r.failure_reason = reason_without_path(reason_without_path(e.what(), item.path), item.source_path());
+    r.failure_reason = reason_without_path(e.what(), item.path);
   } catch (const std::bad_alloc&) {
     r.failure_stage = stage;
     r.failure_reason = "ran out of memory";

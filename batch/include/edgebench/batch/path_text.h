@@ -6,6 +6,7 @@
 //     sibling field `<field>_hex` holds every byte of the name in lowercase hex.
 // Readers take `<field>_hex` when present (path_field). Header-only; needs nlohmann.
 #pragma once
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -64,6 +65,14 @@ inline std::string hex_bytes(std::string_view s) {
   static const char* digits = "0123456789abcdef";
   std::string out;
   for (unsigned char c : s) out += digits[c >> 4], out += digits[c & 15];
+  return out;
+}
+
+// 16 lowercase hex digits: how content hashes and XXH3 checksums are written.
+inline std::string hex64(uint64_t v) {
+  static const char* digits = "0123456789abcdef";
+  std::string out(16, '0');
+  for (int i = 15; i >= 0; --i, v >>= 4) out[size_t(i)] = digits[v & 15];
   return out;
 }
 
