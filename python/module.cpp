@@ -86,14 +86,15 @@ Mesh mesh_from_arrays(const py::array& vertices, const py::array& faces) {
   return m;
 }
 
-// AMT's input straight from the arrays, in float64 as MeshAnythingV2 computes: AMT normalizes
-// itself, so `normalize` does not apply.
-QuantizedMesh amt_input_from_arrays(const py::array& vertices, const py::array& faces) {
+// The input of a tokenizer with its own preparation (AMT, BPT, DeepMesh) straight from the
+// arrays, in float64 as the public Python code computes: they normalize themselves, so
+// `normalize` does not apply.
+QuantizedMesh own_input_from_arrays(TokenizerKind kind, const py::array& vertices, const py::array& faces) {
   std::vector<double> positions;
   std::vector<uint32_t> face_indices;
   read_mesh_arrays(vertices, faces, positions, face_indices);
   py::gil_scoped_release release;
-  return amt_prepare(positions, face_indices);
+  return own_input(kind, positions, face_indices);
 }
 
 // normalize=False promises coordinates in [-1, 1]; anything outside is an error, not a clamp.
@@ -142,7 +143,7 @@ PreparedMesh prepare(const py::array& vertices, const py::array& faces, int bins
 // The mesh a tokenizer encodes, from the caller's arrays (docs/TOKENIZERS.md, normalize).
 QuantizedMesh tokenizer_input_from_arrays(TokenizerKind kind, const py::array& vertices, const py::array& faces, int bins,
                                           bool normalize, double bound, OrientMode orient = OrientMode::Keep) {
-  if (kind == TokenizerKind::Amt) return amt_input_from_arrays(vertices, faces);  // AMT drops the winding
+  if (prepares_own_input(kind)) return own_input_from_arrays(kind, vertices, faces);
   return tokenizer_input(kind, prepare(vertices, faces, bins, normalize, bound, orient));
 }
 

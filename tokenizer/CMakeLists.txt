@@ -5,6 +5,9 @@ add_library(edgebench_tokenizer
   src/detokenize_edgerunner.cpp
   src/amt.cpp
   src/naive.cpp
+  src/patch_prepare.cpp
+  src/patch_encode.cpp
+  src/patch_grammar.cpp
   src/grammar.cpp
   src/tokenizer.cpp
   src/triangle_set.cpp

@@ -8,11 +8,11 @@ namespace edgebench {
 TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const StatsOptions& options) {
   TokenizerStats s;
   s.kind = kind;
-  std::vector<QuantizedMesh> amt_inputs;
+  std::vector<QuantizedMesh> own_inputs;
   std::vector<const QuantizedMesh*> inputs;
-  if (kind == TokenizerKind::Amt) {
-    for (const auto& m : corpus.meshes) amt_inputs.push_back(amt_prepare(m.mesh.welded));
-    for (const auto& m : amt_inputs) inputs.push_back(&m);
+  if (prepares_own_input(kind)) {
+    for (const auto& m : corpus.meshes) own_inputs.push_back(tokenizer_input(kind, m.mesh));
+    for (const auto& m : own_inputs) inputs.push_back(&m);
   } else {
     for (const auto& m : corpus.meshes) inputs.push_back(&m.mesh.quantized);
   }
@@ -21,7 +21,7 @@ TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const
   double ratio_sum = 0, tokens_per_face_sum = 0;
   for (size_t i = 0; i < inputs.size(); ++i) {
     const TokenizedMesh t = encoder.tokenize(*inputs[i]);
-    if (t.faces == 0) continue;  // AMT's own cleaning can empty a mesh
+    if (t.faces == 0) continue;  // an own preparation (AMT's) can empty a mesh
     const SequenceStats q = sequence_stats(kind, t, *inputs[i]);
     ++s.meshes;
     s.faces_total += t.faces;

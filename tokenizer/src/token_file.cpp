@@ -30,10 +30,11 @@ Tokens narrow(const std::vector<int64_t>& values, const std::string& path) {
 
 Tokens to_raw_ids(TokenizerKind kind, const Tokens& ids) {
   if (kind == TokenizerKind::Amt) return amt_to_raw(ids);
+  const int32_t offset = patch_code_of(kind) ? token::kCoord0 : token::kMetoRawOffset;  // BPT, DeepMesh: codes + 6
   Tokens raw;
   raw.reserve(ids.size());
   for (int32_t t : ids)
-    if (t >= token::kN) raw.push_back(t - token::kMetoRawOffset);  // BOS, EOS, PAD have no raw form
+    if (t >= token::kN) raw.push_back(t - offset);  // BOS, EOS, PAD have no raw form
   return raw;
 }
 
@@ -41,7 +42,7 @@ Tokens from_raw_ids(TokenizerKind kind, const Tokens& raw) {
   Tokens ids(raw.size());
   for (size_t i = 0; i < raw.size(); ++i) {
     if (kind == TokenizerKind::Amt) ids[i] = raw[i] == kAmtBins ? token::kB : raw[i] + token::kCoord0;
-    else ids[i] = raw[i] + token::kMetoRawOffset;
+    else ids[i] = raw[i] + (patch_code_of(kind) ? token::kCoord0 : token::kMetoRawOffset);
   }
   return ids;
 }

@@ -6,7 +6,7 @@
 namespace edgebench {
 namespace {
 
-constexpr std::array<TokenizerInfo, 5> kTable{{
+constexpr std::array<TokenizerInfo, 7> kTable{{
     {TokenizerKind::Amt, "amt", kAmtBins, false, "MeshAnythingV2's adjacent mesh tokenization (AMT)",
      "own preparation (normalize by the longest side, 128 bins, faces sorted), then strips of adjacent faces; O(F log F)",
      "strips; separator B", "coordinates 0..127, separator 128", 1.0},
@@ -23,6 +23,12 @@ constexpr std::array<TokenizerInfo, 5> kTable{{
      "EdgeRunner's vocabulary and decoder, the walk with the fewest sub-sequences per mesh",
      "the fewer of greedy strips and the edgerunner walk (both keep the winding); where that exceeds meto, the fewer of meto's walk and strips that may flip faces; three or four encoders' cost",
      "EdgeRunner detokenizer (B, N, P)", "meto numbering: id - 3 (L = 0, R = 1, BOM = 2)", 0.95},
+    {TokenizerKind::Bpt, "bpt", 128, false, "token-identical with BPT's public serialization (whaohan/bpt)",
+     "own preparation (axes z, x, y; 0.95 of [-1, 1]; 128 bins; block-first vertex order), then patches around the highest-degree corner, each vertex a block (8^3) and offset (16^3) code, repeated blocks left out; O(V + F log F)",
+     "fans around each patch's centre", "BPT's codes: id - 6 (blocks 0..511, offsets 512..4607, patch-start blocks 4608..5119)", 0.95},
+    {TokenizerKind::DeepMesh, "deepmesh", 512, false, "token-identical with DeepMesh's public serialization (zhaorw02/DeepMesh)",
+     "BPT's preparation and patches at 512 bins, each vertex a patch (4^3), block (8^3) and offset (16^3) code, repeated leading levels left out; O(V + F log F)",
+     "fans around each patch's centre", "DeepMesh's codes: id - 6 (patches 0..63, blocks 64..575, offsets 576..4671, patch starts 4672..4735)", 0.95},
 }};
 
 }  // namespace
@@ -67,8 +73,28 @@ int tokenizer_bins(TokenizerKind kind, int bins) {
   return fixed ? fixed : bins;
 }
 
+const PatchCode* patch_code_of(TokenizerKind kind) {
+  if (kind == TokenizerKind::Bpt) return &bpt_code();
+  if (kind == TokenizerKind::DeepMesh) return &deepmesh_code();
+  return nullptr;
+}
+
+bool prepares_own_input(TokenizerKind kind) { return kind == TokenizerKind::Amt || patch_code_of(kind); }
+
+QuantizedMesh own_input(TokenizerKind kind, std::span<const double> positions, std::span<const uint32_t> faces) {
+  if (const PatchCode* code = patch_code_of(kind)) return patch_prepare(positions, faces, code->bins);
+  return amt_prepare(positions, faces);
+}
+
+namespace {
+QuantizedMesh own_input(TokenizerKind kind, const Mesh& welded) {
+  if (const PatchCode* code = patch_code_of(kind)) return patch_prepare(welded, code->bins);
+  return amt_prepare(welded);
+}
+}  // namespace
+
 QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh) {
-  return kind == TokenizerKind::Amt ? amt_prepare(mesh.welded) : mesh.quantized;
+  return prepares_own_input(kind) ? own_input(kind, mesh.welded) : mesh.quantized;
 }
 
 MeshEncoder::MeshEncoder(TokenizerKind kind)
@@ -84,6 +110,8 @@ size_t MeshEncoder::encode(const QuantizedMesh& input, Tokens& out) {
     case TokenizerKind::Amt: return amt_encode(input, out);
     case TokenizerKind::EdgeRunnerOpt: return optimized_.encode(input, out);
     case TokenizerKind::Naive: return naive_encode(input, out), input.face_count();
+    case TokenizerKind::Bpt:
+    case TokenizerKind::DeepMesh: return patch_encode(*patch_code_of(kind_), input, out);
   }
   return 0;
 }
@@ -110,13 +138,15 @@ TokenizedMesh MeshEncoder::tokenize(const QuantizedMesh& input) {
 TokenizedMesh encode_mesh(TokenizerKind kind, const QuantizedMesh& input) { return MeshEncoder(kind).tokenize(input); }
 
 TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh) {
-  return kind == TokenizerKind::Amt ? encode_mesh(kind, amt_prepare(mesh.welded)) : encode_mesh(kind, mesh.quantized);
+  return prepares_own_input(kind) ? encode_mesh(kind, own_input(kind, mesh.welded)) : encode_mesh(kind, mesh.quantized);
 }
 
 DecodeResult detokenize(TokenizerKind kind, std::span<const int32_t> tokens, int bins) {
   switch (kind) {
     case TokenizerKind::Amt: return amt_decode(tokens);
     case TokenizerKind::Naive: return naive_decode(tokens, bins);
+    case TokenizerKind::Bpt:
+    case TokenizerKind::DeepMesh: return patch_decode(*patch_code_of(kind), tokens);
     default: return decode_edgerunner(tokens, bins);
   }
 }

@@ -6,10 +6,12 @@
 // and once max_faces are, EOS is the only token left.
 #pragma once
 #include <cstddef>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
 
+#include "edgebench/tokenizer/tokenizer.h"
 #include "edgebench/tokenizer/vocabulary.h"
 
 namespace edgebench {
@@ -65,5 +67,45 @@ struct ValidationResult {
 // `require_bos_eos`: the strict model form (BOS ... EOS). Otherwise BOS/EOS are optional.
 ValidationResult validate_sequence(std::span<const int32_t> tokens, int bins = token::kDefaultBins,
                                    bool require_bos_eos = false);
+
+// The grammar of a BPT or DeepMesh sequence (SPEC-NOTES "BPT and DeepMesh"), as a state
+// machine over model ids (code + 6): exactly what their encoder writes. A sequence is patches;
+// the first starts with its centre's codes unshifted, every later one with the centre's first
+// level in the patch-start range; the vertex after a patch start writes every level; elsewhere
+// a vertex writes its codes from the first level that changes (a coarser level is followed by
+// every finer one); no face gets two equal corners; a patch ends after at least one face. EOS
+// at a patch end. Every call is O(1) except allowed_mask, O(vocabulary) (4,678 or 5,126 ids).
+class PatchGrammar {
+ public:
+  explicit PatchGrammar(const PatchCode& code, bool expect_bos = true);
+  void reset();
+  bool is_allowed(int32_t token) const { return reject_reason(token).empty(); }
+  bool step(int32_t token);  // advances when allowed, else returns false and keeps the state
+  std::string reject_reason(int32_t token) const;  // empty when allowed
+  void allowed_mask(std::span<uint8_t> mask) const;  // mask.size() == vocabulary_size()
+  int vocabulary_size() const;
+  bool at_boundary() const { return state_ == State::Between; }  // after a whole vertex (or at the start)
+  bool finished() const { return state_ == State::Done; }
+  size_t faces() const { return faces_; }
+  size_t patches() const { return patches_; }
+  size_t vertices_in_patch() const { return in_patch_; }
+  const std::array<int32_t, 3>& codes() const { return codes_; }  // the last vertex's codes by level
+
+ private:
+  enum class State : uint8_t { ExpectBos, Between, InVertex, Done };
+  int level_of(int32_t token) const;  // 0..levels-1, levels for a patch start, -1 outside
+  std::string level_text(int level) const;
+  std::string vertex_reason(int32_t last_code) const;
+  const PatchCode& code_;
+  bool expect_bos_;
+  State state_ = State::Between;
+  int next_level_ = 0;
+  size_t in_patch_ = 0, faces_ = 0, patches_ = 0;
+  bool opened_by_start_ = false;  // the current patch began with a patch-start id
+  std::array<int32_t, 3> codes_{}, previous_{}, centre_{};
+};
+
+// validate_sequence for BPT and DeepMesh: the grammar above over a whole sequence.
+ValidationResult validate_patch_sequence(const PatchCode& code, std::span<const int32_t> tokens, bool require_bos_eos = false);
 
 }  // namespace edgebench

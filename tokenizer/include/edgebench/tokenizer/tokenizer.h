@@ -16,7 +16,7 @@
 
 namespace edgebench {
 
-enum class TokenizerKind { EdgeRunner, Meto, Amt, Naive, EdgeRunnerOpt };
+enum class TokenizerKind { EdgeRunner, Meto, Amt, Naive, EdgeRunnerOpt, Bpt, DeepMesh };
 
 struct TokenizerInfo {
   TokenizerKind kind;
@@ -185,6 +185,46 @@ std::vector<int32_t> amt_to_raw(std::span<const int32_t> tokens);
 void naive_encode(const QuantizedMesh& mesh, Tokens& out);
 DecodeResult naive_decode(std::span<const int32_t> tokens, int bins = token::kDefaultBins);
 
+// --- BPT and DeepMesh (whaohan/bpt, zhaorw02/DeepMesh; SPEC-NOTES "BPT and DeepMesh") --------
+
+// A block/offset code: a coordinate q in 0..bins-1 is written as one digit per level (coarsest
+// first, sizes[l] values each, their product = bins), and a vertex's digits at one level as one
+// code: the level's base + mixed radix (x slowest). BPT: block 8, offset 16 (128 bins); DeepMesh:
+// patch 4, block 8, offset 16 (512 bins). After the levels come the patch-start codes (the
+// first level again, shifted). Model id = code + 6 (PAD, BOS, EOS as SPEC 2).
+struct PatchCode {
+  std::string_view name;
+  int bins;
+  int levels;
+  std::array<int32_t, 3> sizes;
+};
+const PatchCode& bpt_code();
+const PatchCode& deepmesh_code();
+int32_t patch_start_base(const PatchCode& code);      // BPT 4,608; DeepMesh 4,672
+int32_t patch_code_vocabulary(const PatchCode& code);  // codes 0..this-1: BPT 5,120; DeepMesh 4,736
+
+// Their data_utils.process_mesh (no augmentation) on a float mesh, in float64: axes (z, x, y),
+// the box centred, scaled to 0.95 of [-1, 1] by the longest side, `bins` bins (half to even),
+// equal bins merged, vertices by (block of 32 bins, z, y, x), faces with a repeated vertex
+// dropped (zero-area and duplicate faces kept), each rotated to its lowest index (winding
+// kept), faces stably sorted by their sorted indices, unused vertices dropped; axes back to
+// (x, y, z). Cost: O(V log V + F log F).
+QuantizedMesh patch_prepare(std::span<const double> positions, std::span<const uint32_t> faces, int bins);
+QuantizedMesh patch_prepare(const Mesh& welded, int bins);
+
+// Their patchified_mesh: `rows` gets, per patch, the centre, the walk around it and kPatchEnd.
+// Returns the number of patches. Cost: O(V + F log F) (the public code's is quadratic in F).
+constexpr uint32_t kPatchEnd = UINT32_MAX;
+size_t patch_walk(const QuantizedMesh& mesh, std::vector<uint32_t>& rows);
+// patch_walk, then get_block_representation (compressed, patch-start codes). The mesh must be
+// quantized to code.bins. Returns the number of patches. Cost: patch_walk's plus O(tokens).
+size_t patch_encode(const PatchCode& code, const QuantizedMesh& mesh, Tokens& out);
+// Their deserialize: every patch a fan around its centre; vertices merged. Stops at the first
+// token PatchGrammar refuses (error set), keeping what decoded before. Cost: O(tokens).
+DecodeResult patch_decode(const PatchCode& code, std::span<const int32_t> tokens);
+// The code of a patch tokenizer (bpt, deepmesh), or nullptr.
+const PatchCode* patch_code_of(TokenizerKind kind);
+
 // --- one entry point for all of them -------------------------------------------------------------
 
 struct TokenizedMesh {
@@ -197,8 +237,13 @@ struct TokenizedMesh {
                               // only where it takes meto's walk, see tokenizer_table)
 };
 
-// The mesh a tokenizer encodes, which a round trip must give back: AMT prepares its own from the
-// welded float mesh (amt_prepare); the others encode mesh.quantized.
+// True for the tokenizers that prepare their own input from the welded float mesh (AMT, BPT,
+// DeepMesh: amt_prepare, patch_prepare); the others encode mesh.quantized.
+bool prepares_own_input(TokenizerKind kind);
+// The same for float arrays (positions x, y, z; triangles), which the Python module passes.
+QuantizedMesh own_input(TokenizerKind kind, std::span<const double> positions, std::span<const uint32_t> faces);
+// The mesh a tokenizer encodes, which a round trip must give back: its own preparation of the
+// welded float mesh where it has one, else mesh.quantized.
 QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh);
 // Any tokenizer as one reusable encoder (buffers kept between calls): what encode_mesh and the
 // timed Table 1 passes run. encode() takes exactly the tokenizer's input (for AMT: a mesh from
