@@ -185,9 +185,10 @@ py::tuple detokenize_py(const py::array& tokens, const std::string& tokenizer, i
   return py::make_tuple(v, f);
 }
 
-py::dict validate_py(const py::array& tokens, int bins, bool require_bos_eos) {
+py::dict validate_py(const py::array& tokens, int bins, bool require_bos_eos, const std::string& tokenizer) {
   const std::vector<int32_t> t = tokens_from(tokens);
-  const ValidationResult r = validate_sequence(t, bins, require_bos_eos);
+  const PatchCode* code = patch_code_of(tokenizer_kind(tokenizer));
+  const ValidationResult r = code ? validate_patch_sequence(*code, t, require_bos_eos) : validate_sequence(t, bins, require_bos_eos);
   py::dict out;
   out["valid"] = r.valid;
   out["error_index"] = r.valid ? py::object(py::none()) : py::object(py::int_(r.error_index));
@@ -466,7 +467,9 @@ PYBIND11_MODULE(_core, m) {
         "Decode model ids into (vertices float32 (V, 3) at bin centres, faces int32 (F, 3)).\n"
         "strict=True raises ValueError naming the first bad token; strict=False returns what decoded.");
   m.def("validate", &validate_py, py::arg("tokens"), py::arg("bins") = 512, py::arg("require_bos_eos") = false,
-        "Check a sequence against the grammar: {valid, error_index, reason, faces, subsequences, decodable}.");
+        py::arg("tokenizer") = "edgerunner",
+        "Check a sequence against the grammar: {valid, error_index, reason, faces, subsequences, decodable}.\n"
+        "tokenizer='bpt' or 'deepmesh' checks their grammar (PatchGrammar; bins are theirs).");
   m.def("batch_allowed", &batch_allowed, py::arg("prefixes"), py::arg("bins") = 512, py::arg("min_faces") = 0,
         py::arg("max_faces") = py::none(),
         "Allowed next tokens for each prefix: bool array (B, 6 + bins). A prefix that starts with\n"
@@ -526,4 +529,27 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("finished", &Grammar::finished)
       .def_property_readonly("faces", &Grammar::faces, "complete faces so far")
       .def_property_readonly("vocabulary_size", &Grammar::vocabulary_size);
+
+  py::class_<PatchGrammar>(m, "PatchGrammar", "BPT's or DeepMesh's grammar as a state machine (SPEC-NOTES).")
+      .def(py::init([](const std::string& tokenizer, bool expect_bos) {
+             const PatchCode* code = patch_code_of(tokenizer_kind(tokenizer));
+             if (!code) throw py::value_error("PatchGrammar takes tokenizer 'bpt' or 'deepmesh', not '" + tokenizer + "'");
+             return PatchGrammar(*code, expect_bos);
+           }),
+           py::arg("tokenizer") = "bpt", py::arg("expect_bos") = true)
+      .def("reset", &PatchGrammar::reset)
+      .def("step", &PatchGrammar::step, py::arg("token"), "Advance; False (state unchanged) when the token is not allowed.")
+      .def("is_allowed", &PatchGrammar::is_allowed, py::arg("token"))
+      .def("reject_reason", &PatchGrammar::reject_reason, py::arg("token"))
+      .def("allowed", [](const PatchGrammar& g) {
+        std::vector<uint8_t> mask(size_t(g.vocabulary_size()));
+        g.allowed_mask(mask);
+        py::array_t<bool> out(py::ssize_t(mask.size()));
+        for (size_t i = 0; i < mask.size(); ++i) out.mutable_data()[i] = mask[i] != 0;
+        return out;
+      }, "bool array (vocabulary_size,): the tokens that may come next.")
+      .def_property_readonly("finished", &PatchGrammar::finished)
+      .def_property_readonly("faces", &PatchGrammar::faces, "complete faces so far")
+      .def_property_readonly("patches", &PatchGrammar::patches)
+      .def_property_readonly("vocabulary_size", &PatchGrammar::vocabulary_size);
 }

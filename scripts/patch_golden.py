@@ -7,7 +7,7 @@ own preparation (`data_utils.process_mesh`, no augmentation: 7 bits for BPT as i
 serializaiton.py demo, 9 for DeepMesh as its Sample_Dataset), `to_mesh` and serialization
 (`BPT_serialize`, `serialize`), and through `edgebench.tokenize(v, f, tokenizer=...)`; the codes
 must be equal (edgebench's model ids are the codes + 6). `--fixtures` instead writes the
-generated fixture meshes of tests/golden/patch_fixtures.jsonl with the public code's codes, the
+generated fixture meshes of tests/golden/patch_fixtures.jsonl.gz with the public code's codes, the
 vectors `tests/python/test_patch_tokenizers.py` checks on every CI run.
 
 Needs the user's checkouts (nothing is downloaded): --bpt DIR (whaohan/bpt), --deepmesh DIR
@@ -20,11 +20,12 @@ them, so their order does not matter). Nothing else of trimesh is used on this p
 
 Usage:
   PYTHONPATH=build/python scripts/patch_golden.py --bpt BPT --deepmesh DEEPMESH PATH [PATH ...]
-  PYTHONPATH=build/python scripts/patch_golden.py --bpt BPT --deepmesh DEEPMESH --fixtures OUT.jsonl
+  PYTHONPATH=build/python scripts/patch_golden.py --bpt BPT --deepmesh DEEPMESH --fixtures OUT.jsonl.gz
 Prints one line per corpus: meshes compared, equal, and every mesh that differs or that the
 public code fails on, with the reason. Exit 1 when any differs.
 """
 import argparse
+import gzip
 import importlib.util
 import json
 import os
@@ -36,7 +37,7 @@ import numpy as np
 EXTENSIONS = ('.obj', '.glb', '.gltf', '.ply', '.stl', '.fbx', '.dae', '.3ds', '.ac', '.md3', '.ase', '.off', '.x', '.lwo', '.ms3d', '.b3d')
 # quantize_process_mesh builds a (vertices x 3 faces) boolean matrix: beyond this the public
 # code needs gigabytes, so such meshes are reported as not compared.
-MAX_PUBLIC_FACES = 40000
+MAX_PUBLIC_FACES = 60000
 
 
 class StandInTrimesh:
@@ -159,8 +160,8 @@ def fixtures():
         f.append(t.tolist())
     out.append(("random_soup", v, np.array(f, dtype=np.int32)))
     # Fine detail: a sphere whose vertices merge at 128 bins but not at 512.
-    sv, sf = sphere(40, 60)
-    out.append(("dense_sphere_40x60", sv * np.float32(0.8), sf))
+    sv, sf = sphere(24, 40)
+    out.append(("dense_sphere_24x40", sv * np.float32(0.8), sf))
     return out
 
 
@@ -180,9 +181,12 @@ def main():
         print("no checkout given (--bpt, --deepmesh): nothing to compare", file=sys.stderr)
         return 0
     if args.fixtures:
-        with open(args.fixtures, "w") as out:
+        opener = gzip.open if args.fixtures.endswith(".gz") else open
+        with opener(args.fixtures, "wt") as out:
             for name, v, f in fixtures():
-                row = {"name": name, "vertices": v.astype(float).tolist(), "faces": f.tolist()}
+                # float32 vertices in their shortest decimal form (read back as float32, exact)
+                shortest = [[float(np.format_float_positional(c, unique=True)) for c in p] for p in v.astype(np.float32)]
+                row = {"name": name, "vertices": shortest, "faces": f.tolist()}
                 for scheme in schemes:
                     row[scheme] = public_codes(schemes, scheme, v, f)
                 out.write(json.dumps(row) + "\n")

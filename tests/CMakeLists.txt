@@ -23,6 +23,7 @@ edgebench_test(test_core edgebench_load)
 edgebench_test(test_orient)
 edgebench_test(test_tokenizer)
 edgebench_test(test_grammar)
+edgebench_test(test_patch_tokenizers)
 edgebench_test(test_properties rapidcheck)
 edgebench_test(test_golden ZLIB::ZLIB nlohmann_json::nlohmann_json)
 edgebench_test(test_corpus edgebench_metrics TBB::tbb)
@@ -65,6 +66,10 @@ if(Python3_FOUND)
                    --cli $<TARGET_FILE:edgebench> --corpus ${EDGEBENCH_CORPUS})
   set_tests_properties(docs.figures_match_the_code PROPERTIES TIMEOUT 600)
   # eval-set's numbers against a numpy + scipy re-implementation of PointFlow's definitions.
+  add_test(NAME python.patch_tokenizers_equal_the_public_code
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_patch_tokenizers.py)
+  set_tests_properties(python.patch_tokenizers_equal_the_public_code PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
   add_test(NAME python.set_metrics_match_pointflows_definitions
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_set_metrics.py)
   set_tests_properties(python.set_metrics_match_pointflows_definitions PROPERTIES TIMEOUT 600 ENVIRONMENT

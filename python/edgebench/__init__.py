@@ -4,6 +4,7 @@
     tokens = edgebench.tokenize(vertices, faces)            # int16 EdgeRunner model ids
     vertices, faces = edgebench.detokenize(tokens)         # ValueError names the first bad token
     g = edgebench.Grammar(); g.step(edgebench.BOS); g.allowed()   # (518,) bool
+    edgebench.tokenize(v, f, tokenizer="bpt")               # also deepmesh, amt, meto, ...; PatchGrammar("bpt") masks theirs
     processor = edgebench.EdgeRunnerLogitsProcessor()      # masks logits while sampling
     for sample in edgebench.read_shards("out"): ...        # a prep or merge output folder
     edgebench.chamfer((v1, f1), (v2, f2), preset="ndc100k")   # named metric presets (docs/METRICS.md)
@@ -20,11 +21,11 @@ import tarfile
 import numpy as np
 
 from ._core import __version__
-from ._core import (B, BOS, COORD0, EOS, N, P, PAD, VOCABULARY_SIZE, Grammar, batch_allowed, chamfer, detokenize,
+from ._core import (B, BOS, COORD0, EOS, N, P, PAD, VOCABULARY_SIZE, Grammar, PatchGrammar, batch_allowed, chamfer, detokenize,
                     face_count_bucket, face_count_bucket_range, load_mesh, sample_points, set_metrics, stats, tokenize,
                     validate)
 
-__all__ = ["__version__", "B", "BOS", "COORD0", "EOS", "N", "P", "PAD", "VOCABULARY_SIZE", "Grammar", "batch_allowed", "chamfer",
+__all__ = ["__version__", "B", "BOS", "COORD0", "EOS", "N", "P", "PAD", "VOCABULARY_SIZE", "Grammar", "PatchGrammar", "batch_allowed", "chamfer",
            "detokenize", "face_count_bucket", "face_count_bucket_range", "load_mesh", "sample_points", "set_metrics", "stats", "tokenize", "validate", "EdgeRunnerLogitsProcessor",
            "read_shards"]
 

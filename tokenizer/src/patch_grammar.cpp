@@ -42,35 +42,52 @@ std::string PatchGrammar::level_text(int level) const {
 }
 
 // A vertex completed by `code` at the last level: a face's corners must differ.
-std::string PatchGrammar::vertex_reason(int32_t code) const {
-  if (in_patch_ == 0) return "";  // a patch's centre may be any vertex
+PatchGrammar::Verdict PatchGrammar::vertex_verdict(int32_t code) const {
+  if (in_patch_ == 0) return Verdict::Allowed;  // a patch's centre may be any vertex
   std::array<int32_t, 3> v = codes_;
   v[size_t(code_.levels - 1)] = code;
-  if (v == previous_) return "the same vertex twice in a row (a face with two equal corners)";
-  if (v == centre_) return "the patch's centre inside its own walk (a face with two equal corners)";
-  return "";
+  if (v == previous_) return Verdict::SameVertexTwice;
+  if (v == centre_) return Verdict::CentreInWalk;
+  return Verdict::Allowed;
 }
 
-std::string PatchGrammar::reject_reason(int32_t token) const {
-  if (state_ == State::Done) return token == token::kPad ? "" : "only PAD may follow EOS";
-  if (state_ == State::ExpectBos) return token == token::kBos ? "" : "the sequence must start with BOS";
+PatchGrammar::Verdict PatchGrammar::verdict(int32_t token) const {
+  if (state_ == State::Done) return token == token::kPad ? Verdict::Allowed : Verdict::AfterEos;
+  if (state_ == State::ExpectBos) return token == token::kBos ? Verdict::Allowed : Verdict::NoBos;
   const int level = level_of(token);
   const int32_t code = token - token::kCoord0;
   if (state_ == State::InVertex) {  // the vertex's finer levels are due, each one
-    if (level != next_level_) return "expected " + level_text(next_level_) + ", got token " + std::to_string(token);
-    return level == code_.levels - 1 ? vertex_reason(code) : "";
+    if (level != next_level_) return Verdict::LevelDue;
+    return level == code_.levels - 1 ? vertex_verdict(code) : Verdict::Allowed;
   }
-  if (token == token::kEos) return in_patch_ >= 3 || patches_ == 0 ? "" : "EOS before the patch has a face (a centre and two more vertices)";
-  if (level < 0) return "token " + std::to_string(token) + " is not in " + std::string(code_.name) + "'s vocabulary (0.." +
-                        std::to_string(vocabulary_size() - 1) + ")";
-  if (patches_ == 0) return level == 0 ? "" : "the sequence starts with " + level_text(0);
-  if (level == code_.levels) return in_patch_ >= 3 ? "" : "a patch start before the patch has a face";
-  if (opened_by_start_ && in_patch_ == 1 && level != 0)
-    return "the vertex after a patch's centre writes every level, from " + level_text(0);
-  const bool forced = opened_by_start_ && in_patch_ == 1;
-  if (!forced && level < code_.levels - 1 && code == codes_[size_t(level)])
-    return "a level equal to the current one (the code leaves it out)";
-  return level == code_.levels - 1 ? vertex_reason(code) : "";
+  if (token == token::kEos) return in_patch_ >= 3 || patches_ == 0 ? Verdict::Allowed : Verdict::EosBeforeFace;
+  if (level < 0) return Verdict::NotInVocabulary;
+  if (patches_ == 0) return level == 0 ? Verdict::Allowed : Verdict::FirstLevelFirst;
+  if (level == code_.levels) return in_patch_ >= 3 ? Verdict::Allowed : Verdict::StartBeforeFace;
+  const bool forced = opened_by_start_ && in_patch_ == 1;  // the vertex after a patch's centre
+  if (forced && level != 0) return Verdict::EveryLevelAfterStart;
+  if (!forced && level < code_.levels - 1 && code == codes_[size_t(level)]) return Verdict::RepeatedLevel;
+  return level == code_.levels - 1 ? vertex_verdict(code) : Verdict::Allowed;
+}
+
+std::string PatchGrammar::reject_reason(int32_t token) const {
+  switch (verdict(token)) {
+    case Verdict::Allowed: return "";
+    case Verdict::AfterEos: return "only PAD may follow EOS";
+    case Verdict::NoBos: return "the sequence must start with BOS";
+    case Verdict::LevelDue: return "expected " + level_text(next_level_) + ", got token " + std::to_string(token);
+    case Verdict::EosBeforeFace: return "EOS before the patch has a face (a centre and two more vertices)";
+    case Verdict::NotInVocabulary:
+      return "token " + std::to_string(token) + " is not in " + std::string(code_.name) + "'s vocabulary (" +
+             std::to_string(token::kCoord0) + ".." + std::to_string(vocabulary_size() - 1) + ", EOS)";
+    case Verdict::FirstLevelFirst: return "the sequence starts with " + level_text(0);
+    case Verdict::StartBeforeFace: return "a patch start before the patch has a face";
+    case Verdict::EveryLevelAfterStart: return "the vertex after a patch's centre writes every level, from " + level_text(0);
+    case Verdict::RepeatedLevel: return "a level equal to the current one (the code leaves it out)";
+    case Verdict::SameVertexTwice: return "the same vertex twice in a row (a face with two equal corners)";
+    case Verdict::CentreInWalk: return "the patch's centre inside its own walk (a face with two equal corners)";
+  }
+  return "";
 }
 
 bool PatchGrammar::step(int32_t token) {

@@ -79,7 +79,7 @@ class PatchGrammar {
  public:
   explicit PatchGrammar(const PatchCode& code, bool expect_bos = true);
   void reset();
-  bool is_allowed(int32_t token) const { return reject_reason(token).empty(); }
+  bool is_allowed(int32_t token) const { return verdict(token) == Verdict::Allowed; }
   bool step(int32_t token);  // advances when allowed, else returns false and keeps the state
   std::string reject_reason(int32_t token) const;  // empty when allowed
   void allowed_mask(std::span<uint8_t> mask) const;  // mask.size() == vocabulary_size()
@@ -93,9 +93,14 @@ class PatchGrammar {
 
  private:
   enum class State : uint8_t { ExpectBos, Between, InVertex, Done };
+  enum class Verdict : uint8_t {
+    Allowed, AfterEos, NoBos, LevelDue, EosBeforeFace, NotInVocabulary, FirstLevelFirst, StartBeforeFace,
+    EveryLevelAfterStart, RepeatedLevel, SameVertexTwice, CentreInWalk
+  };
+  Verdict verdict(int32_t token) const;  // reject_reason's decision without its text
+  Verdict vertex_verdict(int32_t last_code) const;
   int level_of(int32_t token) const;  // 0..levels-1, levels for a patch start, -1 outside
   std::string level_text(int level) const;
-  std::string vertex_reason(int32_t last_code) const;
   const PatchCode& code_;
   bool expect_bos_;
   State state_ = State::Between;
