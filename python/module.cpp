@@ -187,8 +187,11 @@ py::tuple detokenize_py(const py::array& tokens, const std::string& tokenizer, i
 
 py::dict validate_py(const py::array& tokens, int bins, bool require_bos_eos, const std::string& tokenizer) {
   const std::vector<int32_t> t = tokens_from(tokens);
-  const PatchCode* code = patch_code_of(tokenizer_kind(tokenizer));
-  const ValidationResult r = code ? validate_patch_sequence(*code, t, require_bos_eos) : validate_sequence(t, bins, require_bos_eos);
+  const TokenizerKind kind = tokenizer_kind(tokenizer);
+  const PatchCode* code = patch_code_of(kind);
+  const ValidationResult r = code ? validate_patch_sequence(*code, t, require_bos_eos)
+                             : kind == TokenizerKind::EdgeRunnerCompact ? validate_compact_sequence(t, require_bos_eos)
+                                                                        : validate_sequence(t, bins, require_bos_eos);
   py::dict out;
   out["valid"] = r.valid;
   out["error_index"] = r.valid ? py::object(py::none()) : py::object(py::int_(r.error_index));
@@ -469,7 +472,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("validate", &validate_py, py::arg("tokens"), py::arg("bins") = 512, py::arg("require_bos_eos") = false,
         py::arg("tokenizer") = "edgerunner",
         "Check a sequence against the grammar: {valid, error_index, reason, faces, subsequences, decodable}.\n"
-        "tokenizer='bpt' or 'deepmesh' checks their grammar (PatchGrammar; bins are theirs).");
+        "tokenizer='bpt' or 'deepmesh' checks their grammar (PatchGrammar), 'edgerunner-compact' its own\n"
+        "(CompactGrammar); their bins are fixed.");
   m.def("batch_allowed", &batch_allowed, py::arg("prefixes"), py::arg("bins") = 512, py::arg("min_faces") = 0,
         py::arg("max_faces") = py::none(),
         "Allowed next tokens for each prefix: bool array (B, 6 + bins). A prefix that starts with\n"
@@ -529,6 +533,24 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("finished", &Grammar::finished)
       .def_property_readonly("faces", &Grammar::faces, "complete faces so far")
       .def_property_readonly("vocabulary_size", &Grammar::vocabulary_size);
+
+  py::class_<CompactGrammar>(m, "CompactGrammar", "edgerunner-compact's grammar as a state machine (SPEC-NOTES).")
+      .def(py::init<bool>(), py::arg("expect_bos") = true)
+      .def("reset", &CompactGrammar::reset)
+      .def("step", &CompactGrammar::step, py::arg("token"), "Advance; False (state unchanged) when the token is not allowed.")
+      .def("is_allowed", &CompactGrammar::is_allowed, py::arg("token"))
+      .def("reject_reason", &CompactGrammar::reject_reason, py::arg("token"))
+      .def("allowed", [](const CompactGrammar& g) {
+        std::vector<uint8_t> mask(size_t(g.vocabulary_size()));
+        g.allowed_mask(mask);
+        py::array_t<bool> out(py::ssize_t(mask.size()));
+        for (size_t i = 0; i < mask.size(); ++i) out.mutable_data()[i] = mask[i] != 0;
+        return out;
+      }, "bool array (vocabulary_size,): the tokens that may come next.")
+      .def_property_readonly("finished", &CompactGrammar::finished)
+      .def_property_readonly("faces", &CompactGrammar::faces, "complete faces so far")
+      .def_property_readonly("subsequences", &CompactGrammar::subsequences)
+      .def_property_readonly("vocabulary_size", &CompactGrammar::vocabulary_size);
 
   py::class_<PatchGrammar>(m, "PatchGrammar", "BPT's or DeepMesh's grammar as a state machine (SPEC-NOTES).")
       .def(py::init([](const std::string& tokenizer, bool expect_bos) {

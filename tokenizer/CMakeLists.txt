@@ -8,6 +8,8 @@ add_library(edgebench_tokenizer
   src/patch_prepare.cpp
   src/patch_encode.cpp
   src/patch_grammar.cpp
+  src/compact_encode.cpp
+  src/compact_grammar.cpp
   src/grammar.cpp
   src/tokenizer.cpp
   src/triangle_set.cpp

@@ -21,11 +21,11 @@ import tarfile
 import numpy as np
 
 from ._core import __version__
-from ._core import (B, BOS, COORD0, EOS, N, P, PAD, VOCABULARY_SIZE, Grammar, PatchGrammar, batch_allowed, chamfer, detokenize,
+from ._core import (B, BOS, COORD0, EOS, N, P, PAD, VOCABULARY_SIZE, CompactGrammar, Grammar, PatchGrammar, batch_allowed, chamfer, detokenize,
                     face_count_bucket, face_count_bucket_range, load_mesh, sample_points, set_metrics, stats, tokenize,
                     validate)
 
-__all__ = ["__version__", "B", "BOS", "COORD0", "EOS", "N", "P", "PAD", "VOCABULARY_SIZE", "Grammar", "PatchGrammar", "batch_allowed", "chamfer",
+__all__ = ["__version__", "B", "BOS", "COORD0", "EOS", "N", "P", "PAD", "VOCABULARY_SIZE", "CompactGrammar", "Grammar", "PatchGrammar", "batch_allowed", "chamfer",
            "detokenize", "face_count_bucket", "face_count_bucket_range", "load_mesh", "sample_points", "set_metrics", "stats", "tokenize", "validate", "EdgeRunnerLogitsProcessor",
            "read_shards"]
 

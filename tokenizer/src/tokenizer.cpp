@@ -1,12 +1,14 @@
 // The tokenizer table (what each tokenizer is, said once) and the one entry point over all of them.
 #include "edgebench/tokenizer/tokenizer.h"
 
+#include "edgebench/core/similarity.h"
+
 #include <array>
 
 namespace edgebench {
 namespace {
 
-constexpr std::array<TokenizerInfo, 7> kTable{{
+constexpr std::array<TokenizerInfo, 8> kTable{{
     {TokenizerKind::Amt, "amt", kAmtBins, false, "MeshAnythingV2's adjacent mesh tokenization (AMT)",
      "own preparation (normalize by the longest side, 128 bins, faces sorted), then strips of adjacent faces; O(F log F)",
      "strips; separator B", "coordinates 0..127, separator 128", 1.0},
@@ -29,6 +31,10 @@ constexpr std::array<TokenizerInfo, 7> kTable{{
     {TokenizerKind::DeepMesh, "deepmesh", 512, false, "token-identical with DeepMesh's public serialization (zhaorw02/DeepMesh)",
      "BPT's preparation and patches at 512 bins, each vertex a patch (4^3), block (8^3) and offset (16^3) code, repeated leading levels left out; O(V + F log F)",
      "fans around each patch's centre", "DeepMesh's codes: id - 6 (patches 0..63, blocks 64..575, offsets 576..4671, patch starts 4672..4735)", 0.95},
+    {TokenizerKind::EdgeRunnerCompact, "edgerunner-compact", 128, true,
+     "EdgeRunner's walk with BPT-style coordinates: about 1.3 tokens a face at 128 bins",
+     "the edgerunner walk at 128 bins (SPEC 1 quantization); each vertex one token (N/P fused with its parallelogram residual within 8 bins) where it can, else its offset in the current 16^3 block, else block and offset; O(V + F log F)",
+     "EdgeRunner's faces from the compact grammar's state", "none", 0.95},
 }};
 
 }  // namespace
@@ -94,7 +100,12 @@ QuantizedMesh own_input(TokenizerKind kind, const Mesh& welded) {
 }  // namespace
 
 QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh) {
-  return prepares_own_input(kind) ? own_input(kind, mesh.welded) : mesh.quantized;
+  if (prepares_own_input(kind)) return own_input(kind, mesh.welded);
+  const int bins = tokenizer_info(kind).fixed_bins;
+  if (bins == 0 || bins == mesh.quantized.bins) return mesh.quantized;
+  Mesh normalized = mesh.welded;  // the same normalization, quantized to the tokenizer's bins
+  apply_map(mesh.normalization, normalized.positions, 3);
+  return quantize_mesh(normalized, bins);
 }
 
 MeshEncoder::MeshEncoder(TokenizerKind kind)
@@ -112,6 +123,7 @@ size_t MeshEncoder::encode(const QuantizedMesh& input, Tokens& out) {
     case TokenizerKind::Naive: return naive_encode(input, out), input.face_count();
     case TokenizerKind::Bpt:
     case TokenizerKind::DeepMesh: return patch_encode(*patch_code_of(kind_), input, out);
+    case TokenizerKind::EdgeRunnerCompact: return compact_.encode(input, out);
   }
   return 0;
 }
@@ -138,7 +150,9 @@ TokenizedMesh MeshEncoder::tokenize(const QuantizedMesh& input) {
 TokenizedMesh encode_mesh(TokenizerKind kind, const QuantizedMesh& input) { return MeshEncoder(kind).tokenize(input); }
 
 TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh) {
-  return prepares_own_input(kind) ? encode_mesh(kind, own_input(kind, mesh.welded)) : encode_mesh(kind, mesh.quantized);
+  if (prepares_own_input(kind) || (tokenizer_info(kind).fixed_bins && tokenizer_info(kind).fixed_bins != mesh.quantized.bins))
+    return encode_mesh(kind, tokenizer_input(kind, mesh));
+  return encode_mesh(kind, mesh.quantized);
 }
 
 DecodeResult detokenize(TokenizerKind kind, std::span<const int32_t> tokens, int bins) {
@@ -147,6 +161,7 @@ DecodeResult detokenize(TokenizerKind kind, std::span<const int32_t> tokens, int
     case TokenizerKind::Naive: return naive_decode(tokens, bins);
     case TokenizerKind::Bpt:
     case TokenizerKind::DeepMesh: return patch_decode(*patch_code_of(kind), tokens);
+    case TokenizerKind::EdgeRunnerCompact: return compact_decode(tokens);
     default: return decode_edgerunner(tokens, bins);
   }
 }

@@ -110,6 +110,44 @@ class PatchGrammar {
   std::array<int32_t, 3> codes_{}, previous_{}, centre_{};
 };
 
+// edgerunner-compact's grammar (SPEC-NOTES "edgerunner-compact") over model ids: sub-sequences
+// S b o ((B b)? o){2} then steps, each a residual id, a step-offset id, or a step-block id and
+// an offset; EOS between faces. It keeps the decoder's state (the current face, the current
+// block), so it refuses a vertex not written in its cheapest form, a face with two equal
+// corners and a residual leaving the bins: exactly the sequences the encoder writes. O(1) a
+// token; allowed_mask O(vocabulary) (22,534 ids).
+class CompactGrammar {
+ public:
+  explicit CompactGrammar(bool expect_bos = true);
+  void reset();
+  bool is_allowed(int32_t token) const { return reject_reason(token).empty(); }
+  bool step(int32_t token);  // advances when allowed, else returns false and keeps the state
+  std::string reject_reason(int32_t token) const;  // empty when allowed
+  void allowed_mask(std::span<uint8_t> mask) const;
+  int vocabulary_size() const;
+  bool at_boundary() const { return state_ == State::Between && first_face_ == 0; }
+  bool finished() const { return state_ == State::Done; }
+  size_t faces() const { return faces_; }
+  size_t subsequences() const { return subsequences_; }
+  // After a step that completed a face: true, and its corners (bins) in decoded winding.
+  bool face_ready() const { return face_ready_; }
+  const std::array<std::array<int32_t, 3>, 3>& last_face() const { return last_face_; }
+
+ private:
+  enum class State : uint8_t { ExpectBos, Between, OffsetDue, Done };
+  enum class Form : uint8_t { Residual, Offset, Block };
+  std::string step_vertex_reason(int control, const std::array<int32_t, 3>& w, Form form) const;
+  bool expect_bos_;
+  State state_ = State::Between;
+  bool in_subsequence_ = false, face_ready_ = false;
+  int first_face_ = 0;  // vertices of a sub-sequence's first face read so far (0 once it is whole)
+  int control_ = -1;    // the pending step's control (0 N, 1 P) while its offset is due
+  int32_t pending_block_ = -1, block_ = -1;
+  size_t faces_ = 0, subsequences_ = 0;
+  std::array<std::array<int32_t, 3>, 3> corners_{}, last_face_{};  // the current face (v0, v1, v2)
+};
+ValidationResult validate_compact_sequence(std::span<const int32_t> tokens, bool require_bos_eos = false);
+
 // validate_sequence for BPT and DeepMesh: the grammar above over a whole sequence.
 ValidationResult validate_patch_sequence(const PatchCode& code, std::span<const int32_t> tokens, bool require_bos_eos = false);
 

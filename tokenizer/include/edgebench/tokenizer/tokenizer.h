@@ -16,7 +16,7 @@
 
 namespace edgebench {
 
-enum class TokenizerKind { EdgeRunner, Meto, Amt, Naive, EdgeRunnerOpt, Bpt, DeepMesh };
+enum class TokenizerKind { EdgeRunner, Meto, Amt, Naive, EdgeRunnerOpt, Bpt, DeepMesh, EdgeRunnerCompact };
 
 struct TokenizerInfo {
   TokenizerKind kind;
@@ -140,6 +140,20 @@ class OptimizedEncoder {
   size_t flipped_ = 0;
 };
 
+// edgerunner-compact (SPEC-NOTES "edgerunner-compact"): the edgerunner walk (winding kept),
+// each vertex re-coded at 128 bins as one token where the parallelogram rule predicts it within
+// 8 bins (the step's N/P fused in), else its offset in the current block, else block and offset.
+// Cost: the walk's, plus one pass over its tokens. Returns the number of sub-sequences.
+class CompactEncoder {
+ public:
+  CompactEncoder();
+  size_t encode(const QuantizedMesh& mesh, Tokens& out);  // mesh.bins must be 128
+
+ private:
+  HalfEdgeEncoder walk_;
+  Tokens walk_tokens_;
+};
+
 // --- decoding --------------------------------------------------------------------------------
 
 struct DecodeError {
@@ -222,6 +236,9 @@ size_t patch_encode(const PatchCode& code, const QuantizedMesh& mesh, Tokens& ou
 // Their deserialize: every patch a fan around its centre; vertices merged. Stops at the first
 // token PatchGrammar refuses (error set), keeping what decoded before. Cost: O(tokens).
 DecodeResult patch_decode(const PatchCode& code, std::span<const int32_t> tokens);
+// edgerunner-compact's decoder: EdgeRunner's faces from CompactGrammar's state; vertices merged.
+// Stops at the first token the grammar refuses, keeping what decoded before. Cost: O(tokens).
+DecodeResult compact_decode(std::span<const int32_t> tokens);
 // The code of a patch tokenizer (bpt, deepmesh), or nullptr.
 const PatchCode* patch_code_of(TokenizerKind kind);
 
@@ -260,6 +277,7 @@ class MeshEncoder {
   TokenizerKind kind_;
   HalfEdgeEncoder half_edge_;
   OptimizedEncoder optimized_;
+  CompactEncoder compact_;
 };
 
 // MeshEncoder(kind).tokenize(input).
