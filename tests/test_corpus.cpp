@@ -13,6 +13,7 @@
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/similarity.h"
 #include "edgebench/metrics/tokenizer_stats.h"
+#include "edgebench/tokenizer/grammar.h"
 
 namespace edgebench {
 namespace {
@@ -94,6 +95,39 @@ void expect_edgerunner_opt_bound(const Corpus& corpus) {
 TEST_F(DevelopmentCorpus, EdgeRunnerOptNeedsFewerSubsequencesThanMetoAndFewerTokensThanAmt) {
   expect_edgerunner_opt_bound(corpus());
 }
+
+// Issue 32's claims on real meshes: edgerunner-compact needs fewer tokens a face than BPT
+// (pooled), at most 20% of 9 F, round-trips every mesh with every face's winding, and every
+// sequence of edgerunner-compact, bpt and deepmesh is accepted by its own grammar.
+void expect_compact_below_bpt(const Corpus& corpus) {
+  const StatsOptions once{.min_timing_seconds = 0};
+  const TokenizerStats compact = measure_tokenizer(TokenizerKind::EdgeRunnerCompact, corpus, once);
+  const TokenizerStats bpt = measure_tokenizer(TokenizerKind::Bpt, corpus, once);
+  const double compact_per_face = double(compact.tokens_total) / double(compact.faces_total);
+  const double bpt_per_face = double(bpt.tokens_total) / double(bpt.faces_total);
+  EXPECT_LT(compact_per_face, bpt_per_face);
+  EXPECT_LE(compact.compression_ratio_total, 0.20);
+  EXPECT_EQ(compact.roundtrip_exact_rate, 1.0) << ::testing::PrintToString(compact.roundtrip_failures);
+  ASSERT_TRUE(compact.orientation_preserved_rate);
+  EXPECT_EQ(*compact.orientation_preserved_rate, 1.0);
+  for (TokenizerKind k : {TokenizerKind::EdgeRunnerCompact, TokenizerKind::Bpt, TokenizerKind::DeepMesh}) {
+    MeshEncoder encoder(k);
+    Tokens t;
+    for (const CorpusMesh& m : corpus.meshes) {
+      const QuantizedMesh input = tokenizer_input(k, m.mesh);
+      if (input.face_count() == 0) continue;
+      encoder.encode(input, t);
+      const ValidationResult v = k == TokenizerKind::EdgeRunnerCompact ? validate_compact_sequence(t)
+                                                                       : validate_patch_sequence(*patch_code_of(k), t);
+      ASSERT_TRUE(v.valid) << tokenizer_name(k) << " " << m.path << ": " << v.reason << " at " << v.error_index;
+      ASSERT_EQ(v.faces, input.face_count()) << tokenizer_name(k) << " " << m.path;
+    }
+  }
+  std::printf("%zu meshes: edgerunner-compact %.3f tokens a face (pooled ratio %.4f), bpt %.3f (%.4f)\n", corpus.meshes.size(),
+              compact_per_face, compact.compression_ratio_total, bpt_per_face, bpt.compression_ratio_total);
+}
+
+TEST_F(DevelopmentCorpus, EdgeRunnerCompactNeedsFewerTokensThanBptAndKeepsEveryWinding) { expect_compact_below_bpt(corpus()); }
 
 // The same on the other corpora (docs/CORPUS2.md: scripts/fetch-corpus.sh --second, --third),
 // loaded in helper processes (their files include some that crash assimp). Skipped when absent;
@@ -248,6 +282,10 @@ void on_other_corpora(Check check) {
 }
 
 TEST(OtherCorpora, EdgeRunnerOptNeedsFewerSubsequencesThanMeto) { on_other_corpora([](const Corpus& c, const std::string&) { expect_edgerunner_opt_bound(c); }); }
+
+TEST(OtherCorpora, EdgeRunnerCompactNeedsFewerTokensThanBptAndKeepsEveryWinding) {
+  on_other_corpora([](const Corpus& c, const std::string&) { expect_compact_below_bpt(c); });
+}
 
 TEST(OtherCorpora, OrientOutwardLeavesNoClosedComponentInsideOut) { on_other_corpora([](const Corpus& c, const std::string&) { expect_outward_orientation(c); }); }
 

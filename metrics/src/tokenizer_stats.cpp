@@ -10,7 +10,7 @@ TokenizerStats measure_tokenizer(TokenizerKind kind, const Corpus& corpus, const
   s.kind = kind;
   std::vector<QuantizedMesh> own_inputs;
   std::vector<const QuantizedMesh*> inputs;
-  if (prepares_own_input(kind)) {
+  if (tokenizer_info(kind).fixed_bins != 0) {  // their own preparation, or the mesh at their bins
     for (const auto& m : corpus.meshes) own_inputs.push_back(tokenizer_input(kind, m.mesh));
     for (const auto& m : own_inputs) inputs.push_back(&m);
   } else {
