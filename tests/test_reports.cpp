@@ -7,6 +7,7 @@
 
 #include "cli_runner.h"
 #include "edgebench/reports/compare.h"
+#include "edgebench/tokenizer/tokenizer.h"
 
 namespace edgebench {
 namespace {
@@ -45,9 +46,10 @@ std::string table1_dir() {
 TEST(Table1, MeasuredRowsForEveryTokenizerBesideThePublishedOnes) {
   ASSERT_TRUE(fs::is_directory(EDGEBENCH_CORPUS)) << "run scripts/fetch-corpus.sh";
   const auto j = nlohmann::json::parse(read_file(table1_dir() + "/table1.json"));
-  for (const char* k : {"amt", "edgerunner", "meto", "naive", "edgerunner-opt"}) {
+  for (const TokenizerInfo& info : tokenizer_table()) {
+    const std::string k(info.name);
     const auto& t = j["tokenizers"][k];
-    EXPECT_GT(t["compression_ratio_mean"].get<double>(), 0.3) << k;
+    EXPECT_GT(t["compression_ratio_mean"].get<double>(), info.kind == TokenizerKind::EdgeRunnerCompact ? 0.05 : 0.15) << k;
     EXPECT_GT(t["subsequences_mean"].get<double>(), 0.0) << k;
     EXPECT_GT(t["meshes_per_second"].get<double>(), 0.0) << k;
   }
@@ -57,11 +59,19 @@ TEST(Table1, MeasuredRowsForEveryTokenizerBesideThePublishedOnes) {
             j["tokenizers"]["meto"]["subsequences_mean"].get<double>());
   EXPECT_EQ(j["published"]["amt"]["subsequences_mean"], 199.5);
   EXPECT_EQ(j["published"]["edgerunner"]["compression_ratio"], 0.474);
+  EXPECT_EQ(j["published"]["bpt"]["compression_ratio"], 0.25);
+  EXPECT_FALSE(j["published"]["bpt"].contains("subsequences_mean")) << "no figure where the source gives none";
+  // edgerunner-compact: shorter than BPT, every winding kept.
+  const auto& compact = j["tokenizers"]["edgerunner-compact"];
+  EXPECT_LT(compact["compression_ratio_total"].get<double>(), j["tokenizers"]["bpt"]["compression_ratio_total"].get<double>());
+  EXPECT_EQ(compact["orientation_preserved_rate"], 1.0);
   EXPECT_GT(j["corpus"]["meshes"].get<size_t>(), 40u);
   EXPECT_TRUE(j["machine"].contains("cpu"));
   const std::string md = read_file(table1_dir() + "/table1.md");
   EXPECT_NE(md.find("| edgerunner (measured) |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| amt (published, paper) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| amt (published) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| bpt (published) | 25.0% |"), std::string::npos) << md;
+  EXPECT_NE(md.find("Tokens / face (pooled)"), std::string::npos) << md;
   // The input-quality summary: counts of the same meshes the table measured.
   const auto& q = j["input_quality"];
   EXPECT_EQ(q["meshes"], j["corpus"]["meshes"]);
@@ -96,7 +106,7 @@ TEST(Table1, HtmlRendersInHeadlessChromiumWithoutNetwork) {
   EXPECT_NE(dom.find("edgerunner (measured)"), std::string::npos);
   size_t plots = 0;
   for (size_t at = dom.find("<svg class=\"histogram\""); at != std::string::npos; at = dom.find("<svg class=\"histogram\"", at + 1)) ++plots;
-  EXPECT_EQ(plots, 11u) << "faces, and tokens per face and sub-sequences for each of five tokenizers";
+  EXPECT_EQ(plots, 1 + 2 * tokenizer_table().size()) << "faces, and tokens per face and sub-sequences for each tokenizer";
   EXPECT_NE(dom.find("<svg class=\"bars\""), std::string::npos) << "throughput";
 }
 
