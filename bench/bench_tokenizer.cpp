@@ -4,7 +4,9 @@
 // Run: build/bin/bench_tokenizer [--benchmark_filter=...]   (EDGEBENCH_CORPUS overrides the corpus)
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <cstdlib>
 #include <filesystem>
 
@@ -189,6 +191,74 @@ void BM_SurfaceHausdorffCorpus(benchmark::State& state) {
   set_rates(state, corpus().meshes.size(), corpus_faces());
 }
 
+
+// The tokenizers with inputs of their own (AMT, BPT, DeepMesh) or fixed bins (edgerunner-compact:
+// 128), on those inputs, and the edgerunner walk on the same 128-bin meshes compact walks.
+const std::vector<QuantizedMesh>& inputs_of(TokenizerKind kind) {
+  static std::map<TokenizerKind, std::vector<QuantizedMesh>> cache;
+  auto [it, fresh] = cache.try_emplace(kind);
+  if (fresh)
+    for (const auto& m : corpus().meshes) it->second.push_back(tokenizer_input(kind, m.mesh));
+  return it->second;
+}
+
+template <typename Encode>
+void encode_inputs(benchmark::State& state, TokenizerKind kind, Encode encode) {
+  if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
+  const auto& meshes = inputs_of(kind);
+  size_t faces = 0;
+  for (const auto& m : meshes) faces += m.face_count();
+  Tokens tokens;
+  for (auto _ : state)
+    for (const auto& m : meshes) {
+      encode(m, tokens);
+      benchmark::DoNotOptimize(tokens.data());
+    }
+  set_rates(state, meshes.size(), faces);
+}
+
+void BM_EdgeRunnerEncodeCorpusAt128(benchmark::State& state) {
+  HalfEdgeEncoder e;
+  encode_inputs(state, TokenizerKind::EdgeRunnerCompact, [&](const QuantizedMesh& m, Tokens& t) { e.encode(m, t); });
+}
+void BM_CompactEncodeCorpus(benchmark::State& state) {
+  CompactEncoder e;
+  encode_inputs(state, TokenizerKind::EdgeRunnerCompact, [&](const QuantizedMesh& m, Tokens& t) { e.encode(m, t); });
+}
+void BM_BptEncodeCorpus(benchmark::State& state) {
+  encode_inputs(state, TokenizerKind::Bpt, [](const QuantizedMesh& m, Tokens& t) { patch_encode(bpt_code(), m, t); });
+}
+void BM_DeepMeshEncodeCorpus(benchmark::State& state) {
+  encode_inputs(state, TokenizerKind::DeepMesh, [](const QuantizedMesh& m, Tokens& t) { patch_encode(deepmesh_code(), m, t); });
+}
+
+void BM_CompactDecodeCorpus(benchmark::State& state) {
+  if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
+  CompactEncoder encoder;
+  const auto& meshes = inputs_of(TokenizerKind::EdgeRunnerCompact);
+  std::vector<Tokens> sequences(meshes.size());
+  size_t faces = 0;
+  for (size_t i = 0; i < meshes.size(); ++i) encoder.encode(meshes[i], sequences[i]), faces += meshes[i].face_count();
+  for (auto _ : state)
+    for (const auto& t : sequences) {
+      DecodeResult d = compact_decode(t);
+      benchmark::DoNotOptimize(d.mesh.faces.data());
+    }
+  set_rates(state, sequences.size(), faces);
+}
+
+// CPU time of one pass over the corpus a repetition; median, min and max over 11.
+void eleven_passes(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->Iterations(1)->Repetitions(11)->ReportAggregatesOnly(true);
+  b->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
+  b->ComputeStatistics("max", [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); });
+}
+
+BENCHMARK(BM_EdgeRunnerEncodeCorpusAt128)->Apply(eleven_passes);
+BENCHMARK(BM_CompactEncodeCorpus)->Apply(eleven_passes);
+BENCHMARK(BM_BptEncodeCorpus)->Apply(eleven_passes);
+BENCHMARK(BM_DeepMeshEncodeCorpus)->Apply(eleven_passes);
+BENCHMARK(BM_CompactDecodeCorpus)->Apply(eleven_passes);
 BENCHMARK(BM_OutsideVisibilityCorpus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OrientCorpus)->Arg(int(OrientMode::Keep))->Arg(int(OrientMode::Outward))->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SurfaceHausdorffCorpus)->Unit(benchmark::kMillisecond);

@@ -28,27 +28,25 @@ constexpr int32_t kVocabularySize = kStepBlock + 2 * kBlocks;  // 22,534
 
 using Vertex = std::array<int32_t, 3>;
 
-inline int32_t block_of(const Vertex& v) { return ((v[0] / kSide) * (kBins / kSide) + v[1] / kSide) * (kBins / kSide) + v[2] / kSide; }
-inline int32_t offset_of(const Vertex& v) { return ((v[0] % kSide) * kSide + v[1] % kSide) * kSide + v[2] % kSide; }
+// Coordinates are 0..127 wherever these are called on them (the grammar checks a residual's
+// result first), so shifts and masks stand for the divisions.
+inline int32_t block_of(const Vertex& v) { return (v[0] >> 4) << 6 | (v[1] >> 4) << 3 | v[2] >> 4; }
+inline int32_t offset_of(const Vertex& v) { return (v[0] & 15) << 8 | (v[1] & 15) << 4 | (v[2] & 15); }
 inline Vertex vertex_at(int32_t block, int32_t offset) {
-  const int32_t n = kBins / kSide;
-  return {(block / (n * n)) * kSide + offset / (kSide * kSide), ((block / n) % n) * kSide + (offset / kSide) % kSide,
-          (block % n) * kSide + offset % kSide};
+  return {(block >> 6) << 4 | offset >> 8, ((block >> 3) & 7) << 4 | ((offset >> 4) & 15), (block & 7) << 4 | (offset & 15)};
 }
 // The residual cell of w - predicted, or -1 when an axis falls outside [-8, 7].
 inline int32_t residual_of(const Vertex& w, const Vertex& predicted) {
-  int32_t cell = 0;
-  for (int a = 0; a < 3; ++a) {
-    const int32_t r = w[a] - predicted[a] - kResidualMin;
-    if (r < 0 || r >= kSide) return -1;
-    cell = cell * kSide + r;
-  }
-  return cell;
+  const uint32_t r0 = uint32_t(w[0] - predicted[0] - kResidualMin), r1 = uint32_t(w[1] - predicted[1] - kResidualMin),
+                 r2 = uint32_t(w[2] - predicted[2] - kResidualMin);
+  if ((r0 | r1 | r2) >= uint32_t(kSide)) return -1;
+  return int32_t(r0 << 8 | r1 << 4 | r2);
 }
 inline Vertex apply_residual(const Vertex& predicted, int32_t cell) {
-  return {predicted[0] + cell / (kSide * kSide) + kResidualMin, predicted[1] + (cell / kSide) % kSide + kResidualMin,
-          predicted[2] + cell % kSide + kResidualMin};
+  return {predicted[0] + (cell >> 8) + kResidualMin, predicted[1] + ((cell >> 4) & 15) + kResidualMin,
+          predicted[2] + (cell & 15) + kResidualMin};
 }
+static_assert(kBins == 128 && kSide == 16, "the shifts above assume 8 blocks of 16 bins per axis");
 
 // The decoder's current face as EdgeRunner's decoder keeps it (SPEC 3): v0 the newest corner.
 // Step N builds (w, v0, v2) across edge v0 v2, P builds (w, v1, v0) across v1 v0; the

@@ -1,30 +1,16 @@
 // The half-edge traversal behind the edgerunner and meto tokenizers (SPEC 3): one engine, the
 // policy decides twins, flips, the face order, the start edge and the S-case branch order.
-// Phases: build_twins -> order_faces -> Walk::run (sub-sequence by sub-sequence).
+// Phases: build_twins -> order_faces (here) -> Walk::run (halfedge_walk.h, sub-sequence by sub-sequence).
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <utility>
 
-#include "halfedge_mesh.h"
+#include "halfedge_walk.h"
 
 namespace edgebench {
 namespace {
 using namespace detail;
-
-// Half-edge view honouring per-face flips (only the meto policy ever flips a face). A corner
-// table: opposite(h) is the corner of h's face that h does not touch (what meto calls the
-// half-edge's vertex `v`), start and end are h's own endpoints.
-struct HalfEdges {
-  const uint32_t* tri;
-  const uint8_t* flipped;
-
-  uint32_t opposite(uint32_t h) const { return tri[h]; }
-  uint32_t start(uint32_t h) const { return tri[flipped[face_of(h)] ? prev_of(h) : next_of(h)]; }
-  uint32_t end(uint32_t h) const { return tri[flipped[face_of(h)] ? next_of(h) : prev_of(h)]; }
-  uint32_t next(uint32_t h) const { return flipped[face_of(h)] ? prev_of(h) : next_of(h); }
-  uint32_t prev(uint32_t h) const { return flipped[face_of(h)] ? next_of(h) : prev_of(h); }
-};
 
 // Face centroid key in meto's order (y, then z, then x), on coordinate sums of `bits` bits
 // each: the sums order exactly as meto's float centroids do, since every sum is an integer
@@ -67,9 +53,6 @@ uint32_t meto_first_halfedge(const QuantizedMesh& m, const int32_t* twin, uint32
   return h[0];
 }
 
-uint32_t start_halfedge(StartEdge rule, const QuantizedMesh& m, const int32_t* twin, uint32_t f) {
-  return rule == StartEdge::MetoBorderFirst ? meto_first_halfedge(m, twin, f) : 3 * f;
-}
 
 // s.component[f] = edge-connected component of f (across twins), numbered in the order of
 // s.keyed. Returns the number of components. O(F).
@@ -185,157 +168,37 @@ void order_faces(FaceOrder rule, const QuantizedMesh& mesh, const int32_t* twin,
   order_by_component(s.components, s);
 }
 
-// One traversal over the whole mesh: emits the tokens and records flips, face by face.
-class Walk {
+// EdgeRunner's tokens (SPEC 3): B and the first face's corners, then N or P and each next corner.
+class TokenSink {
  public:
-  Walk(const QuantizedMesh& mesh, const TraversalPolicy& policy, TraversalScratch& s, Tokens& out)
-      : mesh_(mesh), policy_(policy), s_(s), out_(out), twin_(s.twin.data()), step_limit_(6 * mesh.face_count() + 16) {
-    s.flipped.assign(mesh.face_count(), 0);
-    s.face_visited.assign(mesh.face_count(), 0);
-    s.vertex_visited.assign(mesh.vertex_count(), 0);
-    he_ = HalfEdges{mesh.faces.data(), s.flipped.data()};
+  TokenSink(const QuantizedMesh& mesh, Tokens& out) : coords_(mesh.coords.data()), out_(out) {
+    out.reserve(mesh.face_count() * 5 + 16);
+  }
+  void begin(uint32_t v0, uint32_t v1, uint32_t v2) {
+    out_.push_back(token::kB);
+    vertex(v0), vertex(v1), vertex(v2);
+  }
+  void step(bool n, uint32_t w) {
+    out_.push_back(n ? token::kN : token::kP);
+    vertex(w);
   }
 
-  // Every face, sub-sequences started in s.order. Returns the number of sub-sequences.
-  size_t run();
-
-  bool done(int32_t h) const { return h < 0 || s_.face_visited[face_of(uint32_t(h))]; }
-  int32_t twin(uint32_t h) const { return twin_[h]; }
-  // Whether h's twin lies in a face not visited yet.
-  bool crossable(uint32_t h) const { return !done(twin_[h]); }
-  size_t step_limit() const { return step_limit_; }
-
  private:
-  void emit_vertex(uint32_t v) {
-    const uint16_t* c = &mesh_.coords[3 * size_t(v)];
+  void vertex(uint32_t v) {
+    const uint16_t* c = coords_ + 3 * size_t(v);
     out_.insert(out_.end(), {token::kCoord0 + c[0], token::kCoord0 + c[1], token::kCoord0 + c[2]});
   }
-  void begin_subsequence(uint32_t c) {
-    out_.push_back(token::kB);
-    emit_vertex(he_.opposite(c));
-    emit_vertex(he_.start(c));
-    emit_vertex(he_.end(c));
-    s_.vertex_visited[he_.start(c)] = s_.vertex_visited[he_.end(c)] = 1;
-    ++subsequences_;
-  }
-  void visit_face(uint32_t f) { s_.face_visited[f] = 1; }
-  // Entering c's face across its twin: the face is flipped when it runs the same way as the twin.
-  void enter_face(uint32_t c) {
-    const uint32_t o = uint32_t(twin_[c]);
-    if (he_.start(c) != he_.end(o) || he_.end(c) != he_.start(o)) s_.flipped[face_of(c)] = 1;
-    emit_vertex(he_.opposite(c));
-  }
-  bool right_loop_shorter(uint32_t right, uint32_t left) const;
-  // The sub-sequence from start half-edge c, deferred S branches included.
-  void traverse_from(uint32_t c);
-
-  const QuantizedMesh& mesh_;
-  const TraversalPolicy& policy_;
-  TraversalScratch& s_;
+  const uint16_t* coords_;
   Tokens& out_;
-  const int32_t* twin_;
-  size_t step_limit_;
-  HalfEdges he_{};
-  size_t subsequences_ = 0;
 };
-
-// Walks one border loop of the unvisited region, one border edge per advance(), as meto
-// measures loops. Every half-edge it visits lies in an unvisited face, and only visited faces
-// are ever flipped, so it steps with the plain next/previous.
-class LoopWalker {
- public:
-  LoopWalker(const Walk& walk, uint32_t start, bool forward) : w_(walk), start_(start), cur_(start), forward_(forward) {}
-  bool closed() const { return closed_; }
-  bool at(uint32_t h) const { return cur_ == h; }
-  void advance() {
-    cur_ = step(cur_);
-    while (w_.crossable(cur_)) {
-      cur_ = step(uint32_t(w_.twin(cur_)));
-      if (++steps_ > w_.step_limit()) throw std::logic_error("meto loop walk did not close: twins are not symmetric");
-    }
-    closed_ = cur_ == start_;
-  }
-
- private:
-  uint32_t step(uint32_t h) const { return forward_ ? next_of(h) : prev_of(h); }
-  const Walk& w_;
-  uint32_t start_, cur_;
-  bool forward_;
-  bool closed_ = false;
-  size_t steps_ = 0;
-};
-
-// meto's S rule: whether the border loop through `right`, walked forward, is shorter than the
-// one through `left`, walked backward (equal: not shorter). meto walks both loops whole; three
-// walks in step give the same answer, because every loop is a cycle, whatever the winding:
-// - A forward walk moves from half-edge y (in an unvisited face) to next(twin(y)) when y's twin
-//   lies in an unvisited face, else to next(y). Twins are symmetric (build_twins pairs two
-//   half-edges with each other), so two half-edges never move to the same one: next(twin(y)) =
-//   next(z) would make z = twin(y) a half-edge whose twin y is unvisited, which z is not. A
-//   one-to-one map of the finite half-edges of unvisited faces cycles back to where it began:
-//   every loop closes within 3F steps (more is a bug: the walker throws).
-// - Walking backward retraces the same moves in reverse, so the backward loop through left is
-//   its forward cycle the other way round, with the same length.
-// So right's cycle walked both ways meets left after the shorter way between them, if they
-// share a cycle (equal lengths); otherwise the first walk to close is on the shorter cycle.
-// Cost: three times the shorter of the way between the starts and the shorter loop; meto's is
-// the sum of both loops.
-bool Walk::right_loop_shorter(uint32_t right, uint32_t left) const {
-  LoopWalker r(*this, right, true), r_back(*this, right, false), l(*this, left, false);
-  for (;;) {
-    r.advance();
-    r_back.advance();
-    l.advance();
-    if (r.at(left) || r_back.at(left)) return false;
-    if (r.closed() || l.closed()) return !l.closed();
-  }
-}
-
-void Walk::traverse_from(uint32_t c) {
-  uint8_t* face_done = s_.face_visited.data();
-  uint8_t* vertex_done = s_.vertex_visited.data();
-  begin_subsequence(c);
-  bool first = true;
-  for (;;) {
-    visit_face(face_of(c));
-    if (!first) enter_face(c);
-    first = false;
-    const int32_t right = twin_[he_.next(c)], left = twin_[he_.prev(c)];
-    bool go_n;
-    if (!vertex_done[he_.opposite(c)] && right >= 0) {  // C: the corner is new (its right face always exists)
-      vertex_done[he_.opposite(c)] = 1;
-      go_n = true;
-    } else if (done(left) && done(right)) {  // E: resume the latest deferred branch, if any
-      while (!s_.stack.empty() && face_done[face_of(uint32_t(s_.stack.back()))]) s_.stack.pop_back();
-      if (s_.stack.empty()) return;
-      c = uint32_t(s_.stack.back());
-      s_.stack.pop_back();
-      begin_subsequence(c);
-      first = true;
-      continue;
-    } else if (done(left) || done(right)) {  // L or R: one way on
-      go_n = done(left);
-    } else {  // S: continue on one side, start the other later as a new sub-sequence
-      go_n = !policy_.shorter_loop_first || right_loop_shorter(uint32_t(right), uint32_t(left));
-      s_.stack.push_back(go_n ? left : right);
-    }
-    out_.push_back(go_n ? token::kN : token::kP);
-    c = uint32_t(go_n ? right : left);
-  }
-}
-
-size_t Walk::run() {
-  const uint32_t F = uint32_t(mesh_.face_count());
-  for (uint32_t h = 0; h < 3 * F; ++h)  // border vertices count as visited (SPEC 3)
-    if (twin_[h] < 0) s_.vertex_visited[he_.start(h)] = s_.vertex_visited[he_.end(h)] = 1;
-  out_.reserve(size_t(F) * 5 + 16);
-  s_.stack.clear();
-  for (uint32_t f : s_.order)
-    if (!s_.face_visited[f]) traverse_from(start_halfedge(policy_.start_edge, mesh_, twin_, f));
-  return subsequences_;
-}
 
 }  // namespace
+
+namespace detail {
+uint32_t start_halfedge(StartEdge rule, const QuantizedMesh& m, const int32_t* twin, uint32_t f) {
+  return rule == StartEdge::MetoBorderFirst ? meto_first_halfedge(m, twin, f) : 3 * f;
+}
+}  // namespace detail
 
 HalfEdgeEncoder::HalfEdgeEncoder(TraversalPolicy policy)
     : policy_(policy), scratch_(std::make_unique<detail::TraversalScratch>()) {}
@@ -347,15 +210,20 @@ size_t HalfEdgeEncoder::flipped_faces() const {
   return size_t(std::count(scratch_->flipped.begin(), scratch_->flipped.end(), uint8_t(1)));
 }
 
-size_t HalfEdgeEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
+bool HalfEdgeEncoder::prepare_walk(const QuantizedMesh& mesh) {
   detail::check_tokenizer_input(mesh);
-  out.clear();
   TraversalScratch& s = *scratch_;
   s.flipped.clear();
-  if (mesh.face_count() == 0) return 0;
+  if (mesh.face_count() == 0) return false;
   build_twins(mesh.faces, mesh.vertex_count(), policy_.twins, s.twin, s.edges);
   order_faces(policy_.face_order, mesh, s.twin.data(), s);
-  return Walk(mesh, policy_, s, out).run();
+  return true;
+}
+
+size_t HalfEdgeEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
+  out.clear();
+  TokenSink sink(mesh, out);
+  return walk(mesh, sink);
 }
 
 }  // namespace edgebench

@@ -93,10 +93,16 @@ class HalfEdgeEncoder {
   HalfEdgeEncoder& operator=(HalfEdgeEncoder&&) noexcept;
   // Appends nothing else: `out` is cleared first. Returns the number of sub-sequences.
   size_t encode(const QuantizedMesh& mesh, Tokens& out);
+  // The same walk, its faces reported to `sink` instead of written as tokens (the tokens of
+  // another coding: edgerunner-compact). Defined in the library's src/halfedge_walk.h, which
+  // says what a sink is. Returns the number of sub-sequences.
+  template <class Sink>
+  size_t walk(const QuantizedMesh& mesh, Sink& sink);
   // Faces the last encode flipped to pair them (only TwinRule::FirstTwoAnyWinding flips).
   size_t flipped_faces() const;
 
  private:
+  bool prepare_walk(const QuantizedMesh& mesh);  // checks, twins, face order; false without faces
   TraversalPolicy policy_;
   std::unique_ptr<detail::TraversalScratch> scratch_;
 };
@@ -151,7 +157,6 @@ class CompactEncoder {
 
  private:
   HalfEdgeEncoder walk_;
-  Tokens walk_tokens_;
 };
 
 // --- decoding --------------------------------------------------------------------------------
