@@ -13,7 +13,7 @@ CORPUS=$(scripts/fetch-corpus.sh)
 mkdir -p out
 rm -rf out/prep
 build/bin/edgebench prep --input "$CORPUS" --out out/prep "$@"
-build/bin/edgebench stats --tokenizer amt,edgerunner,meto,naive,edgerunner-opt --input "$CORPUS" --json out/stats.json
+build/bin/edgebench stats --tokenizer amt,edgerunner,meto,naive,edgerunner-opt,bpt,deepmesh,edgerunner-compact --input "$CORPUS" --json out/stats.json
 find "$(cd "$CORPUS" && pwd)" -iname '*.obj' | sort | head -8 > out/render-inputs.txt  # absolute: manifest paths are relative to the manifest
 rm -rf out/render
 build/bin/edgebench render --input out/render-inputs.txt --out out/render --contact-sheet out/render/sheet.png

@@ -21,7 +21,7 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-STATS_TOKENIZERS = "amt,edgerunner,meto,naive,edgerunner-opt"  # as scripts/run.sh
+STATS_TOKENIZERS = "amt,edgerunner,meto,naive,edgerunner-opt,bpt,deepmesh,edgerunner-compact"  # as scripts/run.sh
 
 
 def run(cmd):

@@ -81,14 +81,14 @@ nlohmann::json tokenizer_stats_json(const TokenizerStats& s) {
 std::string format_stats_table(const std::vector<TokenizerStats>& stats) {
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-15s %7s %9s %9s %9s %8s %8s %11s %12s %9s %9s\n", "tokenizer", "meshes",
+  std::snprintf(line, sizeof line, "%-18s %7s %9s %9s %9s %8s %8s %11s %12s %9s %9s\n", "tokenizer", "meshes",
                 "faces", "ratio", "ratio_tot", "sub_seq", "tok/face", "meshes/s", "faces/s", "roundtrip",
                 "oriented");
   out += line;
   for (const auto& s : stats) {
     char orient[32] = "-";
     if (s.orientation_preserved_rate) std::snprintf(orient, sizeof orient, "%.4f", *s.orientation_preserved_rate);
-    std::snprintf(line, sizeof line, "%-15s %7zu %9zu %8.2f%% %8.2f%% %8.2f %8.3f %11.0f %12.0f %9.4f %9s\n",
+    std::snprintf(line, sizeof line, "%-18s %7zu %9zu %8.2f%% %8.2f%% %8.2f %8.3f %11.0f %12.0f %9.4f %9s\n",
                   std::string(tokenizer_name(s.kind)).c_str(), s.meshes, s.faces_total,
                   100 * s.compression_ratio_mean, 100 * s.compression_ratio_total, s.subsequences_mean,
                   s.tokens_per_face_mean, s.meshes_per_second, s.faces_per_second, s.roundtrip_exact_rate, orient);

@@ -65,3 +65,26 @@ def test_grammar_mask_allows_each_next_token_and_refuses_a_corruption(tokenizer)
     assert not result["valid"] and result["error_index"] == 7 and "vocabulary" in result["reason"]
     with pytest.raises(ValueError):
         eb.PatchGrammar("meto")
+
+
+def test_edgerunner_compact_round_trips_with_winding_and_its_grammar():
+    total_tokens = total_faces = 0
+    for row in fixtures():
+        v = np.array(row["vertices"], dtype=np.float32)
+        f = np.array(row["faces"], dtype=np.int32)
+        ids = np.asarray(eb.tokenize(v, f, tokenizer="edgerunner-compact", bos_eos=True))
+        check = eb.validate(ids, require_bos_eos=True, tokenizer="edgerunner-compact")
+        assert check["valid"], (row["name"], check)
+        stats = eb.stats(v, f, tokenizer="edgerunner-compact")
+        assert stats["roundtrip_exact"] and stats["orientation_preserved"], row["name"]
+        total_tokens += stats["tokens"]
+        total_faces += stats["faces"]
+        g = eb.CompactGrammar()
+        assert g.vocabulary_size == 22534
+        for t in ids[:60]:
+            assert g.allowed()[t]
+            assert g.step(int(t))
+        bad = ids.copy()
+        bad[3] = g.vocabulary_size
+        assert eb.validate(bad, tokenizer="edgerunner-compact")["error_index"] == 3
+    assert total_tokens < 2 * total_faces  # a vertex in about one token
