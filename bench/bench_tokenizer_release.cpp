@@ -9,12 +9,14 @@
 // forever on some inconsistently wound meshes; such meshes, and any whose tokens differ from
 // ours, are reported and left out of the timing).
 //
-// Usage: bench_tokenizer_release [CORPUS_DIR] [PASSES]   (default: the development corpus, 7)
+// Usage: bench_tokenizer_release [CORPUS_DIR] [PASSES]   (default: the development corpus, 11)
+// Times are the thread's CPU time per pass over the corpus: median (min - max) over the passes;
+// the ratio is of the medians, and its range pairs each pass's two sides.
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -67,11 +69,15 @@ int check_in_child(const ReleaseInput& in, const eb::Tokens& expected) {
   return 2;
 }
 
+// CPU time of this thread (one thread runs everything), so a loaded machine's waiting is not
+// counted for either side.
 template <typename Fn>
 double seconds(Fn&& fn) {
-  const auto t0 = std::chrono::steady_clock::now();
+  timespec t0{}, t1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
   fn();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+  return double(t1.tv_sec - t0.tv_sec) + 1e-9 * double(t1.tv_nsec - t0.tv_nsec);
 }
 
 double median(std::vector<double> v) {
@@ -83,7 +89,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : EDGEBENCH_CORPUS;
-  const int passes = argc > 2 ? std::max(1, std::atoi(argv[2])) : 7;
+  const int passes = argc > 2 ? std::max(1, std::atoi(argv[2])) : 11;
   if (!std::filesystem::is_directory(dir)) {
     std::fprintf(stderr, "corpus %s missing: run scripts/fetch-corpus.sh\n", dir.c_str());
     return 1;
@@ -169,11 +175,16 @@ int main(int argc, char** argv) {
   std::sort(per_mesh.begin(), per_mesh.end(), [](const MeshTime& a, const MeshTime& b) { return a.ours_s > b.ours_s; });
   report("meshes taking most of edgebench's encode time:");
   auto row = [&](const char* what, const std::vector<double>& a, const std::vector<double>& b) {
-    std::printf("%-7s edgebench %8.2f ms (%6.2f M faces/s)  release %8.2f ms (%5.2f M faces/s)  ratio %.1fx\n", what,
-                1e3 * median(a), faces / median(a) / 1e6, 1e3 * median(b), faces / median(b) / 1e6,
-                median(b) / median(a));
+    std::vector<double> paired(a.size());
+    for (size_t p = 0; p < a.size(); ++p) paired[p] = b[p] / a[p];
+    std::printf("%-7s edgebench %8.2f ms (%.2f-%.2f; %6.2f M faces/s)  release %8.2f ms (%.2f-%.2f; %5.2f M faces/s)  "
+                "ratio %.1fx (pass by pass %.1f-%.1fx)\n",
+                what, 1e3 * median(a), 1e3 * *std::min_element(a.begin(), a.end()), 1e3 * *std::max_element(a.begin(), a.end()),
+                faces / median(a) / 1e6, 1e3 * median(b), 1e3 * *std::min_element(b.begin(), b.end()),
+                1e3 * *std::max_element(b.begin(), b.end()), faces / median(b) / 1e6, median(b) / median(a),
+                *std::min_element(paired.begin(), paired.end()), *std::max_element(paired.begin(), paired.end()));
   };
-  std::printf("medians of %d interleaved passes, one thread:\n", passes);
+  std::printf("CPU time per pass, median (min-max) of %d interleaved passes, one thread:\n", passes);
   row("encode", our_enc, rel_enc);
   row("decode", our_dec, rel_dec);
   return sink == 0 ? 1 : 0;

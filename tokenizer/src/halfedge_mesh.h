@@ -19,8 +19,9 @@ inline uint32_t next_of(uint32_t h) { return h - h % 3 + kNextInFace[h % 3]; }
 inline uint32_t prev_of(uint32_t h) { return h - h % 3 + kPrevInFace[h % 3]; }
 
 // twin[h] = paired half-edge or -1 (border): of the half-edges on one edge, the first two seen
-// (and with TwinRule::OppositeDirectionOnly only when they run the edge in opposite directions). Linear
-// time: edge_groups (core/edge_groups.h), then one scan. `edges` is scratch space.
+// (and with TwinRule::OppositeDirectionOnly only when they run the edge in opposite directions).
+// Linear time: a counting sort of the half-edges by lower vertex, then a scan of each vertex's
+// few (halfedge_mesh.cpp). `edges` is scratch space (its arrays do not hold edge groups after).
 void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule rule, std::vector<int32_t>& twin,
                  EdgeGroups& edges);
 
