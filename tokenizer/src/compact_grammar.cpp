@@ -46,52 +46,74 @@ bool inside(const Vertex& v) {
 
 }  // namespace
 
-// A step's new vertex w, written in `form`: its face must not repeat a gate corner, and the
-// vertex must be written in the cheapest form that reaches it.
-std::string CompactGrammar::step_vertex_reason(int control, const std::array<int32_t, 3>& w, Form form) const {
+// A step's new vertex w, written in `form`: inside the bins, its face without two equal
+// corners, and the cheapest form that reaches it.
+CompactGrammar::Verdict CompactGrammar::step_vertex_verdict(int control, const std::array<int32_t, 3>& w, Form form) const {
   const Face face{corners_[0], corners_[1], corners_[2]};
-  if (!inside(w)) return "a residual that leaves the 128 bins";
-  if (face.on_gate(control, w)) return "a face with two equal corners (the new vertex repeats a gate corner)";
-  if (form != Form::Residual && residual_of(w, face.predicted(control)) >= 0)
-    return "a vertex the parallelogram residual reaches, written in full (the code writes it as one residual token)";
-  return "";
+  if (!inside(w)) return Verdict::OutsideBins;
+  if (face.on_gate(control, w)) return Verdict::RepeatsGateCorner;
+  if (form != Form::Residual && residual_of(w, face.predicted(control)) >= 0) return Verdict::ResidualReaches;
+  return Verdict::Allowed;
 }
 
-std::string CompactGrammar::reject_reason(int32_t t) const {
-  if (state_ == State::Done) return t == token::kPad ? "" : "only PAD may follow EOS";
-  if (state_ == State::ExpectBos) return t == token::kBos ? "" : "the sequence must start with BOS";
+CompactGrammar::Verdict CompactGrammar::verdict(int32_t t) const {
+  if (state_ == State::Done) return t == token::kPad ? Verdict::Allowed : Verdict::AfterEos;
+  if (state_ == State::ExpectBos) return t == token::kBos ? Verdict::Allowed : Verdict::NoBos;
   int control;
   int32_t value;
   const Kind kind = kind_of(t, control, value);
+  auto repeats_first_face_corner = [&](const Vertex& w) {
+    for (int k = 0; k < first_face_; ++k)
+      if (corners_[size_t(k)] == w) return true;
+    return false;
+  };
   if (state_ == State::OffsetDue) {  // after a block: the vertex's offset
-    if (kind != Kind::Offset) return "expected an offset (" + std::to_string(kOffset) + ".." + std::to_string(kResidual - 1) + ")";
+    if (kind != Kind::Offset) return Verdict::OffsetDue;
     const Vertex w = vertex_at(pending_block_, value);
-    if (first_face_ == 0 && control_ >= 0) return step_vertex_reason(control_, w, Form::Block);
-    for (int k = 0; k < first_face_; ++k)
-      if (corners_[size_t(k)] == w) return "a face with two equal corners";
-    return "";
+    if (first_face_ == 0 && control_ >= 0) return step_vertex_verdict(control_, w, Form::Block);
+    return repeats_first_face_corner(w) ? Verdict::RepeatsCorner : Verdict::Allowed;
   }
-  if (t == token::kEos) return first_face_ == 0 ? "" : "EOS inside a sub-sequence's first face";
-  if (kind == Kind::Other) return "token " + std::to_string(t) + " is not in edgerunner-compact's vocabulary (6.." + std::to_string(kVocabularySize - 1) + ")";
+  if (t == token::kEos) return first_face_ == 0 ? Verdict::Allowed : Verdict::EosInFirstFace;
+  if (kind == Kind::Other) return Verdict::NotInVocabulary;
   if (first_face_ > 0) {  // the first face's second or third vertex: block? offset
-    if (kind == Kind::Block) return value == block_ ? "a new block equal to the current one" : "";
-    if (kind != Kind::Offset) return "expected the first face's next vertex (a block or an offset)";
-    const Vertex w = vertex_at(block_, value);
-    for (int k = 0; k < first_face_; ++k)
-      if (corners_[size_t(k)] == w) return "a face with two equal corners";
-    return "";
+    if (kind == Kind::Block) return value == block_ ? Verdict::SameBlock : Verdict::Allowed;
+    if (kind != Kind::Offset) return Verdict::FirstFaceVertexDue;
+    return repeats_first_face_corner(vertex_at(block_, value)) ? Verdict::RepeatsCorner : Verdict::Allowed;
   }
-  if (kind == Kind::Start) return "";
-  if (!in_subsequence_) return "a sequence starts with a sub-sequence start (" + std::to_string(kStart) + ".." + std::to_string(kBlock - 1) + ")";
+  if (kind == Kind::Start) return Verdict::Allowed;
+  if (!in_subsequence_) return Verdict::StartFirst;
   switch (kind) {
     case Kind::Residual: {
       const Face face{corners_[0], corners_[1], corners_[2]};
-      return step_vertex_reason(control, apply_residual(face.predicted(control), value), Form::Residual);
+      return step_vertex_verdict(control, apply_residual(face.predicted(control), value), Form::Residual);
     }
-    case Kind::StepOffset: return step_vertex_reason(control, vertex_at(block_, value), Form::Offset);
-    case Kind::StepBlock: return value == block_ ? "a new block equal to the current one" : "";
-    default: return "expected a step (N or P fused with a residual, an offset or a block), a sub-sequence start or EOS";
+    case Kind::StepOffset: return step_vertex_verdict(control, vertex_at(block_, value), Form::Offset);
+    case Kind::StepBlock: return value == block_ ? Verdict::SameBlock : Verdict::Allowed;
+    default: return Verdict::StepDue;
   }
+}
+
+std::string CompactGrammar::reject_reason(int32_t t) const {
+  switch (verdict(t)) {
+    case Verdict::Allowed: return "";
+    case Verdict::AfterEos: return "only PAD may follow EOS";
+    case Verdict::NoBos: return "the sequence must start with BOS";
+    case Verdict::OffsetDue: return "expected an offset (" + std::to_string(kOffset) + ".." + std::to_string(kResidual - 1) + ")";
+    case Verdict::EosInFirstFace: return "EOS inside a sub-sequence's first face";
+    case Verdict::NotInVocabulary:
+      return "token " + std::to_string(t) + " is not in edgerunner-compact's vocabulary (6.." + std::to_string(kVocabularySize - 1) + ")";
+    case Verdict::SameBlock: return "a new block equal to the current one";
+    case Verdict::FirstFaceVertexDue: return "expected the first face's next vertex (a block or an offset)";
+    case Verdict::RepeatsCorner: return "a face with two equal corners";
+    case Verdict::StartFirst:
+      return "a sequence starts with a sub-sequence start (" + std::to_string(kStart) + ".." + std::to_string(kBlock - 1) + ")";
+    case Verdict::StepDue: return "expected a step (N or P fused with a residual, an offset or a block), a sub-sequence start or EOS";
+    case Verdict::OutsideBins: return "a residual that leaves the 128 bins";
+    case Verdict::RepeatsGateCorner: return "a face with two equal corners (the new vertex repeats a gate corner)";
+    case Verdict::ResidualReaches:
+      return "a vertex the parallelogram residual reaches, written in full (the code writes it as one residual token)";
+  }
+  return "";
 }
 
 bool CompactGrammar::step(int32_t t) {
@@ -190,12 +212,10 @@ DecodeResult compact_decode(std::span<const int32_t> tokens) {
   CompactGrammar g(false);
   detail::with_vertex_merger(kBins, tokens.size() / 2 + 8, [&](auto& merger) {
     for (; i < end; ++i) {
-      std::string why = g.reject_reason(tokens[i]);
-      if (!why.empty()) {
-        r.error = DecodeError{i, std::move(why)};
+      if (!g.step(tokens[i])) {  // one verdict a token; the reason only for the bad one
+        r.error = DecodeError{i, g.reject_reason(tokens[i])};
         return;
       }
-      g.step(tokens[i]);
       if (!g.face_ready()) continue;
       uint32_t corner[3];
       for (int k = 0; k < 3; ++k) {

@@ -162,13 +162,11 @@ DecodeResult patch_decode(const PatchCode& code, std::span<const int32_t> tokens
       patch.clear();
     };
     for (; i < end; ++i) {
-      std::string why = g.reject_reason(tokens[i]);
-      if (!why.empty()) {
-        r.error = DecodeError{i, std::move(why)};
+      const size_t patches = g.patches();
+      if (!g.step(tokens[i])) {  // one verdict a token; the reason only for the bad one
+        r.error = DecodeError{i, g.reject_reason(tokens[i])};
         break;
       }
-      const size_t patches = g.patches();
-      g.step(tokens[i]);
       if (g.patches() != patches) close_patch();
       if (!g.at_boundary()) continue;
       uint16_t q[3];

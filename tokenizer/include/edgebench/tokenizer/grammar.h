@@ -120,7 +120,7 @@ class CompactGrammar {
  public:
   explicit CompactGrammar(bool expect_bos = true);
   void reset();
-  bool is_allowed(int32_t token) const { return reject_reason(token).empty(); }
+  bool is_allowed(int32_t token) const { return verdict(token) == Verdict::Allowed; }
   bool step(int32_t token);  // advances when allowed, else returns false and keeps the state
   std::string reject_reason(int32_t token) const;  // empty when allowed
   void allowed_mask(std::span<uint8_t> mask) const;
@@ -136,7 +136,12 @@ class CompactGrammar {
  private:
   enum class State : uint8_t { ExpectBos, Between, OffsetDue, Done };
   enum class Form : uint8_t { Residual, Offset, Block };
-  std::string step_vertex_reason(int control, const std::array<int32_t, 3>& w, Form form) const;
+  enum class Verdict : uint8_t {
+    Allowed, AfterEos, NoBos, OffsetDue, EosInFirstFace, NotInVocabulary, SameBlock, FirstFaceVertexDue, RepeatsCorner,
+    StartFirst, StepDue, OutsideBins, RepeatsGateCorner, ResidualReaches
+  };
+  Verdict verdict(int32_t token) const;  // reject_reason's decision without its text
+  Verdict step_vertex_verdict(int control, const std::array<int32_t, 3>& w, Form form) const;
   bool expect_bos_;
   State state_ = State::Between;
   bool in_subsequence_ = false, face_ready_ = false;
