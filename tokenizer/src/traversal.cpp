@@ -114,20 +114,31 @@ void order_by_component(uint32_t components, TraversalScratch& s) {
   for (const FaceKey& fk : keyed) s.order[s.count[uint32_t(comp[fk.face])]++] = fk.face;
 }
 
-// Sorts (36-bit key << 28 | face) integers, faces ascending within a key. From 1,024 faces on,
-// three stable counting passes over 12-bit digits of the key beat std::sort.
-void sort_packed(std::vector<uint64_t>& v, std::vector<uint64_t>& tmp) {
-  if (v.size() < 1024) return std::sort(v.begin(), v.end());
+// Sorts (36-bit key << 28 | face) integers, faces ascending within a key (they come in face
+// order, and every pass is stable). Stable counting passes over the key's digits beat
+// std::sort from 64 faces on: 8-bit digits below 1,024 faces (5 passes with 256 counters),
+// 12-bit digits above (3 passes with 4,096); a pass whose digit is the same everywhere is
+// skipped. Below 64 faces std::sort.
+template <int kBits>
+void radix_passes(std::vector<uint64_t>& v, std::vector<uint64_t>& tmp) {
+  constexpr uint32_t kDigits = 1u << kBits;
+  uint32_t count[kDigits];
   tmp.resize(v.size());
-  uint32_t count[4096];
-  for (int shift = 28; shift < 64; shift += 12) {
+  for (int shift = 28; shift < 64; shift += kBits) {
     std::fill(std::begin(count), std::end(count), 0u);
-    for (uint64_t x : v) ++count[(x >> shift) & 4095];
+    for (uint64_t x : v) ++count[(x >> shift) & (kDigits - 1)];
+    if (count[(v[0] >> shift) & (kDigits - 1)] == v.size()) continue;  // one digit: already in order
     uint32_t sum = 0;
     for (uint32_t& c : count) sum += std::exchange(c, sum);
-    for (uint64_t x : v) tmp[count[(x >> shift) & 4095]++] = x;
+    for (uint64_t x : v) tmp[count[(x >> shift) & (kDigits - 1)]++] = x;
     v.swap(tmp);
   }
+}
+
+void sort_packed(std::vector<uint64_t>& v, std::vector<uint64_t>& tmp) {
+  if (v.size() < 64) return std::sort(v.begin(), v.end());
+  if (v.size() < 1024) return radix_passes<8>(v, tmp);
+  radix_passes<12>(v, tmp);
 }
 
 // s.keyed = the faces sorted by centroid key as meto's std::sort of face pointers sorts them.
