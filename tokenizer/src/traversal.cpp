@@ -108,6 +108,10 @@ void order_by_component(uint32_t components, TraversalScratch& s) {
     for (size_t i = 0; i < keyed.size(); ++i) s.order[i] = keyed[i].face;
     return;
   }
+  if (components == 1) {  // the centroid order as it is
+    for (size_t i = 0; i < keyed.size(); ++i) s.order[i] = keyed[i].face;
+    return;
+  }
   s.count.assign(components + 1, 0);
   for (const FaceKey& fk : keyed) ++s.count[uint32_t(comp[fk.face]) + 1];
   for (uint32_t c = 1; c <= components; ++c) s.count[c] += s.count[c - 1];
