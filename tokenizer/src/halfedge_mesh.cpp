@@ -5,10 +5,9 @@
 
 namespace edgebench::detail {
 
-// The half-edges bucketed by their lower vertex (a counting sort, filled in h order, so each
-// bucket lists its half-edges by first sight); in a bucket the first two with the same higher
-// vertex are an edge's first two. A bucket holds one vertex's edges to higher vertices, a few,
-// so pairs are found by scanning it (sorting it by (higher, h) first when it is long).
+// The half-edges bucketed by their lower vertex (a counting sort), each bucket sorted by
+// (higher vertex, h): an edge's half-edges are then adjacent, by first sight, and its first two
+// are the first two of their run. A bucket holds one vertex's edges to higher vertices, a few.
 void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule rule, std::vector<int32_t>& twin,
                  EdgeGroups& edges) {
   const uint32_t n = uint32_t(faces.size() - faces.size() % 3);
@@ -39,27 +38,24 @@ void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule 
   auto pair = [&](uint32_t a, uint32_t b) {  // a seen first; twins unless the rule wants opposite directions
     if (rule == TwinRule::FirstTwoAnyWinding || faces[next_of(a)] == faces[prev_of(b)]) twin[a] = int32_t(b), twin[b] = int32_t(a);
   };
-  constexpr uint32_t kScanned = 24;  // longer buckets are sorted first
   for (size_t v = 0; v < vertex_count; ++v) {
     uint64_t* first = bucket.data() + start[v];
     uint64_t* last = bucket.data() + start[v + 1];
-    if (uint32_t(last - first) <= kScanned) {
-      for (uint64_t* i = first; i < last; ++i) {
-        const uint32_t hi = uint32_t(*i >> 32);
-        bool seen = false;
-        for (uint64_t* j = first; j < i && !seen; ++j) seen = uint32_t(*j >> 32) == hi;
-        if (seen) continue;  // not this edge's first half-edge
-        for (uint64_t* j = i + 1; j < last; ++j)
-          if (uint32_t(*j >> 32) == hi) {
-            pair(uint32_t(*i), uint32_t(*j));
-            break;
-          }
-      }
+    if (last - first < 2) continue;
+    // By (higher, h): one edge's half-edges adjacent, by first sight. Insertion sort: a bucket
+    // holds a few (std::sort above 16).
+    if (last - first > 16) {
+      std::sort(first, last);
     } else {
-      std::sort(first, last);  // by (higher, h): one edge's half-edges adjacent, by first sight
-      for (uint64_t* i = first; i + 1 < last; ++i)
-        if (*i >> 32 == *(i + 1) >> 32 && (i == first || *(i - 1) >> 32 != *i >> 32)) pair(uint32_t(*i), uint32_t(*(i + 1)));
+      for (uint64_t* i = first + 1; i < last; ++i) {
+        const uint64_t x = *i;
+        uint64_t* j = i;
+        for (; j > first && x < *(j - 1); --j) *j = *(j - 1);
+        *j = x;
+      }
     }
+    for (uint64_t* i = first; i + 1 < last; ++i)
+      if (*i >> 32 == *(i + 1) >> 32 && (i == first || *(i - 1) >> 32 != *i >> 32)) pair(uint32_t(*i), uint32_t(*(i + 1)));
   }
 }
 
