@@ -149,7 +149,7 @@ class OptimizedEncoder {
 // edgerunner-compact (SPEC-NOTES "edgerunner-compact"): the edgerunner walk (winding kept),
 // each vertex re-coded at 128 bins as one token where the parallelogram rule predicts it within
 // 8 bins (the step's N/P fused in), else its offset in the current block, else block and offset.
-// Cost: the walk's, plus one pass over its tokens. Returns the number of sub-sequences.
+// Cost: the walk's; the coding runs inside it, O(1) a face. Returns the number of sub-sequences.
 class CompactEncoder {
  public:
   CompactEncoder();
@@ -241,11 +241,14 @@ size_t patch_encode(const PatchCode& code, const QuantizedMesh& mesh, Tokens& ou
 // Their deserialize: every patch a fan around its centre; vertices merged. Stops at the first
 // token PatchGrammar refuses (error set), keeping what decoded before. Cost: O(tokens).
 DecodeResult patch_decode(const PatchCode& code, std::span<const int32_t> tokens);
-// edgerunner-compact's decoder: EdgeRunner's faces from CompactGrammar's state; vertices merged.
-// Stops at the first token the grammar refuses, keeping what decoded before. Cost: O(tokens).
-DecodeResult compact_decode(std::span<const int32_t> tokens);
 // The code of a patch tokenizer (bpt, deepmesh), or nullptr.
 const PatchCode* patch_code_of(TokenizerKind kind);
+
+// --- edgerunner-compact's decoder (its encoder: CompactEncoder above) ----------------------------
+
+// EdgeRunner's faces from CompactGrammar's state; vertices merged. Stops at the first token the
+// grammar refuses, keeping what decoded before. Cost: O(tokens).
+DecodeResult compact_decode(std::span<const int32_t> tokens);
 
 // --- one entry point for all of them -------------------------------------------------------------
 
@@ -260,12 +263,13 @@ struct TokenizedMesh {
 };
 
 // True for the tokenizers that prepare their own input from the welded float mesh (AMT, BPT,
-// DeepMesh: amt_prepare, patch_prepare); the others encode mesh.quantized.
+// DeepMesh: amt_prepare, patch_prepare); the others encode SPEC 1's quantized mesh.
 bool prepares_own_input(TokenizerKind kind);
 // The same for float arrays (positions x, y, z; triangles), which the Python module passes.
 QuantizedMesh own_input(TokenizerKind kind, std::span<const double> positions, std::span<const uint32_t> faces);
 // The mesh a tokenizer encodes, which a round trip must give back: its own preparation of the
-// welded float mesh where it has one, else mesh.quantized.
+// welded float mesh where it has one, else mesh.quantized, or for a tokenizer of fixed bins
+// (edgerunner-compact: 128) the welded mesh under the same normalization quantized to them.
 QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh);
 // Any tokenizer as one reusable encoder (buffers kept between calls): what encode_mesh and the
 // timed Table 1 passes run. encode() takes exactly the tokenizer's input (for AMT: a mesh from
