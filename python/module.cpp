@@ -209,27 +209,36 @@ FaceBounds face_bounds(size_t min_faces, const std::optional<size_t>& max_faces)
   return b;
 }
 
-py::array batch_allowed(const std::vector<py::array>& prefixes, int bins, size_t min_faces, std::optional<size_t> max_faces) {
-  const FaceBounds bounds = face_bounds(min_faces, max_faces);
-  std::vector<std::vector<int32_t>> seqs;
-  for (const auto& p : prefixes) seqs.push_back(tokens_from(p));
-  const int vocab = token::kCoord0 + bins;
+// Each prefix through a fresh grammar made by `make(expect_bos)`, its mask written to row b.
+template <class MakeGrammar>
+py::array allowed_rows(const std::vector<std::vector<int32_t>>& seqs, int vocab, MakeGrammar make) {
   py::array_t<bool> out({py::ssize_t(seqs.size()), py::ssize_t(vocab)});
   bool* data = out.mutable_data();
-  {
-    py::gil_scoped_release release;
-    std::vector<uint8_t> mask(static_cast<size_t>(vocab));
-    for (size_t b = 0; b < seqs.size(); ++b) {
-      // A prefix that starts with BOS is checked from BOS; one without it as a bare sequence.
-      Grammar g(bins, seqs[b].empty() || seqs[b][0] == token::kBos, bounds);
-      bool dead = false;
-      for (int32_t t : seqs[b]) dead = dead || !g.step(t);
-      if (dead) std::fill(mask.begin(), mask.end(), uint8_t(0));  // an invalid prefix allows nothing
-      else g.allowed_mask(mask);
-      for (int k = 0; k < vocab; ++k) data[b * size_t(vocab) + size_t(k)] = mask[size_t(k)] != 0;
-    }
+  py::gil_scoped_release release;
+  std::vector<uint8_t> mask(static_cast<size_t>(vocab));
+  for (size_t b = 0; b < seqs.size(); ++b) {
+    // A prefix that starts with BOS is checked from BOS; one without it as a bare sequence.
+    auto g = make(seqs[b].empty() || seqs[b][0] == token::kBos);
+    bool dead = false;
+    for (int32_t t : seqs[b]) dead = dead || !g.step(t);
+    if (dead) std::fill(mask.begin(), mask.end(), uint8_t(0));  // an invalid prefix allows nothing
+    else g.allowed_mask(mask);
+    for (int k = 0; k < vocab; ++k) data[b * size_t(vocab) + size_t(k)] = mask[size_t(k)] != 0;
   }
   return out;
+}
+
+py::array batch_allowed(const std::vector<py::array>& prefixes, int bins, size_t min_faces, std::optional<size_t> max_faces,
+                        const std::string& tokenizer) {
+  const FaceBounds bounds = face_bounds(min_faces, max_faces);
+  const TokenizerKind kind = tokenizer_kind(tokenizer);
+  std::vector<std::vector<int32_t>> seqs;
+  for (const auto& p : prefixes) seqs.push_back(tokens_from(p));
+  if (const PatchCode* code = patch_code_of(kind))
+    return allowed_rows(seqs, PatchGrammar(*code).vocabulary_size(), [&](bool bos) { return PatchGrammar(*code, bos, bounds); });
+  if (kind == TokenizerKind::EdgeRunnerCompact)
+    return allowed_rows(seqs, CompactGrammar().vocabulary_size(), [&](bool bos) { return CompactGrammar(bos, bounds); });
+  return allowed_rows(seqs, token::kCoord0 + bins, [&](bool bos) { return Grammar(bins, bos, bounds); });
 }
 
 py::dict stats_py(const py::array& vertices, const py::array& faces, const std::string& tokenizer, int bins, bool normalize) {
@@ -475,10 +484,12 @@ PYBIND11_MODULE(_core, m) {
         "tokenizer='bpt' or 'deepmesh' checks their grammar (PatchGrammar), 'edgerunner-compact' its own\n"
         "(CompactGrammar); their bins are fixed.");
   m.def("batch_allowed", &batch_allowed, py::arg("prefixes"), py::arg("bins") = 512, py::arg("min_faces") = 0,
-        py::arg("max_faces") = py::none(),
+        py::arg("max_faces") = py::none(), py::arg("tokenizer") = "edgerunner",
         "Allowed next tokens for each prefix: bool array (B, 6 + bins). A prefix that starts with\n"
         "BOS is checked from BOS, an empty one expects BOS; an invalid prefix allows nothing.\n"
-        "EOS stays masked until min_faces faces are complete; after max_faces only EOS is allowed.");
+        "EOS stays masked until min_faces faces are complete; after max_faces only EOS is allowed.\n"
+        "tokenizer='bpt', 'deepmesh' or 'edgerunner-compact': their grammars and vocabularies (bins ignored);\n"
+        "any other name: EdgeRunner's grammar (edgerunner, meto, edgerunner-opt).");
   m.def("face_count_bucket", &face_count_bucket, py::arg("faces"),
         "The face-count condition bucket of SPEC 8: 0: F <= 1000, 1: <= 2000, 2: <= 4000, 3: above.");
   m.def("face_count_bucket_range", [](int bucket) {
@@ -535,7 +546,10 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("vocabulary_size", &Grammar::vocabulary_size);
 
   py::class_<CompactGrammar>(m, "CompactGrammar", "edgerunner-compact's grammar as a state machine (SPEC-NOTES).")
-      .def(py::init<bool>(), py::arg("expect_bos") = true)
+      .def(py::init([](bool expect_bos, size_t min_faces, std::optional<size_t> max_faces) {
+             return CompactGrammar(expect_bos, face_bounds(min_faces, max_faces));
+           }),
+           py::arg("expect_bos") = true, py::arg("min_faces") = 0, py::arg("max_faces") = py::none())
       .def("reset", &CompactGrammar::reset)
       .def("step", &CompactGrammar::step, py::arg("token"), "Advance; False (state unchanged) when the token is not allowed.")
       .def("is_allowed", &CompactGrammar::is_allowed, py::arg("token"))
@@ -553,12 +567,12 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("vocabulary_size", &CompactGrammar::vocabulary_size);
 
   py::class_<PatchGrammar>(m, "PatchGrammar", "BPT's or DeepMesh's grammar as a state machine (SPEC-NOTES).")
-      .def(py::init([](const std::string& tokenizer, bool expect_bos) {
+      .def(py::init([](const std::string& tokenizer, bool expect_bos, size_t min_faces, std::optional<size_t> max_faces) {
              const PatchCode* code = patch_code_of(tokenizer_kind(tokenizer));
              if (!code) throw py::value_error("PatchGrammar takes tokenizer 'bpt' or 'deepmesh', not '" + tokenizer + "'");
-             return PatchGrammar(*code, expect_bos);
+             return PatchGrammar(*code, expect_bos, face_bounds(min_faces, max_faces));
            }),
-           py::arg("tokenizer") = "bpt", py::arg("expect_bos") = true)
+           py::arg("tokenizer") = "bpt", py::arg("expect_bos") = true, py::arg("min_faces") = 0, py::arg("max_faces") = py::none())
       .def("reset", &PatchGrammar::reset)
       .def("step", &PatchGrammar::step, py::arg("token"), "Advance; False (state unchanged) when the token is not allowed.")
       .def("is_allowed", &PatchGrammar::is_allowed, py::arg("token"))

@@ -196,3 +196,44 @@ TEST(CompactTokenizer, RefusesCorruptionsAtTheExactToken) {
 
 }  // namespace
 }  // namespace edgebench
+
+namespace edgebench {
+namespace {
+
+// FaceBounds: EOS masked until min_faces faces, only EOS once max_faces are (both grammars).
+TEST(CompactTokenizer, FaceBoundsHoldEosBackAndForceIt) {
+  const QuantizedMesh m = at_128(dequantize_mesh(testing::lattice_sphere(8, 12)));
+  Tokens t;
+  CompactEncoder().encode(m, t);
+  CompactGrammar g(false, {2, 5});
+  size_t i = 0;
+  for (; g.faces() < 2; ++i) {
+    if (g.at_boundary() && g.faces() < 2 && i > 0) {
+      EXPECT_FALSE(g.is_allowed(token::kEos)) << g.faces();
+    }
+    ASSERT_TRUE(g.step(t[i]));
+  }
+  EXPECT_TRUE(g.is_allowed(token::kEos));
+  while (g.faces() < 5) ASSERT_TRUE(g.step(t[i++]));
+  EXPECT_FALSE(g.is_allowed(t[i])) << "only EOS after max_faces";
+  EXPECT_NE(g.reject_reason(t[i]).find("max_faces"), std::string::npos);
+  EXPECT_TRUE(g.step(token::kEos));
+  for (const PatchCode* code : {&bpt_code(), &deepmesh_code()}) {
+    const QuantizedMesh input = patch_prepare(dequantize_mesh(testing::lattice_sphere(8, 12)), code->bins);
+    patch_encode(*code, input, t);
+    PatchGrammar p(*code, false, {2, 5});
+    size_t k = 0;
+    while (p.faces() < 5) {
+      if (p.at_boundary() && p.faces() < 2) {
+        EXPECT_FALSE(p.is_allowed(token::kEos));
+      }
+      ASSERT_TRUE(p.step(t[k++])) << code->name << " " << k;
+    }
+    EXPECT_FALSE(p.is_allowed(t[k])) << code->name;
+    EXPECT_TRUE(p.is_allowed(token::kEos)) << code->name;
+  }
+  EXPECT_THROW(CompactGrammar(true, {3, 2}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace edgebench

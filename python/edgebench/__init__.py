@@ -39,14 +39,17 @@ class EdgeRunnerLogitsProcessor:
     The vocabulary may be larger than the grammar's (extra ids are forbidden).
     ``min_faces`` keeps EOS masked until that many faces are complete (so no empty mesh);
     ``max_faces`` forces EOS once that many are; ``face_count_bucket_range(b)`` gives both for
-    the paper's face-count condition bucket b.
+    the paper's face-count condition bucket b. ``tokenizer`` picks the grammar: EdgeRunner's
+    (default; edgerunner, meto, edgerunner-opt), or that of ``bpt``, ``deepmesh`` or
+    ``edgerunner-compact`` (their vocabularies; ``bins`` is then ignored).
     """
 
-    def __init__(self, bins=512, min_faces=0, max_faces=None):
-        Grammar(bins, True, min_faces, max_faces)  # checks the bounds now (ValueError), not at the first call
+    def __init__(self, bins=512, min_faces=0, max_faces=None, tokenizer="edgerunner"):
+        batch_allowed([], bins, min_faces, max_faces, tokenizer)  # checks the bounds and the name now, not at the first call
         self.bins = bins
         self.min_faces = min_faces
         self.max_faces = max_faces
+        self.tokenizer = tokenizer
 
     def __call__(self, input_ids, scores):
         ids = input_ids.detach().cpu().numpy() if hasattr(input_ids, "detach") else np.asarray(input_ids)
@@ -54,7 +57,7 @@ class EdgeRunnerLogitsProcessor:
         for row in ids.reshape(ids.shape[0], -1):
             starts = np.flatnonzero(row == BOS)
             prefixes.append(np.ascontiguousarray(row[starts[0]:] if len(starts) else row[:0], dtype=np.int64))
-        allowed = batch_allowed(prefixes, self.bins, self.min_faces, self.max_faces)
+        allowed = batch_allowed(prefixes, self.bins, self.min_faces, self.max_faces, self.tokenizer)
         vocabulary = scores.shape[-1]
         mask = np.zeros((len(prefixes), vocabulary), dtype=bool)
         width = min(vocabulary, allowed.shape[1])

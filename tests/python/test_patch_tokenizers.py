@@ -88,3 +88,25 @@ def test_edgerunner_compact_round_trips_with_winding_and_its_grammar():
         bad[3] = g.vocabulary_size
         assert eb.validate(bad, tokenizer="edgerunner-compact")["error_index"] == 3
     assert total_tokens < 2 * total_faces  # a vertex in about one token
+
+
+@pytest.mark.parametrize("tokenizer", ["bpt", "deepmesh", "edgerunner-compact"])
+def test_sampling_through_the_mask_always_decodes_within_the_face_bounds(tokenizer):
+    """Random sequences drawn token by token from the allowed set (as a constrained sampler
+    draws them, via the logits processor) never reach a dead end, always validate and decode,
+    and end with a face count inside [min_faces, max_faces]."""
+    rng = np.random.default_rng(3)
+    processor = eb.EdgeRunnerLogitsProcessor(tokenizer=tokenizer, min_faces=3, max_faces=12)
+    for _ in range(25):
+        seq = [eb.BOS]
+        while seq[-1] != eb.EOS:
+            scores = processor(np.array([seq]), np.zeros((1, 23000), dtype=np.float32))[0]
+            allowed = np.flatnonzero(np.isfinite(scores))
+            assert len(allowed) > 0, ("a dead end", seq)
+            # EOS once in a while, so sequences end before max_faces as well as at it
+            seq.append(int(eb.EOS) if eb.EOS in allowed and rng.random() < 0.3 else int(rng.choice(allowed)))
+        check = eb.validate(np.array(seq), require_bos_eos=True, tokenizer=tokenizer)
+        assert check["valid"], (check, seq)
+        assert 3 <= check["faces"] <= 12
+        _, faces = eb.detokenize(np.array(seq), tokenizer=tokenizer)
+        assert len(faces) == check["faces"]

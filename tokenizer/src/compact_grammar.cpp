@@ -10,7 +10,10 @@ namespace edgebench {
 
 using namespace detail::compact;
 
-CompactGrammar::CompactGrammar(bool expect_bos) : expect_bos_(expect_bos) { reset(); }
+CompactGrammar::CompactGrammar(bool expect_bos, FaceBounds bounds) : expect_bos_(expect_bos), bounds_(bounds) {
+  check_face_bounds(bounds);
+  reset();
+}
 
 void CompactGrammar::reset() {
   state_ = expect_bos_ ? State::ExpectBos : State::Between;
@@ -73,7 +76,11 @@ CompactGrammar::Verdict CompactGrammar::verdict(int32_t t) const {
     if (first_face_ == 0 && control_ >= 0) return step_vertex_verdict(control_, w, Form::Block);
     return repeats_first_face_corner(w) ? Verdict::RepeatsCorner : Verdict::Allowed;
   }
-  if (t == token::kEos) return first_face_ == 0 ? Verdict::Allowed : Verdict::EosInFirstFace;
+  if (t == token::kEos) {
+    if (first_face_ != 0) return Verdict::EosInFirstFace;
+    return faces_ >= bounds_.min_faces ? Verdict::Allowed : Verdict::BelowMinFaces;
+  }
+  if (first_face_ == 0 && faces_ >= bounds_.max_faces) return Verdict::AtMaxFaces;
   if (kind == Kind::Other) return Verdict::NotInVocabulary;
   if (first_face_ > 0) {  // the first face's second or third vertex: block? offset
     if (kind == Kind::Block) return value == block_ ? Verdict::SameBlock : Verdict::Allowed;
@@ -88,7 +95,16 @@ CompactGrammar::Verdict CompactGrammar::verdict(int32_t t) const {
       return step_vertex_verdict(control, apply_residual(face.predicted(control), value), Form::Residual);
     }
     case Kind::StepOffset: return step_vertex_verdict(control, vertex_at(block_, value), Form::Offset);
-    case Kind::StepBlock: return value == block_ ? Verdict::SameBlock : Verdict::Allowed;
+    case Kind::StepBlock: {
+      if (value == block_) return Verdict::SameBlock;
+      // A block the residual box covers whole would leave its offset no canonical value: every
+      // vertex in it is one residual token. (Anything less leaves a slab of 256 cells, more
+      // than the two gate corners a face must avoid.)
+      const Vertex corner = vertex_at(value, 0), predicted = Face{corners_[0], corners_[1], corners_[2]}.predicted(control);
+      bool covered = true;
+      for (int a = 0; a < 3; ++a) covered &= predicted[size_t(a)] + kResidualMin == corner[size_t(a)];
+      return covered ? Verdict::BlockInsideResidual : Verdict::Allowed;
+    }
     default: return Verdict::StepDue;
   }
 }
@@ -112,6 +128,9 @@ std::string CompactGrammar::reject_reason(int32_t t) const {
     case Verdict::RepeatsGateCorner: return "a face with two equal corners (the new vertex repeats a gate corner)";
     case Verdict::ResidualReaches:
       return "a vertex the parallelogram residual reaches, written in full (the code writes it as one residual token)";
+    case Verdict::BelowMinFaces: return "EOS before min_faces faces";
+    case Verdict::AtMaxFaces: return "max_faces faces are complete: only EOS may follow";
+    case Verdict::BlockInsideResidual: return "a new block the residual covers whole (each of its vertices is one residual token)";
   }
   return "";
 }

@@ -10,7 +10,11 @@
 
 namespace edgebench {
 
-PatchGrammar::PatchGrammar(const PatchCode& code, bool expect_bos) : code_(code), expect_bos_(expect_bos) { reset(); }
+PatchGrammar::PatchGrammar(const PatchCode& code, bool expect_bos, FaceBounds bounds)
+    : code_(code), expect_bos_(expect_bos), bounds_(bounds) {
+  check_face_bounds(bounds);
+  reset();
+}
 
 void PatchGrammar::reset() {
   state_ = expect_bos_ ? State::ExpectBos : State::Between;
@@ -60,7 +64,11 @@ PatchGrammar::Verdict PatchGrammar::verdict(int32_t token) const {
     if (level != next_level_) return Verdict::LevelDue;
     return level == code_.levels - 1 ? vertex_verdict(code) : Verdict::Allowed;
   }
-  if (token == token::kEos) return in_patch_ >= 3 || patches_ == 0 ? Verdict::Allowed : Verdict::EosBeforeFace;
+  if (token == token::kEos) {
+    if (in_patch_ < 3 && patches_ > 0) return Verdict::EosBeforeFace;
+    return faces_ >= bounds_.min_faces ? Verdict::Allowed : Verdict::BelowMinFaces;
+  }
+  if (faces_ >= bounds_.max_faces) return Verdict::AtMaxFaces;
   if (level < 0) return Verdict::NotInVocabulary;
   if (patches_ == 0) return level == 0 ? Verdict::Allowed : Verdict::FirstLevelFirst;
   if (level == code_.levels) return in_patch_ >= 3 ? Verdict::Allowed : Verdict::StartBeforeFace;
@@ -86,6 +94,8 @@ std::string PatchGrammar::reject_reason(int32_t token) const {
     case Verdict::RepeatedLevel: return "a level equal to the current one (the code leaves it out)";
     case Verdict::SameVertexTwice: return "the same vertex twice in a row (a face with two equal corners)";
     case Verdict::CentreInWalk: return "the patch's centre inside its own walk (a face with two equal corners)";
+    case Verdict::BelowMinFaces: return "EOS before min_faces faces";
+    case Verdict::AtMaxFaces: return "max_faces faces are complete: only EOS may follow";
   }
   return "";
 }

@@ -77,7 +77,8 @@ ValidationResult validate_sequence(std::span<const int32_t> tokens, int bins = t
 // at a patch end. Every call is O(1) except allowed_mask, O(vocabulary) (4,678 or 5,126 ids).
 class PatchGrammar {
  public:
-  explicit PatchGrammar(const PatchCode& code, bool expect_bos = true);
+  // FaceBounds as Grammar's: EOS masked below min_faces faces, only EOS once max_faces are.
+  explicit PatchGrammar(const PatchCode& code, bool expect_bos = true, FaceBounds bounds = {});
   void reset();
   bool is_allowed(int32_t token) const { return verdict(token) == Verdict::Allowed; }
   bool step(int32_t token);  // advances when allowed, else returns false and keeps the state
@@ -95,7 +96,7 @@ class PatchGrammar {
   enum class State : uint8_t { ExpectBos, Between, InVertex, Done };
   enum class Verdict : uint8_t {
     Allowed, AfterEos, NoBos, LevelDue, EosBeforeFace, NotInVocabulary, FirstLevelFirst, StartBeforeFace,
-    EveryLevelAfterStart, RepeatedLevel, SameVertexTwice, CentreInWalk
+    EveryLevelAfterStart, RepeatedLevel, SameVertexTwice, CentreInWalk, BelowMinFaces, AtMaxFaces
   };
   Verdict verdict(int32_t token) const;  // reject_reason's decision without its text
   Verdict vertex_verdict(int32_t last_code) const;
@@ -103,6 +104,7 @@ class PatchGrammar {
   std::string level_text(int level) const;
   const PatchCode& code_;
   bool expect_bos_;
+  FaceBounds bounds_;
   State state_ = State::Between;
   int next_level_ = 0;
   size_t in_patch_ = 0, faces_ = 0, patches_ = 0;
@@ -114,11 +116,13 @@ class PatchGrammar {
 // S b o ((B b)? o){2} then steps, each a residual id, a step-offset id, or a step-block id and
 // an offset; EOS between faces. It keeps the decoder's state (the current face, the current
 // block), so it refuses a vertex not written in its cheapest form, a face with two equal
-// corners and a residual leaving the bins: exactly the sequences the encoder writes. O(1) a
-// token; allowed_mask O(vocabulary) (22,534 ids).
+// corners and a residual leaving the bins: exactly the sequences the encoder writes. Every
+// token it allows has an allowed continuation (no dead ends for a sampler). O(1) a token;
+// allowed_mask O(vocabulary) (22,534 ids).
 class CompactGrammar {
  public:
-  explicit CompactGrammar(bool expect_bos = true);
+  // FaceBounds as Grammar's: EOS masked below min_faces faces, only EOS once max_faces are.
+  explicit CompactGrammar(bool expect_bos = true, FaceBounds bounds = {});
   void reset();
   bool is_allowed(int32_t token) const { return verdict(token) == Verdict::Allowed; }
   bool step(int32_t token);  // advances when allowed, else returns false and keeps the state
@@ -138,11 +142,12 @@ class CompactGrammar {
   enum class Form : uint8_t { Residual, Offset, Block };
   enum class Verdict : uint8_t {
     Allowed, AfterEos, NoBos, OffsetDue, EosInFirstFace, NotInVocabulary, SameBlock, FirstFaceVertexDue, RepeatsCorner,
-    StartFirst, StepDue, OutsideBins, RepeatsGateCorner, ResidualReaches
+    StartFirst, StepDue, OutsideBins, RepeatsGateCorner, ResidualReaches, BelowMinFaces, AtMaxFaces, BlockInsideResidual
   };
   Verdict verdict(int32_t token) const;  // reject_reason's decision without its text
   Verdict step_vertex_verdict(int control, const std::array<int32_t, 3>& w, Form form) const;
   bool expect_bos_;
+  FaceBounds bounds_;
   State state_ = State::Between;
   bool in_subsequence_ = false, face_ready_ = false;
   int first_face_ = 0;  // vertices of a sub-sequence's first face read so far (0 once it is whole)
