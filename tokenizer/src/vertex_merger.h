@@ -18,9 +18,12 @@ class VertexMerger {
   static constexpr int kShift = sizeof(Key) == 4 ? 10 : 16;
   static constexpr int kMaxBins = 1 << kShift;
 
+  // Sized for a load of at most 1/8 when the estimate holds (growing keeps it below 1/2):
+  // linear probes then stay about one slot long. Measured on the development corpus,
+  // EdgeRunner decoding 20% faster than at 1/2 (docs/BENCHMARKS.md); 8 bytes a slot.
   explicit VertexMerger(size_t expected_vertices) {
     size_t cap = 16;
-    while (cap < expected_vertices * 2) cap <<= 1;
+    while (cap < expected_vertices * 8) cap <<= 1;
     slots_.assign(cap, Slot{});
   }
 
