@@ -22,7 +22,7 @@ void add_tokenize(CLI::App& app) {
   cmd->add_option("--bound", args->bound, "normalization bound")->capture_default_str();
   cmd->add_option("mesh", args->mesh, "input mesh (any format assimp reads)")->required();
   cmd->add_option("--out", args->out, "output .json (tokens + statistics) or .npy (int16)")->required();
-  cmd->add_flag("--raw", args->raw, "write the public code's raw ids (meto: id - 3; AMT: 0..127, separator 128)");
+  cmd->add_flag("--raw", args->raw, "write the public code's raw ids (meto: id - 3; AMT: 0..127, separator 128; BPT, DeepMesh: id - 6)");
   cmd->add_flag("--bos-eos", args->bos_eos, "wrap the sequence in BOS ... EOS");
   cmd->add_option("--orient", args->orient, "face orientation before tokenizing: keep, consistent or outward (docs/PREP.md)")
       ->check([](const std::string& mode) {
@@ -31,6 +31,7 @@ void add_tokenize(CLI::App& app) {
   cmd->callback([args] {
     auto kind = parse_tokenizer_name(args->tokenizer);
     if (!kind) throw CLI::ValidationError("--tokenizer", unknown_tokenizer_message(args->tokenizer));
+    if (args->raw && tokenizer_info(*kind).raw_ids == "none") throw CLI::ValidationError("--raw", no_raw_ids_message(*kind));
     PreparedMesh prepared = prepare_mesh(isolated_loader().load(args->mesh, {.keep_attributes = false}),
                                          {args->bound, args->bins, *parse_orient_mode(args->orient)});
     const QuantizedMesh input = tokenizer_input(*kind, prepared);

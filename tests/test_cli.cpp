@@ -142,6 +142,17 @@ TEST(Cli, TokenizeMetoCubeGivesTheSpecVector) {
 
   ASSERT_EQ(run("tokenize --tokenizer meto --raw " + cube_obj() + " --out " + tmp("raw.json")).code, 0);
   EXPECT_EQ(read_json(tmp("raw.json"))["tokens"].get<std::vector<int32_t>>(), kCubeMetoRaw);
+  // BPT's raw ids are its codes (model id - 6); tokenizers without a public numbering refuse --raw.
+  ASSERT_EQ(run("tokenize --tokenizer bpt " + cube_obj() + " --out " + tmp("bpt.json")).code, 0);
+  ASSERT_EQ(run("tokenize --tokenizer bpt --raw " + cube_obj() + " --out " + tmp("bpt_raw.json")).code, 0);
+  std::vector<int32_t> codes = read_json(tmp("bpt.json"))["tokens"].get<std::vector<int32_t>>();
+  for (auto& t : codes) t -= 6;
+  EXPECT_EQ(read_json(tmp("bpt_raw.json"))["tokens"].get<std::vector<int32_t>>(), codes);
+  for (const char* none : {"naive", "edgerunner-compact"}) {
+    const CliRun r = run(std::string("tokenize --tokenizer ") + none + " --raw " + cube_obj() + " --out " + tmp("none.json"));
+    EXPECT_EQ(r.code, 2) << none;
+    EXPECT_NE(r.output.find("has no public code's numbering"), std::string::npos) << r.output;
+  }
 
   ASSERT_EQ(run("tokenize --tokenizer meto " + cube_obj() + " --out " + tmp("cube.npy")).code, 0);
   const auto npy = read_npy_integers(tmp("cube.npy"));

@@ -28,7 +28,15 @@ Tokens narrow(const std::vector<int64_t>& values, const std::string& path) {
 
 }  // namespace
 
+std::string no_raw_ids_message(TokenizerKind kind) {
+  std::string with;
+  for (const TokenizerInfo& t : tokenizer_table())
+    if (t.raw_ids != "none") with += (with.empty() ? "" : ", ") + std::string(t.name);
+  return "tokenizer '" + std::string(tokenizer_name(kind)) + "' has no public code's numbering (raw ids exist for " + with + ")";
+}
+
 Tokens to_raw_ids(TokenizerKind kind, const Tokens& ids) {
+  if (tokenizer_info(kind).raw_ids == "none") throw MeshError(no_raw_ids_message(kind));
   if (kind == TokenizerKind::Amt) return amt_to_raw(ids);
   const int32_t offset = patch_code_of(kind) ? token::kCoord0 : token::kMetoRawOffset;  // BPT, DeepMesh: codes + 6
   Tokens raw;
@@ -39,6 +47,7 @@ Tokens to_raw_ids(TokenizerKind kind, const Tokens& ids) {
 }
 
 Tokens from_raw_ids(TokenizerKind kind, const Tokens& raw) {
+  if (tokenizer_info(kind).raw_ids == "none") throw MeshError(no_raw_ids_message(kind));
   Tokens ids(raw.size());
   for (size_t i = 0; i < raw.size(); ++i) {
     if (kind == TokenizerKind::Amt) ids[i] = raw[i] == kAmtBins ? token::kB : raw[i] + token::kCoord0;

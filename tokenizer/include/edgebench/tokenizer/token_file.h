@@ -21,7 +21,10 @@ struct TokenFile {
 TokenFile read_token_file(const std::string& path, std::optional<TokenizerKind> kind, bool raw = false);
 void write_token_file(const std::string& path, const TokenFile& file, bool raw = false);
 
+// Both throw MeshError (no_raw_ids_message) for a tokenizer whose table row says raw ids "none"
+// (naive, edgerunner-compact: no public code to number like).
 Tokens to_raw_ids(TokenizerKind kind, const Tokens& model_ids);
 Tokens from_raw_ids(TokenizerKind kind, const Tokens& raw_ids);
+std::string no_raw_ids_message(TokenizerKind kind);
 
 }  // namespace edgebench
