@@ -92,15 +92,11 @@ QuantizedMesh own_input(TokenizerKind kind, std::span<const double> positions, s
   return amt_prepare(positions, faces);
 }
 
-namespace {
-QuantizedMesh own_input(TokenizerKind kind, const Mesh& welded) {
-  if (const PatchCode* code = patch_code_of(kind)) return patch_prepare(welded, code->bins);
-  return amt_prepare(welded);
-}
-}  // namespace
-
 QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh) {
-  if (prepares_own_input(kind)) return own_input(kind, mesh.welded);
+  if (prepares_own_input(kind)) {  // in float64, as the public Python code computes
+    const std::vector<double> positions(mesh.welded.positions.begin(), mesh.welded.positions.end());
+    return own_input(kind, positions, mesh.welded.faces);
+  }
   const int bins = tokenizer_info(kind).fixed_bins;
   if (bins == 0 || bins == mesh.quantized.bins) return mesh.quantized;
   Mesh normalized = mesh.welded;  // the same normalization, quantized to the tokenizer's bins

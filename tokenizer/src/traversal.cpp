@@ -53,7 +53,6 @@ uint32_t meto_first_halfedge(const QuantizedMesh& m, const int32_t* twin, uint32
   return h[0];
 }
 
-
 // s.component[f] = edge-connected component of f (across twins), numbered in the order of
 // s.keyed. Returns the number of components. O(F).
 uint32_t label_components(const int32_t* twin, TraversalScratch& s) {
