@@ -92,16 +92,24 @@ QuantizedMesh own_input(TokenizerKind kind, std::span<const double> positions, s
   return amt_prepare(positions, faces);
 }
 
+namespace {
+// Whether a tokenizer encodes SPEC 1's quantized mesh as prepared: no own preparation, and its
+// bins (if fixed) are the mesh's.
+bool encodes_as_prepared(TokenizerKind kind, const PreparedMesh& mesh) {
+  const int bins = tokenizer_info(kind).fixed_bins;
+  return !prepares_own_input(kind) && (bins == 0 || bins == mesh.quantized.bins);
+}
+}  // namespace
+
 QuantizedMesh tokenizer_input(TokenizerKind kind, const PreparedMesh& mesh) {
+  if (encodes_as_prepared(kind, mesh)) return mesh.quantized;
   if (prepares_own_input(kind)) {  // in float64, as the public Python code computes
     const std::vector<double> positions(mesh.welded.positions.begin(), mesh.welded.positions.end());
     return own_input(kind, positions, mesh.welded.faces);
   }
-  const int bins = tokenizer_info(kind).fixed_bins;
-  if (bins == 0 || bins == mesh.quantized.bins) return mesh.quantized;
   Mesh normalized = mesh.welded;  // the same normalization, quantized to the tokenizer's bins
   apply_map(mesh.normalization, normalized.positions, 3);
-  return quantize_mesh(normalized, bins);
+  return quantize_mesh(normalized, tokenizer_info(kind).fixed_bins);
 }
 
 MeshEncoder::MeshEncoder(TokenizerKind kind)
@@ -146,9 +154,7 @@ TokenizedMesh MeshEncoder::tokenize(const QuantizedMesh& input) {
 TokenizedMesh encode_mesh(TokenizerKind kind, const QuantizedMesh& input) { return MeshEncoder(kind).tokenize(input); }
 
 TokenizedMesh tokenize(TokenizerKind kind, const PreparedMesh& mesh) {
-  if (prepares_own_input(kind) || (tokenizer_info(kind).fixed_bins && tokenizer_info(kind).fixed_bins != mesh.quantized.bins))
-    return encode_mesh(kind, tokenizer_input(kind, mesh));
-  return encode_mesh(kind, mesh.quantized);
+  return encodes_as_prepared(kind, mesh) ? encode_mesh(kind, mesh.quantized) : encode_mesh(kind, tokenizer_input(kind, mesh));
 }
 
 DecodeResult detokenize(TokenizerKind kind, std::span<const int32_t> tokens, int bins) {
