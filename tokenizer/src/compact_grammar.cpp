@@ -4,6 +4,7 @@
 // face with two equal corners, every coordinate inside the 128 bins.
 #include "compact_code.h"
 #include "edgebench/tokenizer/grammar.h"
+#include "grammar_validation.h"
 #include "vertex_merger.h"
 
 namespace edgebench {
@@ -203,24 +204,12 @@ void CompactGrammar::allowed_mask(std::span<uint8_t> mask) const {
 }
 
 ValidationResult validate_compact_sequence(std::span<const int32_t> tokens, bool require_bos_eos) {
-  ValidationResult v;
-  CompactGrammar g(require_bos_eos || (!tokens.empty() && tokens[0] == token::kBos));
-  for (size_t k = 0; k < tokens.size(); ++k) {
-    std::string why = g.reject_reason(tokens[k]);
-    if (!why.empty()) {
-      v.error_index = k, v.reason = std::move(why), v.faces = g.faces(), v.subsequences = g.subsequences();
-      return v;
-    }
-    g.step(tokens[k]);
-  }
-  v.faces = g.faces(), v.subsequences = g.subsequences(), v.error_index = tokens.size();
-  if (!g.finished()) {
-    if (require_bos_eos) v.reason = "the sequence ends without EOS";
-    else if (!g.at_boundary()) v.reason = "the sequence ends inside a vertex or a first face (truncated)";
-    if (!v.reason.empty()) return v;
-  }
-  v.valid = true;
-  return v;
+  return detail::validate_with(
+      CompactGrammar(detail::expects_bos(tokens, require_bos_eos)), tokens, require_bos_eos,
+      [](const CompactGrammar& g) { return g.subsequences(); },
+      [](const CompactGrammar& g) -> std::string {
+        return g.at_boundary() ? "" : "the sequence ends inside a vertex or a first face (truncated)";
+      });
 }
 
 DecodeResult compact_decode(std::span<const int32_t> tokens) {

@@ -5,6 +5,7 @@
 
 #include "edgebench/tokenizer/grammar.h"
 #include "edgebench/tokenizer/tokenizer.h"
+#include "grammar_validation.h"
 #include "patch_code.h"
 #include "vertex_merger.h"
 
@@ -135,25 +136,13 @@ void PatchGrammar::allowed_mask(std::span<uint8_t> mask) const {
 }
 
 ValidationResult validate_patch_sequence(const PatchCode& code, std::span<const int32_t> tokens, bool require_bos_eos) {
-  ValidationResult v;
-  PatchGrammar g(code, require_bos_eos || (!tokens.empty() && tokens[0] == token::kBos));
-  for (size_t k = 0; k < tokens.size(); ++k) {
-    std::string why = g.reject_reason(tokens[k]);
-    if (!why.empty()) {
-      v.error_index = k, v.reason = std::move(why), v.faces = g.faces(), v.subsequences = g.patches();
-      return v;
-    }
-    g.step(tokens[k]);
-  }
-  v.faces = g.faces(), v.subsequences = g.patches(), v.error_index = tokens.size();
-  if (!g.finished()) {
-    if (require_bos_eos) v.reason = "the sequence ends without EOS";
-    else if (!g.at_boundary()) v.reason = "the sequence ends inside a vertex (truncated)";
-    else if (g.patches() > 0 && g.vertices_in_patch() < 3) v.reason = "the last patch has no face";
-    if (!v.reason.empty()) return v;
-  }
-  v.valid = true;
-  return v;
+  return detail::validate_with(
+      PatchGrammar(code, detail::expects_bos(tokens, require_bos_eos)), tokens, require_bos_eos,
+      [](const PatchGrammar& g) { return g.patches(); },
+      [](const PatchGrammar& g) -> std::string {
+        if (!g.at_boundary()) return "the sequence ends inside a vertex (truncated)";
+        return g.patches() > 0 && g.vertices_in_patch() < 3 ? "the last patch has no face" : "";
+      });
 }
 
 // serializaiton.deserialize on the sequences the grammar accepts: each patch decodes into the
