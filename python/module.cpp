@@ -451,6 +451,26 @@ py::dict chamfer_py(const py::object& a, const py::object& b, const std::string&
   return out;
 }
 
+// What every grammar class offers Python: reset, step, is_allowed, reject_reason, allowed (the
+// mask as a bool array), finished, faces, vocabulary_size.
+template <class G>
+void add_grammar_methods(py::class_<G>& c, const char* allowed_doc) {
+  c.def("reset", &G::reset)
+      .def("step", &G::step, py::arg("token"), "Advance; False (state unchanged) when the token is not allowed.")
+      .def("is_allowed", &G::is_allowed, py::arg("token"))
+      .def("reject_reason", &G::reject_reason, py::arg("token"))
+      .def("allowed", [](const G& g) {
+        std::vector<uint8_t> mask(size_t(g.vocabulary_size()));
+        g.allowed_mask(mask);
+        py::array_t<bool> out(py::ssize_t(mask.size()));
+        for (size_t i = 0; i < mask.size(); ++i) out.mutable_data()[i] = mask[i] != 0;
+        return out;
+      }, allowed_doc)
+      .def_property_readonly("finished", &G::finished)
+      .def_property_readonly("faces", &G::faces, "complete faces so far")
+      .def_property_readonly("vocabulary_size", &G::vocabulary_size);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -525,67 +545,28 @@ PYBIND11_MODULE(_core, m) {
   m.def("sample_points", &sample_points_py, py::arg("vertices"), py::arg("faces"), py::arg("n"), py::arg("seed") = 0,
         "Area-uniform surface samples with face normals: float32 (n, 6).");
 
-  py::class_<Grammar>(m, "Grammar", "The decoding grammar as a state machine (SPEC 2).")
+  auto grammar = py::class_<Grammar>(m, "Grammar", "The decoding grammar as a state machine (SPEC 2).")
       .def(py::init([](int bins, bool expect_bos, size_t min_faces, std::optional<size_t> max_faces) {
              return Grammar(bins, expect_bos, face_bounds(min_faces, max_faces));
            }),
-           py::arg("bins") = 512, py::arg("expect_bos") = true, py::arg("min_faces") = 0, py::arg("max_faces") = py::none())
-      .def("reset", &Grammar::reset)
-      .def("step", &Grammar::step, py::arg("token"), "Advance; False (state unchanged) when the token is not allowed.")
-      .def("is_allowed", &Grammar::is_allowed, py::arg("token"))
-      .def("reject_reason", &Grammar::reject_reason, py::arg("token"))
-      .def("allowed", [](const Grammar& g) {
-        std::vector<uint8_t> mask(size_t(g.vocabulary_size()));
-        g.allowed_mask(mask);
-        py::array_t<bool> out(py::ssize_t(mask.size()));
-        for (size_t i = 0; i < mask.size(); ++i) out.mutable_data()[i] = mask[i] != 0;
-        return out;
-      }, "bool array (6 + bins,): the tokens that may come next.")
-      .def_property_readonly("finished", &Grammar::finished)
-      .def_property_readonly("faces", &Grammar::faces, "complete faces so far")
-      .def_property_readonly("vocabulary_size", &Grammar::vocabulary_size);
+           py::arg("bins") = 512, py::arg("expect_bos") = true, py::arg("min_faces") = 0, py::arg("max_faces") = py::none());
+  add_grammar_methods(grammar, "bool array (6 + bins,): the tokens that may come next.");
 
-  py::class_<CompactGrammar>(m, "CompactGrammar", "edgerunner-compact's grammar as a state machine (SPEC-NOTES).")
+  auto compact = py::class_<CompactGrammar>(m, "CompactGrammar", "edgerunner-compact's grammar as a state machine (SPEC-NOTES).")
       .def(py::init([](bool expect_bos, size_t min_faces, std::optional<size_t> max_faces) {
              return CompactGrammar(expect_bos, face_bounds(min_faces, max_faces));
            }),
            py::arg("expect_bos") = true, py::arg("min_faces") = 0, py::arg("max_faces") = py::none())
-      .def("reset", &CompactGrammar::reset)
-      .def("step", &CompactGrammar::step, py::arg("token"), "Advance; False (state unchanged) when the token is not allowed.")
-      .def("is_allowed", &CompactGrammar::is_allowed, py::arg("token"))
-      .def("reject_reason", &CompactGrammar::reject_reason, py::arg("token"))
-      .def("allowed", [](const CompactGrammar& g) {
-        std::vector<uint8_t> mask(size_t(g.vocabulary_size()));
-        g.allowed_mask(mask);
-        py::array_t<bool> out(py::ssize_t(mask.size()));
-        for (size_t i = 0; i < mask.size(); ++i) out.mutable_data()[i] = mask[i] != 0;
-        return out;
-      }, "bool array (vocabulary_size,): the tokens that may come next.")
-      .def_property_readonly("finished", &CompactGrammar::finished)
-      .def_property_readonly("faces", &CompactGrammar::faces, "complete faces so far")
-      .def_property_readonly("subsequences", &CompactGrammar::subsequences)
-      .def_property_readonly("vocabulary_size", &CompactGrammar::vocabulary_size);
+      .def_property_readonly("subsequences", &CompactGrammar::subsequences);
+  add_grammar_methods(compact, "bool array (vocabulary_size,): the tokens that may come next.");
 
-  py::class_<PatchGrammar>(m, "PatchGrammar", "BPT's or DeepMesh's grammar as a state machine (SPEC-NOTES).")
+  auto patch = py::class_<PatchGrammar>(m, "PatchGrammar", "BPT's or DeepMesh's grammar as a state machine (SPEC-NOTES).")
       .def(py::init([](const std::string& tokenizer, bool expect_bos, size_t min_faces, std::optional<size_t> max_faces) {
              const PatchCode* code = patch_code_of(tokenizer_kind(tokenizer));
              if (!code) throw py::value_error("PatchGrammar takes tokenizer 'bpt' or 'deepmesh', not '" + tokenizer + "'");
              return PatchGrammar(*code, expect_bos, face_bounds(min_faces, max_faces));
            }),
            py::arg("tokenizer") = "bpt", py::arg("expect_bos") = true, py::arg("min_faces") = 0, py::arg("max_faces") = py::none())
-      .def("reset", &PatchGrammar::reset)
-      .def("step", &PatchGrammar::step, py::arg("token"), "Advance; False (state unchanged) when the token is not allowed.")
-      .def("is_allowed", &PatchGrammar::is_allowed, py::arg("token"))
-      .def("reject_reason", &PatchGrammar::reject_reason, py::arg("token"))
-      .def("allowed", [](const PatchGrammar& g) {
-        std::vector<uint8_t> mask(size_t(g.vocabulary_size()));
-        g.allowed_mask(mask);
-        py::array_t<bool> out(py::ssize_t(mask.size()));
-        for (size_t i = 0; i < mask.size(); ++i) out.mutable_data()[i] = mask[i] != 0;
-        return out;
-      }, "bool array (vocabulary_size,): the tokens that may come next.")
-      .def_property_readonly("finished", &PatchGrammar::finished)
-      .def_property_readonly("faces", &PatchGrammar::faces, "complete faces so far")
-      .def_property_readonly("patches", &PatchGrammar::patches)
-      .def_property_readonly("vocabulary_size", &PatchGrammar::vocabulary_size);
+      .def_property_readonly("patches", &PatchGrammar::patches);
+  add_grammar_methods(patch, "bool array (vocabulary_size,): the tokens that may come next.");
 }
