@@ -8,7 +8,7 @@ it yields must be the view composited on white.
 
 Needs EDGERUNNER_CHECKOUT (a clone of github.com/NVlabs/EdgeRunner, the user's: nothing is
 downloaded) and Debian's python3-torch, python3-torchvision and python3-opencv; skips without.
-EDGEBENCH_PROVIDER_MESHES=N surveys the first N corpus meshes (50..3,000 faces, in path order;
+EDGEBENCH_PROVIDER_MESHES=N surveys the first N corpus meshes (0: all; 50..3,000 faces, in path order;
 EDGEBENCH_CORPUS names the corpus) instead of the default 4: every item must still be read and
 composited as above, and the shares of vertices inside the mask are printed (lowest first) rather
 than required: a mesh whose vertices lie on sub-pixel or edge-on geometry (alpha below 0.5 at
@@ -57,7 +57,7 @@ def corpus_meshes(count):
             continue
         if 50 <= len(f) <= 3000:
             out.append((path, v, f))
-        if len(out) == count:
+        if len(out) == count:  # count 0: every one
             break
     return out
 
@@ -105,7 +105,7 @@ def test_edgerunners_provider_reads_the_gobjaverse_tars_and_its_views_match_the_
     survey = "EDGEBENCH_PROVIDER_MESHES" in os.environ
     count = int(os.environ.get("EDGEBENCH_PROVIDER_MESHES", "4"))
     meshes = corpus_meshes(count)
-    assert len(meshes) == count
+    assert len(meshes) == count or (count == 0 and meshes)
     # Render as G-Objaverse: object uids "<dir>/<id>", one tar each.
     gobj_uids = ["0/%d" % (10000 + i) for i in range(len(meshes))]
     with open(tmp_path / "list.txt", "w") as listing:
