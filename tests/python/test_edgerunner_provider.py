@@ -57,7 +57,7 @@ def corpus_meshes(count):
             continue
         if 50 <= len(f) <= 3000:
             out.append((path, v, f))
-        if len(out) == count:  # count 0: every one
+        if count and len(out) == count:  # count 0: every one
             break
     return out
 
