@@ -57,6 +57,15 @@ if(Python3_FOUND AND TARGET edgebench_python)
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_presets.py)
   set_tests_properties(python.presets_match_the_published_scripts PROPERTIES TIMEOUT 600 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EDGEBENCH_CORPUS=${EDGEBENCH_CORPUS}")
+  # Both import the edgebench module, so they exist only where it is built (not under --sanitize).
+  add_test(NAME python.edgerunner_provider_reads_gobjaverse_tars
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_edgerunner_provider.py)
+  set_tests_properties(python.edgerunner_provider_reads_gobjaverse_tars PROPERTIES TIMEOUT 900 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EDGEBENCH_CLI=$<TARGET_FILE:edgebench>;EDGEBENCH_CORPUS=${EDGEBENCH_CORPUS}")
+  add_test(NAME python.patch_tokenizers_equal_the_public_code
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_patch_tokenizers.py)
+  set_tests_properties(python.patch_tokenizers_equal_the_public_code PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
 if(Python3_FOUND)
   # No upward include; the tokenizer-only tests link no assimp, meshoptimizer or Eigen.
@@ -67,14 +76,6 @@ if(Python3_FOUND)
                    --cli $<TARGET_FILE:edgebench> --corpus ${EDGEBENCH_CORPUS})
   set_tests_properties(docs.figures_match_the_code PROPERTIES TIMEOUT 600)
   # eval-set's numbers against a numpy + scipy re-implementation of PointFlow's definitions.
-  add_test(NAME python.edgerunner_provider_reads_gobjaverse_tars
-           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_edgerunner_provider.py)
-  set_tests_properties(python.edgerunner_provider_reads_gobjaverse_tars PROPERTIES TIMEOUT 900 ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EDGEBENCH_CLI=$<TARGET_FILE:edgebench>;EDGEBENCH_CORPUS=${EDGEBENCH_CORPUS}")
-  add_test(NAME python.patch_tokenizers_equal_the_public_code
-           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_patch_tokenizers.py)
-  set_tests_properties(python.patch_tokenizers_equal_the_public_code PROPERTIES TIMEOUT 600 ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
   add_test(NAME python.set_metrics_match_pointflows_definitions
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_set_metrics.py)
   set_tests_properties(python.set_metrics_match_pointflows_definitions PROPERTIES TIMEOUT 600 ENVIRONMENT
