@@ -1,7 +1,10 @@
 // edgebench render (the edgebench-render binary) --input MESH|DIR|MANIFEST --out OUT [--views all|front|LIST] [--res 512]
 //                  [--spp N] [--distance D | --distance-range A,B] [--random-elevation] [--seed S]
 //                  [--cameras FILE...] [--threads N] [--preview] [--exr-half] [--contact-sheet PNG] [--resume]
+//                  [--shading flat|studio] [--normals file|flat] [--layout edgebench|gobjaverse] [--tar] ...
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <stdexcept>
 
@@ -16,7 +19,7 @@ void add_render(CLI::App& app) {
     std::string views = "all";
     std::optional<double> distance;
     std::vector<double> distance_range;
-    std::string visibility = "raster";
+    std::string visibility = "raster", shading = "flat", normals = "file", lights;
     uint64_t seed = 0;
     bool in_process = false;
     std::optional<double> max_failure_rate;
@@ -46,6 +49,16 @@ void add_render(CLI::App& app) {
                   "raster (default: faces rasterized where every vertex is in front of the camera, Embree rays elsewhere) or "
                   "trace (every sample an Embree ray)")
       ->check(CLI::IsMember({"raster", "trace"}));
+  cmd->add_option("--shading", a->shading,
+                  "flat (default: per face, camera-fixed lamps) or studio (smooth normals, metallic-roughness, world-fixed "
+                  "suns with shadows, an occluded sky, a tone curve; docs/RENDER.md)")
+      ->check(CLI::IsMember({"flat", "studio"}));
+  cmd->add_option("--normals", a->normals, "studio: file (the file's vertex normals where it has them, default) or flat (each face's own)")
+      ->check(CLI::IsMember({"file", "flat"}));
+  cmd->add_option("--lights", a->lights,
+                  "studio: a JSON file of light fields to change (key_direction, key_irradiance, fill_direction, fill_irradiance, "
+                  "environment, exposure, white; index.json's options.lights is one)")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--tar", a->options.tar, "one tar per object (OUT/<object>.tar holding <object's last part>/...) instead of a folder");
   cmd->add_option("--views", a->views, "all (40), front (12-23, 33-39) or a list such as 0,5,12-23");
   cmd->add_option("--res", a->options.layout.resolution, "image width and height in pixels (default 512)");
@@ -109,6 +122,17 @@ void add_render(CLI::App& app) {
     if (!a->distance_range.empty()) o.layout.distance_min = a->distance_range[0], o.layout.distance_max = a->distance_range[1];
     o.layout.seed = o.render.seed = a->seed;
     o.render.trace_only = a->visibility == "trace";
+    o.render.shading = a->shading == "studio" ? render::Shading::studio : render::Shading::flat;
+    o.render.file_normals = a->normals == "file";
+    if (!a->lights.empty()) {
+      std::ifstream in(a->lights);
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      try {
+        o.render.lights = render::studio_lights_from_json(text);
+      } catch (const std::invalid_argument& e) {  // a usage error: exit 2
+        throw CLI::ValidationError(a->lights + ": " + e.what());
+      }
+    }
     if (!a->in_process) o.isolation.worker_command = load_worker_command();
     const render::RenderBatchSummary s = render::render_batch(o);
     std::printf("render: %zu inputs -> %zu objects (%zu views), %zu kept from an earlier run, %zu failures (%s/failures.jsonl), %.2f s\n",

@@ -18,6 +18,8 @@ add_library(edgebench_render
   src/textures.cpp
   src/raster_visibility.cpp
   src/render_view.cpp
+  src/studio_lighting.cpp
+  src/microfacet.cpp
   src/sample_visibility.cpp
   src/label_text.cpp
   src/write_view.cpp

@@ -198,6 +198,12 @@ Material convert_material(const aiScene* scene, const aiMaterial* m, ConfinedIOS
   if (pbr || m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) {
     out.base_color[0] = c.r, out.base_color[1] = c.g, out.base_color[2] = c.b, out.base_color[3] = c.a;
   }
+  if (pbr) {  // glTF: its factors, defaults 1 and 1 where the file leaves them out
+    ai_real metallic = 1, roughness = 1;
+    m->Get(AI_MATKEY_METALLIC_FACTOR, metallic);
+    m->Get(AI_MATKEY_ROUGHNESS_FACTOR, roughness);
+    out.metallic = std::clamp(float(metallic), 0.0f, 1.0f), out.roughness = std::clamp(float(roughness), 0.0f, 1.0f);
+  }
   aiString tex;
   if (m->GetTexture(aiTextureType_BASE_COLOR, 0, &tex) != AI_SUCCESS &&
       m->GetTexture(aiTextureType_DIFFUSE, 0, &tex) != AI_SUCCESS)

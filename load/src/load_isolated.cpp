@@ -33,7 +33,7 @@ std::string encode_mesh(const Mesh& m) {
   Writer w;
   w.put(m.positions), w.put(m.faces), w.put(m.normals), w.put(m.uvs), w.put(m.colors), w.put(m.face_material);
   w.put(uint64_t(m.materials.size()));
-  for (const Material& x : m.materials) w.put(x.base_color), w.put(x.base_color_texture), w.put(x.texture_file), w.put(x.texture_image);
+  for (const Material& x : m.materials) w.put(x.base_color), w.put(x.base_color_texture), w.put(x.texture_file), w.put(x.texture_image), w.put(x.metallic), w.put(x.roughness);
   w.put(uint64_t(m.images.size()));
   for (const EncodedImage& x : m.images) w.put(x.format), w.put(x.bytes);
   w.put(uint64_t(m.notes.size()));
@@ -46,7 +46,7 @@ Mesh decode_mesh(const std::string& bytes) {
   Mesh m;
   r.get(m.positions), r.get(m.faces), r.get(m.normals), r.get(m.uvs), r.get(m.colors), r.get(m.face_material);
   m.materials.resize(r.count());
-  for (Material& x : m.materials) r.get(x.base_color), r.get(x.base_color_texture), r.get(x.texture_file), r.get(x.texture_image);
+  for (Material& x : m.materials) r.get(x.base_color), r.get(x.base_color_texture), r.get(x.texture_file), r.get(x.texture_image), r.get(x.metallic), r.get(x.roughness);
   m.images.resize(r.count());
   for (EncodedImage& x : m.images) r.get(x.format), r.get(x.bytes);
   m.notes.resize(r.count());

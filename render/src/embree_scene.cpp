@@ -43,4 +43,22 @@ void EmbreeScene::intersect16(const float org[3], Packet& p, int count) const {
   }
 }
 
+void EmbreeScene::occluded16(ShadowPacket& p, int count) const {
+  alignas(64) RTCRay16 ray;
+  alignas(64) int valid[16];
+  for (int i = 0; i < 16; ++i) {
+    const int lane = i < count ? i : 0;
+    valid[i] = i < count ? -1 : 0;
+    ray.org_x[i] = p.org_x[lane], ray.org_y[i] = p.org_y[lane], ray.org_z[i] = p.org_z[lane];
+    ray.dir_x[i] = p.dir_x[lane], ray.dir_y[i] = p.dir_y[lane], ray.dir_z[i] = p.dir_z[lane];
+    ray.tnear[i] = 0.0f, ray.time[i] = 0.0f, ray.tfar[i] = std::numeric_limits<float>::infinity();
+    ray.mask[i] = ~0u, ray.id[i] = unsigned(i), ray.flags[i] = 0;
+  }
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcOccluded16(valid, triangles_.scene(), &context, &ray);
+  // Embree marks an occluded lane by setting its tfar to -inf.
+  for (int i = 0; i < count; ++i) p.blocked[i] = ray.tfar[i] < 0;
+}
+
 }  // namespace edgebench::render

@@ -22,6 +22,14 @@ class EmbreeScene {
   };
   void intersect16(const float org[3], Packet& p, int count) const;
 
+  // Sixteen occlusion rays, lanes 0..count-1, each from its own origin along its direction,
+  // t in (0, inf) (incoherent: shadow and sky rays). Sets blocked[i] when lane i hits a face.
+  struct ShadowPacket {
+    alignas(64) float org_x[16], org_y[16], org_z[16], dir_x[16], dir_y[16], dir_z[16];
+    uint8_t blocked[16];
+  };
+  void occluded16(ShadowPacket& p, int count) const;
+
  private:
   EmbreeTriangles triangles_;
 };

@@ -56,6 +56,39 @@ std::vector<std::pair<int, Camera>> cameras_from_files(const std::vector<std::st
   return out;
 }
 
+}  // namespace
+
+StudioLights studio_lights_from_json(const std::string& text, const StudioLights& base) {
+  StudioLights l = base;
+  const json j = json::parse(text, nullptr, false);
+  if (!j.is_object()) throw std::invalid_argument("lights: not a JSON object");
+  auto number = [](const json& v, const std::string& key) {
+    if (!v.is_number() || !std::isfinite(v.get<double>())) throw std::invalid_argument("lights: " + key + " is not a finite number");
+    return v.get<float>();
+  };
+  for (const auto& [key, v] : j.items()) {
+    if (key == "key_direction" || key == "fill_direction") {
+      float* d = key == "key_direction" ? l.key_direction : l.fill_direction;
+      if (!v.is_array() || v.size() != 3) throw std::invalid_argument("lights: " + key + " is not three numbers");
+      for (int i = 0; i < 3; ++i) d[i] = number(v[size_t(i)], key);
+      if (d[0] == 0 && d[1] == 0 && d[2] == 0) throw std::invalid_argument("lights: " + key + " is zero");
+    } else if (key == "key_irradiance" || key == "fill_irradiance" || key == "environment") {
+      const float x = number(v, key);
+      if (x < 0) throw std::invalid_argument("lights: " + key + " is negative");
+      (key == "key_irradiance" ? l.key_irradiance : key == "fill_irradiance" ? l.fill_irradiance : l.environment) = x;
+    } else if (key == "exposure" || key == "white") {
+      const float x = number(v, key);
+      if (!(x > 0)) throw std::invalid_argument("lights: " + key + " must be above 0");
+      (key == "exposure" ? l.exposure : l.white) = x;
+    } else if (key != "lighting_cell") {  // index.json records the cell beside the lights
+      throw std::invalid_argument("lights: unknown field " + key);
+    }
+  }
+  return l;
+}
+
+namespace {
+
 json options_json(const RenderBatchOptions& o) {
   json j;
   j["views"] = o.views;
@@ -71,6 +104,15 @@ json options_json(const RenderBatchOptions& o) {
   j["tar"] = o.tar;
   j["fill"] = o.fill;
   j["visibility"] = o.render.trace_only ? "trace" : "raster";
+  j["shading"] = o.render.shading == Shading::studio ? "studio" : "flat";
+  if (o.render.shading == Shading::studio) {  // what a Blender scene needs to reproduce the views (bench/blender_views.py)
+    const StudioLights& l = o.render.lights;
+    j["normals"] = o.render.file_normals ? "file" : "flat";
+    j["lights"] = {{"key_direction", l.key_direction},   {"key_irradiance", l.key_irradiance},
+                   {"fill_direction", l.fill_direction}, {"fill_irradiance", l.fill_irradiance},
+                   {"environment", l.environment},       {"exposure", l.exposure},
+                   {"white", l.white},                   {"lighting_cell", o.render.lighting_cell}};
+  }
   return j;
 }
 
@@ -286,7 +328,9 @@ ObjectResult render_object(const InputItem& item, const fs::path& out, const std
       Camera c = cameras.front().second;
       const double s = double(o.sheet_resolution) / c.width;
       c.width = c.height = o.sheet_resolution, c.fx *= s, c.fy *= s, c.cx *= s, c.cy *= s;
-      r.sheet_tile = scene.render(c, {o.render.spp, true, o.render.seed});
+      RenderOptions sheet = o.render;
+      sheet.preview = true;
+      r.sheet_tile = scene.render(c, sheet);
     }
   } catch (const MeshError& e) {  // the input's fault: logged, the batch goes on
     std::error_code ec;

@@ -1,19 +1,26 @@
 // One view: tiles of 16 x 16 pixels in parallel, each resolved first (the face under each of
 // its samples: sample_visibility.h) and shaded second (lights, materials, the preview's tint
 // and edges), so the two phases can be timed apart; then the samples resolve into pixels.
+// Two shading models: flat (camera-fixed lamps, one light value per face and view) and studio
+// (world-fixed lights, shadows and sky occlusion from studio_lighting.h, metallic-roughness,
+// a tone curve; docs/RENDER.md, "Studio shading").
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <cstring>
 #include <mutex>
+#include <stdexcept>
 
 #include "edgebench/core/face_normals.h"
 #include "edgebench/core/random.h"
 #include "edgebench/render/render.h"
 #include "embree_scene.h"
 #include "sample_visibility.h"
+#include "microfacet.h"
+#include "studio_lighting.h"
 #include "textures.h"
 
 namespace edgebench::render {
@@ -30,8 +37,24 @@ struct Vec {
   float x, y, z;
 };
 Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec operator+(Vec a, Vec b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+Vec operator*(float s, Vec a) { return {s * a.x, s * a.y, s * a.z}; }
 float dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 float length(Vec a) { return std::sqrt(dot(a, a)); }
+Vec unit(Vec a) {
+  const float l = length(a);
+  return l > 0 ? (1 / l) * a : Vec{0, 0, 0};
+}
+
+constexpr float kPi = 3.14159265f;
+constexpr float kDielectricSpecular = 0.04f;  // a dielectric's reflectance at normal incidence (glTF's)
+
+// The studio tone curve: extended Reinhard with white point w, x (1 + x / w^2) / (1 + x),
+// clamped to [0, 1] (linear w maps to 1).
+float tone(float x, float white) {
+  x = std::max(x, 0.0f);
+  return std::min(x * (1 + x / (white * white)) / (1 + x), 1.0f);
+}
 
 // The 8-bit sRGB code of linear values 0, 1/16384, ..., 1. Output needs 1/4096 steps of
 // linear input only above ~0.003; 16k entries are exact to the 8-bit rounding everywhere and
@@ -56,11 +79,16 @@ uint8_t to_srgb8(const uint8_t* table, float linear) { return table[size_t(std::
 struct ViewShading {
   const Camera& cam;
   const RenderOptions& options;
-  Vec lights[2];              // unit, world frame
+  Vec lights[2];              // flat: the camera-fixed lamps, unit, world frame
   std::vector<uint8_t> back;  // per face: the camera sees its back (ObjectScene::Impl::light_faces)
-  std::vector<float> light;   // per face: the light it gets, turned toward the camera
+  std::vector<float> light;   // flat, per face: the light it gets, turned toward the camera
+  const SurfaceLighting* surface = nullptr;  // studio: shadows and sky occlusion
+  Vec key{}, fill{};                         // studio: toward the suns, unit
 
   ViewShading(const Camera& c, const RenderOptions& o) : cam(c), options(o) {
+    const StudioLights& l = o.lights;
+    key = unit({l.key_direction[0], l.key_direction[1], l.key_direction[2]});
+    fill = unit({l.fill_direction[0], l.fill_direction[1], l.fill_direction[2]});
     for (int i = 0; i < 2; ++i) {
       const float* l = kLights[i];
       float w[3];
@@ -77,7 +105,13 @@ struct ObjectScene::Impl {
   Mesh mesh;
   EmbreeScene bvh;
   TextureSet textures;
-  std::vector<Vec> unit_normals;  // per face, by its winding; zero for a face of zero area
+  std::vector<float> face_normal_floats;  // per face, by its winding, unit; zero for a face of zero area
+  std::vector<Vec> unit_normals;          // the same as vectors
+  std::vector<float> vertex_normals;      // per vertex, unit: the file's normals (empty: it has none)
+  // Studio shading's view-independent light, made by the first studio view (studio_lighting.h).
+  mutable std::once_flag lighting_once;
+  mutable std::unique_ptr<SurfaceLighting> lighting;
+  mutable RenderOptions lighting_options;
   std::vector<Vec> flat_albedo;   // per face: its one colour, or x < 0 when texture or vertex colours vary it
   std::vector<uint8_t> varying_albedo;  // per face: flat_albedo x < 0 (shading reads its hits' barycentrics)
   double bmin[3], bmax[3];
@@ -89,11 +123,18 @@ struct ObjectScene::Impl {
     for (int i = 0; i < 3; ++i) bmin[i] = std::numeric_limits<double>::infinity(), bmax[i] = -bmin[i];
     for (size_t v = 0; v < mesh.vertex_count(); ++v)
       for (int i = 0; i < 3; ++i) bmin[i] = std::min(bmin[i], double(mesh.positions[3 * v + i])), bmax[i] = std::max(bmax[i], double(mesh.positions[3 * v + i]));
-    std::vector<float> normals;
+    std::vector<float>& normals = face_normal_floats;
     const float zero[3] = {0, 0, 0};
     edgebench::face_normals(mesh, zero, normals);  // in float, as the shading that reads them
     unit_normals.resize(mesh.face_count());
     for (size_t f = 0; f < mesh.face_count(); ++f) unit_normals[f] = {normals[3 * f], normals[3 * f + 1], normals[3 * f + 2]};
+    if (mesh.normals.size() == mesh.positions.size()) {
+      vertex_normals.resize(mesh.normals.size());
+      for (size_t i = 0; i + 2 < mesh.normals.size(); i += 3) {
+        const Vec n = unit({mesh.normals[i], mesh.normals[i + 1], mesh.normals[i + 2]});
+        vertex_normals[i] = n.x, vertex_normals[i + 1] = n.y, vertex_normals[i + 2] = n.z;
+      }
+    }
     flat_albedo.resize(mesh.face_count());
     varying_albedo.resize(mesh.face_count());
     for (size_t f = 0; f < mesh.face_count(); ++f) flat_albedo[f] = flat_color(f), varying_albedo[f] = flat_albedo[f].x < 0;
@@ -138,6 +179,75 @@ struct ObjectScene::Impl {
     for (int c = 0; c < 3; ++c) out[c] = std::clamp(rgb[c], 0.0f, 1.0f);
   }
 
+  // The studio model's shadows and sky occlusion, made on first use with these options' lights,
+  // lattice cell and normals rule; a later view asking for others is refused (the lattice is
+  // shared by the views of one object, possibly in parallel).
+  const SurfaceLighting& surface_lighting(const RenderOptions& o) const {
+    std::call_once(lighting_once, [&] {
+      static const std::vector<float> none;
+      lighting = std::make_unique<SurfaceLighting>(mesh, bvh, face_normal_floats.data(), o.file_normals ? vertex_normals : none, o.lights,
+                                                   o.lighting_cell);
+      lighting_options = o;
+    });
+    const RenderOptions& first = lighting_options;
+    if (std::memcmp(&first.lights, &o.lights, sizeof o.lights) != 0 || first.lighting_cell != o.lighting_cell ||
+        first.file_normals != o.file_normals)
+      throw std::invalid_argument("studio views of one object must share the lights, the lighting cell and the normals rule");
+    return *lighting;
+  }
+
+  // Unit shading normal at a hit, on the side the camera sees: the file's vertex normals
+  // interpolated (studio, where the file has them), else the face's own. Like Cycles, a hit on a
+  // face's back turns both normals around.
+  Vec shading_normal(const Hit& h, bool back, bool file_normals) const {
+    Vec n = unit_normals[h.face];
+    if (file_normals && !vertex_normals.empty()) {
+      const uint32_t* tri = &mesh.faces[3 * size_t(h.face)];
+      const float w[3] = {1 - h.u - h.v, h.u, h.v};
+      Vec s{0, 0, 0};
+      for (int k = 0; k < 3; ++k) s = s + w[k] * Vec{vertex_normals[3 * tri[k]], vertex_normals[3 * tri[k] + 1], vertex_normals[3 * tri[k] + 2]};
+      if (const Vec u = unit(s); dot(u, u) > 0) n = u;
+    }
+    return back ? -1.0f * n : n;
+  }
+
+  // Studio: linear radiance of one sample. Lambert with (1 - metallic) of the albedo plus
+  // Cycles' GGX with glTF's specular colour (0.04 for a dielectric, the albedo for a metal),
+  // lit by the key sun (times its visibility), the fill sun and the sky: its diffuse light times
+  // the share of it the point sees, and its reflection (the lobe's directional albedo) times the
+  // same share (Cycles traces the reflected sky; the share stands in for that occlusion). A sun
+  // below the face's own plane or the shading normal adds nothing.
+  void shade_studio(const Hit& h, const ViewShading& v, const float albedo[3], float color[3]) const {
+    const RenderOptions& o = v.options;
+    const bool back = v.back[h.face];
+    const Vec ns = shading_normal(h, back, o.file_normals);
+    const Vec ng = back ? -1.0f * unit_normals[h.face] : unit_normals[h.face];
+    const float w0 = 1 - h.u - h.v;
+    const Vec p = w0 * corner(h.face, 0) + h.u * corner(h.face, 1) + h.v * corner(h.face, 2);
+    const Vec to_eye = unit(Vec{float(v.cam.origin[0]), float(v.cam.origin[1]), float(v.cam.origin[2])} - p);
+    float key_visible = 0, sky_visible = 0;
+    v.surface->at(h.face, back, h.u, h.v, key_visible, sky_visible);
+    const size_t material = material_of(h.face);
+    const float metallic = material < mesh.materials.size() ? mesh.materials[material].metallic : 0.0f;
+    const float roughness = material < mesh.materials.size() ? mesh.materials[material].roughness : 0.5f;
+    const float alpha = std::max(roughness * roughness, 1e-3f);
+    const float nv = dot(ns, to_eye);
+    float diffuse = o.lights.environment * sky_visible;
+    float specular = nv > 0 ? o.lights.environment * sky_visible * ggx_directional_albedo(nv, alpha) : 0.0f;
+    const Vec suns[2] = {v.key, v.fill};
+    const float irradiance[2] = {o.lights.key_irradiance * key_visible, o.lights.fill_irradiance};
+    for (int i = 0; i < 2; ++i) {
+      const float nl = dot(ns, suns[i]);
+      if (!(nl > 0) || !(dot(ng, suns[i]) > 0) || irradiance[i] == 0) continue;
+      diffuse += irradiance[i] * nl / kPi;
+      if (nv > 0) specular += irradiance[i] * ggx_reflection(nl, nv, std::max(dot(ns, unit(suns[i] + to_eye)), 0.0f), alpha);
+    }
+    for (int c = 0; c < 3; ++c) {
+      const float specular_color = kDielectricSpecular * (1 - metallic) + albedo[c] * metallic;
+      color[c] = (1 - metallic) * albedo[c] * diffuse + specular_color * specular;
+    }
+  }
+
   // Distance from the hit to the face's nearest edge, in world units.
   float edge_distance(const Hit& h) const {
     const Vec a = corner(h.face, 0), b = corner(h.face, 1), c = corner(h.face, 2);
@@ -167,6 +277,7 @@ struct ObjectScene::Impl {
       albedo[0] = flat.x, albedo[1] = flat.y, albedo[2] = flat.z;
     else
       base_color(h, albedo);
+    if (o.shading == Shading::studio && !o.preview) return shade_studio(h, v, albedo, color);
     const float light = v.light[h.face];
     for (int c = 0; c < 3; ++c) color[c] = albedo[c] * light;
     if (o.preview && edge_distance(h) < 0.8f * h.t / float(v.cam.fx))  // h.t is the planar depth
@@ -222,6 +333,8 @@ static size_t geometry_sample(const TileSamples& t, size_t base, int spp) {
 // so masks from the PNG and from the EXR agree.
 void ObjectScene::Impl::resolve(const ViewShading& v, const ViewVisibility& seen, const TileSamples& t, ViewImages& img) const {
   const int spp = v.options.spp;
+  const bool studio = v.options.shading == Shading::studio && !v.options.preview;
+  const float exposure = v.options.lights.exposure, white = v.options.lights.white;
   const uint8_t* srgb = srgb_table();
   uint8_t alpha[1025];  // per number of covered samples (spp <= 1024)
   for (int n = 0; n <= spp; ++n) alpha[n] = uint8_t(std::lround(255.0 * n / spp));
@@ -240,16 +353,18 @@ void ObjectScene::Impl::resolve(const ViewShading& v, const ViewVisibility& seen
         for (int k = 0; k < 3; ++k) color[k] += c[k], albedo[k] += a[k];
       }
       if (covered > 0) {
-        for (int k = 0; k < 3; ++k)
-          img.color[4 * p + k] = to_srgb8(srgb, color[k] / covered), img.albedo[4 * p + k] = to_srgb8(srgb, albedo[k] / covered);
+        for (int k = 0; k < 3; ++k) {
+          const float linear = color[k] / covered;
+          img.color[4 * p + k] = to_srgb8(srgb, studio ? tone(exposure * linear, white) : linear);
+          img.albedo[4 * p + k] = to_srgb8(srgb, albedo[k] / covered);
+        }
         img.color[4 * p + 3] = img.albedo[4 * p + 3] = alpha[covered];
       }
       if (covered == 0) continue;
       const size_t g = geometry_sample(t, base, spp);
       const Hit& h = t.hits[g];
       if (h.t >= 0) {
-        Vec n = unit_normals[h.face];
-        if (v.back[h.face]) n = {-n.x, -n.y, -n.z};
+        const Vec n = shading_normal(h, v.back[h.face], studio && v.options.file_normals);
         float* nd = &img.normal_depth[4 * p];
         nd[0] = -n.x, nd[1] = n.z, nd[2] = -n.y;  // SPEC 6 axis order
         nd[3] = seen.depth_at(h, x + t.ox[g], y + t.oy[g]);  // planar depth
@@ -285,10 +400,14 @@ static void clear_images(int width, int height, ViewImages& img) {
 void ObjectScene::render(const Camera& cam, const RenderOptions& o, RenderTimes* times, ViewImages& img) const {
   if (o.spp < 1 || o.spp > 1024) throw std::invalid_argument("spp must be 1..1024");
   clear_images(cam.width, cam.height, img);
+  const bool studio = o.shading == Shading::studio && !o.preview;
+  // Studio shading reads every hit's barycentrics (normals, position, lattice); flat only where
+  // the albedo varies; the preview for its edges.
   const ViewVisibility seen(impl_->mesh, impl_->bvh, impl_->bmin, impl_->bmax, cam, o,
-                            o.preview ? nullptr : impl_->varying_albedo.data());
+                            o.preview || studio ? nullptr : impl_->varying_albedo.data());
   if (seen.tiles() == 0) return;
   ViewShading v(cam, o);
+  if (studio) v.surface = &impl_->surface_lighting(o);
   impl_->light_faces(v);
   std::mutex drawn_mutex;
   tbb::parallel_for(0, seen.tiles(), [&](int index) {

@@ -14,6 +14,9 @@ struct Material {
   std::string base_color_texture;  // as the file names it: a relative path, "*N" (embedded), or empty
   std::string texture_file;        // that texture as a readable file inside the input's folder, or empty
   int texture_image = -1;          // that texture as an index into Mesh::images (GLB), or -1
+  // glTF's metallicFactor and roughnessFactor (their texture is not read); other formats have
+  // none and keep Blender's Principled BSDF defaults, a dielectric of roughness 0.5.
+  float metallic = 0.0f, roughness = 0.5f;
 };
 
 // An image embedded in the source file (GLB buffer views), still encoded.

@@ -56,6 +56,13 @@ struct RenderBatchSummary {
 // error (disk full) or a loader helper that cannot run; the objects finished before stay.
 RenderBatchSummary render_batch(const RenderBatchOptions& options);
 
+// A light rig from JSON text: an object with any of StudioLights' fields (key_direction,
+// key_irradiance, fill_direction, fill_irradiance, environment, exposure, white), the rest as
+// `base` has them (index.json's options.lights is such an object). Throws std::invalid_argument
+// naming the field for an unknown key, a wrong type, a zero direction, a negative light or a
+// non-positive exposure or white point.
+StudioLights studio_lights_from_json(const std::string& text, const StudioLights& base = {});
+
 // `edgebench render --merge`: the part outputs of a split render (given in part order) as the
 // output of one run: objects and their files (hard links, else copies; the parts stay as they
 // were), failures in input order, one index.json. An object whose folder an earlier part already

@@ -23,11 +23,37 @@ namespace edgebench::render {
 // [-0.5, 0.5]^3), glTF's +Y up turned to +Z up, front +Z to -Y. Attributes are kept.
 Mesh to_render_frame(Mesh mesh);
 
+// The studio model's lights, fixed to the world (render frame: +Z up, the front faces -Y), so
+// a view from behind sees the object's shadowed side. Radiometry as Cycles': a sun of
+// irradiance E lights a Lambert surface of albedo a at angle theta to radiance a E cos(theta) / pi.
+struct StudioLights {
+  float key_direction[3] = {-0.45f, -0.62f, 0.64f};  // toward the key sun (front left, above); casts hard shadows
+  float key_irradiance = 3.2f;
+  float fill_direction[3] = {0.72f, 0.48f, 0.50f};    // toward the fill sun (back right); no shadows
+  float fill_irradiance = 1.1f;
+  float environment = 0.45f;  // uniform sky radiance, diffuse only (not seen in reflections), occluded by the object
+  float exposure = 1.0f;      // linear scale before the tone curve
+  float white = 2.5f;         // the tone curve's white point: linear `white` maps to 1 (docs/RENDER.md, "Studio shading")
+};
+
+enum class Shading {
+  flat,    // per face: albedo x (ambient + two camera-fixed Lambert lamps); no shadows, no tone curve
+  studio,  // per sample: smooth normals, metallic-roughness (Lambert + GGX), world-fixed suns with a
+           // shadow, an occluded sky, a tone curve (docs/RENDER.md, "Studio shading")
+};
+
 struct RenderOptions {
   int spp = 4;           // jittered samples per pixel for colour, albedo and alpha (stratified when square)
   bool preview = false;  // wireframe overlay, back faces tinted (a report's picture, not training data)
   uint64_t seed = 0;     // jitter; images are a pure function of (mesh, camera, options)
   bool trace_only = false;  // find every sample's face with Embree rays, also where the projection is rasterized (tests compare the two)
+  Shading shading = Shading::flat;
+  bool file_normals = true;  // studio: interpolate the file's vertex normals where it has them (false: each face's own)
+  StudioLights lights{};     // studio only
+  // studio: spacing of the lattice on which shadows and occlusion are computed once per object
+  // (render frame units; 1/256 is about a pixel at 512 px and the default distance 2.6, 1.5
+  // pixels at --fill 0.8). The first studio view of an ObjectScene fixes it.
+  double lighting_cell = 1.0 / 256;
 };
 
 // One view's images, row-major, top row first, 4 channels per pixel.
