@@ -17,12 +17,17 @@ double smith_g1(double c, double a2) { return 2 * c / (c + std::sqrt(a2 + (1 - a
 double integrate_albedo(double nv, double alpha) {
   const double a2 = alpha * alpha;
   const double vx = std::sqrt(std::max(0.0, 1 - nv * nv)), vz = nv;  // the eye in the normal's frame, y = 0
+  static const auto cosines = [] {
+    std::array<double, kQuadrature> c{};
+    for (int j = 0; j < kQuadrature; ++j) c[size_t(j)] = std::cos(2 * kPi * (j + 0.5) / kQuadrature);
+    return c;
+  }();
   double sum = 0;
   for (int i = 0; i < kQuadrature; ++i)
     for (int j = 0; j < kQuadrature; ++j) {
-      const double xi1 = (i + 0.5) / kQuadrature, xi2 = (j + 0.5) / kQuadrature;
+      const double xi1 = (i + 0.5) / kQuadrature;
       const double cos2 = (1 - xi1) / (1 + (a2 - 1) * xi1), ch = std::sqrt(cos2), sh = std::sqrt(std::max(0.0, 1 - cos2));
-      const double phi = 2 * kPi * xi2, hx = sh * std::cos(phi), hz = ch;  // the y part never meets the eye (y = 0)
+      const double hx = sh * cosines[size_t(j)], hz = ch;  // the half vector's y part never meets the eye (y = 0)
       const double vh = vx * hx + vz * hz;
       if (vh <= 0) continue;
       const double lz = 2 * vh * hz - vz;  // the reflected direction's cosine with the normal

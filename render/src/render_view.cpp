@@ -217,7 +217,12 @@ struct ObjectScene::Impl {
   // the share of it the point sees, and its reflection (the lobe's directional albedo) times the
   // same share (Cycles traces the reflected sky; the share stands in for that occlusion). A sun
   // below the face's own plane or the shading normal adds nothing.
-  void shade_studio(const Hit& h, const ViewShading& v, const float albedo[3], float color[3]) const {
+  // The result is linear in the albedo: radiance = albedo x per_albedo + constant (the
+  // dielectric's 0.04 specular), so the samples of one face in a pixel share one evaluation.
+  struct StudioLight {
+    float per_albedo, constant;
+  };
+  StudioLight studio_light(const Hit& h, const ViewShading& v) const {
     const RenderOptions& o = v.options;
     const bool back = v.back[h.face];
     const Vec ns = shading_normal(h, back, o.file_normals);
@@ -242,10 +247,7 @@ struct ObjectScene::Impl {
       diffuse += irradiance[i] * nl / kPi;
       if (nv > 0) specular += irradiance[i] * ggx_reflection(nl, nv, std::max(dot(ns, unit(suns[i] + to_eye)), 0.0f), alpha);
     }
-    for (int c = 0; c < 3; ++c) {
-      const float specular_color = kDielectricSpecular * (1 - metallic) + albedo[c] * metallic;
-      color[c] = (1 - metallic) * albedo[c] * diffuse + specular_color * specular;
-    }
+    return {(1 - metallic) * diffuse + metallic * specular, kDielectricSpecular * (1 - metallic) * specular};
   }
 
   // Distance from the hit to the face's nearest edge, in world units.
@@ -263,6 +265,7 @@ struct ObjectScene::Impl {
   }
 
   void light_faces(ViewShading& v) const;
+  int shade_studio_pixel(const ViewShading& v, const Hit* hits, int spp, float color[3], float albedo[3]) const;
   void resolve(const ViewShading& v, const ViewVisibility& seen, const TileSamples& t, ViewImages& img) const;
 
   // Two-sided shading of one sample: the albedo times the light its face gets (light_faces).
@@ -277,7 +280,11 @@ struct ObjectScene::Impl {
       albedo[0] = flat.x, albedo[1] = flat.y, albedo[2] = flat.z;
     else
       base_color(h, albedo);
-    if (o.shading == Shading::studio && !o.preview) return shade_studio(h, v, albedo, color);
+    if (o.shading == Shading::studio && !o.preview) {
+      const StudioLight l = studio_light(h, v);
+      for (int c = 0; c < 3; ++c) color[c] = albedo[c] * l.per_albedo + l.constant;
+      return;
+    }
     const float light = v.light[h.face];
     for (int c = 0; c < 3; ++c) color[c] = albedo[c] * light;
     if (o.preview && edge_distance(h) < 0.8f * h.t / float(v.cam.fx))  // h.t is the planar depth
@@ -308,6 +315,52 @@ void ObjectScene::Impl::light_faces(ViewShading& v) const {
     for (int i = 0; i < 2; ++i) light += kLights[i][3] * std::max(0.0f, dot(n, v.lights[i]));
     v.light[f] = light;
   }
+}
+
+// Studio: the sums of colour and albedo over a pixel's covered samples, and their count. The
+// albedo is looked up per sample (textures stay anti-aliased); the light once per face the
+// pixel's samples see (up to 8 faces; a ninth and later face per sample), at the mean of that
+// face's samples' barycentrics (the light varies smoothly within a face, so this moves it by
+// less than a pixel).
+int ObjectScene::Impl::shade_studio_pixel(const ViewShading& v, const Hit* hits, int spp, float color[3], float albedo[3]) const {
+  struct Group {
+    unsigned face;
+    int samples;
+    float u, v, albedo[3];
+  };
+  constexpr int kGroups = 8;
+  Group groups[kGroups];
+  int group_count = 0, covered = 0;
+  for (int s = 0; s < spp; ++s) {
+    const Hit& h = hits[s];
+    if (h.t < 0) continue;
+    ++covered;
+    float a[3];
+    if (const Vec& flat = flat_albedo[h.face]; flat.x >= 0)
+      a[0] = flat.x, a[1] = flat.y, a[2] = flat.z;
+    else
+      base_color(h, a);
+    for (int k = 0; k < 3; ++k) albedo[k] += a[k];
+    int g = 0;
+    while (g < group_count && groups[g].face != h.face) ++g;
+    if (g == group_count && group_count < kGroups) groups[group_count++] = {h.face, 0, 0, 0, {0, 0, 0}};
+    if (g < group_count) {
+      Group& x = groups[g];
+      ++x.samples, x.u += h.u, x.v += h.v;
+      for (int k = 0; k < 3; ++k) x.albedo[k] += a[k];
+    } else {
+      const StudioLight l = studio_light(h, v);
+      for (int k = 0; k < 3; ++k) color[k] += a[k] * l.per_albedo + l.constant;
+    }
+  }
+  for (int g = 0; g < group_count; ++g) {
+    const Group& x = groups[g];
+    Hit mean;
+    mean.face = x.face, mean.u = x.u / float(x.samples), mean.v = x.v / float(x.samples), mean.t = 1;
+    const StudioLight l = studio_light(mean, v);
+    for (int k = 0; k < 3; ++k) color[k] += x.albedo[k] * l.per_albedo + float(x.samples) * l.constant;
+  }
+  return covered;
 }
 
 // Which ray of a pixel gives its normal and depth: the centre one (index base + spp) if it hits,
@@ -344,14 +397,17 @@ void ObjectScene::Impl::resolve(const ViewShading& v, const ViewVisibility& seen
       const size_t base = t.at(x, y, 0, seen.samples_per_pixel()), p = size_t(y) * v.cam.width + x;
       float color[3] = {0, 0, 0}, albedo[3] = {0, 0, 0};
       int covered = 0;
-      for (int s = 0; s < spp; ++s) {
-        const Hit& h = t.hits[base + s];
-        if (h.t < 0) continue;
-        ++covered;
-        float c[3], a[3];
-        shade(h, v, c, a);
-        for (int k = 0; k < 3; ++k) color[k] += c[k], albedo[k] += a[k];
-      }
+      if (studio)
+        covered = shade_studio_pixel(v, &t.hits[base], spp, color, albedo);
+      else
+        for (int s = 0; s < spp; ++s) {
+          const Hit& h = t.hits[base + s];
+          if (h.t < 0) continue;
+          ++covered;
+          float c[3], a[3];
+          shade(h, v, c, a);
+          for (int k = 0; k < 3; ++k) color[k] += c[k], albedo[k] += a[k];
+        }
       if (covered > 0) {
         for (int k = 0; k < 3; ++k) {
           const float linear = color[k] / covered;
