@@ -19,7 +19,9 @@ void add_render(CLI::App& app) {
     std::string views = "all";
     std::optional<double> distance;
     std::vector<double> distance_range;
-    std::string visibility = "raster", shading = "flat", normals = "file", lights;
+    std::string visibility = "raster", shading = "flat", normals = "file", lights, style = "edgebench", alpha = "straight";
+    std::string albedo_alpha = "coverage", elevation = "fixed";
+    std::vector<float> background_normal;
     uint64_t seed = 0;
     bool in_process = false;
     std::optional<double> max_failure_rate;
@@ -59,6 +61,21 @@ void add_render(CLI::App& app) {
                   "studio: a JSON file of light fields to change (key_direction, key_irradiance, fill_direction, fill_irradiance, "
                   "environment, exposure, white; index.json's options.lights is one)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--style", a->style,
+                  "edgebench (default) or gobjaverse: every G-Objaverse convention at once (--layout gobjaverse --shading studio "
+                  "--fill 0.8 --elevation object --exr-half --alpha premultiplied --albedo-alpha opaque --background-normal 0,0,1; "
+                  "an option given as well wins; docs/RENDER.md, \"Conventions\")")
+      ->check(CLI::IsMember({"edgebench", "gobjaverse"}));
+  cmd->add_option("--alpha", a->alpha, "NNNNN.png's alpha: straight (default) or premultiplied (RGB x alpha)")
+      ->check(CLI::IsMember({"straight", "premultiplied"}));
+  cmd->add_option("--albedo-alpha", a->albedo_alpha, "NNNNN_albedo.png: coverage (default: alpha as the colour's) or opaque (over black, alpha 255)")
+      ->check(CLI::IsMember({"coverage", "opaque"}));
+  cmd->add_option("--background-normal", a->background_normal, "X,Y,Z: NNNNN_nd.exr's RGB where nothing is hit (default 0,0,0)")
+      ->delimiter(',')->expected(3);
+  cmd->add_option("--elevation", a->elevation,
+                  "fixed (default: ring A 20, ring B 0 degrees), view (one draw per view in SPEC 6's ranges, as --random-elevation) "
+                  "or object (one draw per object and ring)")
+      ->check(CLI::IsMember({"fixed", "view", "object"}));
   cmd->add_flag("--tar", a->options.tar, "one tar per object (OUT/<object>.tar holding <object's last part>/...) instead of a folder");
   cmd->add_option("--views", a->views, "all (40), front (12-23, 33-39) or a list such as 0,5,12-23");
   cmd->add_option("--res", a->options.layout.resolution, "image width and height in pixels (default 512)");
@@ -89,7 +106,7 @@ void add_render(CLI::App& app) {
   cmd->add_flag("--quiet", a->options.quiet, "no progress output");
   cmd->add_flag("--follow-symlinks", a->options.follow_symlinks, "read symlinks in the input folder that lead out of it (refused by default)");
   add_max_failure_rate_option(cmd, a->max_failure_rate);
-  cmd->callback([a] {
+  cmd->callback([a, cmd] {
     render::RenderBatchOptions o = a->options;
     if (!a->export_from.empty()) {
       const uint8_t level = a->background == "white" ? 255 : 0;
@@ -118,11 +135,31 @@ void add_render(CLI::App& app) {
     } catch (const std::invalid_argument& e) {  // a usage error: exit 2
       throw CLI::ValidationError(std::string("--") + e.what());
     }
+    // --style gobjaverse: its values for every convention not given on the command line.
+    const bool gobjaverse = a->style == "gobjaverse";
+    auto given = [&](const char* name) { return cmd->count(name) > 0; };
+    if (gobjaverse) {
+      if (!given("--layout")) o.folder_layout = "gobjaverse";
+      if (!given("--shading")) a->shading = "studio";
+      if (!given("--fill") && !given("--distance") && !given("--distance-range")) o.fill = 0.8;
+      if (!given("--elevation") && !given("--random-elevation")) a->elevation = "object";
+      if (!given("--exr-half")) o.exr_half = true;
+      if (!given("--alpha")) a->alpha = "premultiplied";
+      if (!given("--albedo-alpha")) a->albedo_alpha = "opaque";
+      if (!given("--background-normal")) a->background_normal = {0, 0, 1};
+    }
+    if (o.layout.random_elevation && given("--elevation") && a->elevation != "view")
+      throw CLI::ValidationError("--random-elevation is --elevation view; give one of them");
+    if (a->elevation != "fixed") o.layout.random_elevation = true;
+    o.layout.elevation_per_object = a->elevation == "object";
+    o.premultiplied_alpha = a->alpha == "premultiplied";
+    o.opaque_albedo = a->albedo_alpha == "opaque";
+    if (!a->background_normal.empty()) std::copy(a->background_normal.begin(), a->background_normal.end(), o.background_normal);
+    o.render.shading = a->shading == "studio" ? render::Shading::studio : render::Shading::flat;
     if (a->distance) o.layout.distance_min = o.layout.distance_max = *a->distance;
     if (!a->distance_range.empty()) o.layout.distance_min = a->distance_range[0], o.layout.distance_max = a->distance_range[1];
     o.layout.seed = o.render.seed = a->seed;
     o.render.trace_only = a->visibility == "trace";
-    o.render.shading = a->shading == "studio" ? render::Shading::studio : render::Shading::flat;
     o.render.file_normals = a->normals == "file";
     if (!a->lights.empty()) {
       std::ifstream in(a->lights);

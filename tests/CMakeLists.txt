@@ -94,6 +94,9 @@ add_dependencies(test_reports edgebench)
 edgebench_test(test_render edgebench_render PkgConfig::OIIO ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_include_directories(test_render PRIVATE ${PROJECT_SOURCE_DIR}/render/src)  # the texture sampler, white-box
 add_dependencies(test_render edgebench)
+edgebench_test(test_render_studio edgebench_render)
+target_include_directories(test_render_studio PRIVATE ${PROJECT_SOURCE_DIR}/render/src)  # the lattice and the lobe, white-box
+add_dependencies(test_render_studio edgebench)
 edgebench_test(test_gltf_variants edgebench_render nlohmann_json::nlohmann_json)
 target_compile_definitions(test_gltf_variants PRIVATE EDGEBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(test_gltf_variants PRIVATE ${PROJECT_SOURCE_DIR}/render/src)  # decode_image, white-box

@@ -199,7 +199,7 @@ TEST(RenderCameraJson, WrittenCamerasProjectVerticesOntoTheSilhouette) {
   layout.random_elevation = true, layout.seed = 3, layout.resolution = 256;
   for (const Camera& cam : make_view_cameras(parse_views("0,7,25,26,33"), "x", layout)) {
     const ViewImages v = scene.render(cam, {});
-    write_view(dir.string(), cam.view, cam, v, scene, false);
+    write_view(dir.string(), cam.view, cam, v, scene);
     char name[16];
     std::snprintf(name, sizeof name, "%05d", cam.view);
     const Camera back = camera_from_json(read_file(dir / (std::string(name) + ".json")), 512);

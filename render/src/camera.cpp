@@ -31,6 +31,10 @@ double view_elevation(int index, const std::string& uid, const ViewLayoutOptions
   if (pose == 26) return -90.0;
   const bool ring_a = pose < 24;
   if (!o.random_elevation) return ring_a ? kFixedElevationA : kFixedElevationB;
+  if (o.elevation_per_object) {  // one ring elevation for the object: every view of a ring alike
+    Random r(derive_seed(o.seed, uid, ring_a ? 0 : 1, "render-object-elevation"));
+    return ring_a ? r.uniform(5.0, 30.0) : r.uniform(-5.0, 5.0);
+  }
   Random r(derive_seed(o.seed, uid, uint64_t(pose), "render-elevation"));
   return ring_a ? r.uniform(5.0, 30.0) : r.uniform(-5.0, 5.0);
 }

@@ -42,6 +42,7 @@ ImageExportSummary export_view_images(const std::string& render_out, const std::
   if (index["options"].value("tar", false))
     throw std::runtime_error(render_out + ": written with --tar; unpack the tars or render without --tar to export images");
   if (index["options"].value("preview", false)) throw std::runtime_error(render_out + ": a --preview render holds no colour views");
+  const bool premultiplied = index["options"].value("alpha", std::string("straight")) == "premultiplied";
   std::error_code ec;
   if (fs::exists(to, ec) && !fs::is_empty(to, ec)) throw std::runtime_error(out + ": not empty (the export writes a new folder)");
   fs::create_directories(to);
@@ -61,10 +62,11 @@ ImageExportSummary export_view_images(const std::string& render_out, const std::
         s.failures.push_back(view.string() + ": " + error);
         continue;
       }
-      // straight alpha over the background, in the stored sRGB values (what an image viewer shows)
+      // over the background in the stored sRGB values (what an image viewer shows); a
+      // premultiplied view's RGB is already colour x alpha
       for (size_t p = 0; p < size_t(w) * size_t(h); ++p) {
-        const double a = rgba[4 * p + 3] / 255.0;
-        for (int k = 0; k < 3; ++k) rgba[4 * p + k] = uint8_t(std::lround(rgba[4 * p + k] * a + background[k] * (1 - a)));
+        const double a = rgba[4 * p + 3] / 255.0, own = premultiplied ? 1.0 : a;
+        for (int k = 0; k < 3; ++k) rgba[4 * p + k] = uint8_t(std::lround(rgba[4 * p + k] * own + background[k] * (1 - a)));
         rgba[4 * p + 3] = 255;
       }
       write_png_file((to / (prefix + "_" + view.stem().string() + ".png")).string(), w, h, rgba.data());

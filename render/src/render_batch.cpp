@@ -100,6 +100,10 @@ json options_json(const RenderBatchOptions& o) {
   j["spp"] = o.render.spp;
   j["preview"] = o.render.preview;
   j["exr_half"] = o.exr_half;
+  j["alpha"] = o.premultiplied_alpha ? "premultiplied" : "straight";
+  j["albedo_alpha"] = o.opaque_albedo ? "opaque" : "coverage";
+  j["background_normal"] = o.background_normal;
+  j["elevation"] = !o.layout.random_elevation ? "fixed" : o.layout.elevation_per_object ? "object" : "view";
   j["layout"] = o.folder_layout;
   j["tar"] = o.tar;
   j["fill"] = o.fill;
@@ -272,6 +276,10 @@ ObjectResult render_object(const InputItem& item, const fs::path& out, const std
     std::vector<uint8_t> view_empty(cameras.size(), 0);
     std::atomic<bool> out_of_time{false};
     static ImagePool pool;
+    ViewFileOptions files;
+    files.preview = o.render.preview, files.exr_half = o.exr_half;
+    files.premultiplied_alpha = o.premultiplied_alpha, files.opaque_albedo = o.opaque_albedo;
+    std::copy(o.background_normal, o.background_normal + 3, files.background_normal);
     tbb::parallel_for(size_t(0), cameras.size(), [&](size_t i) {
       if (out_of_time || double(elapsed_ns(start)) * 1e-9 > o.object_time_budget_s) return void(out_of_time = true);
       std::unique_ptr<ViewImages> images = pool.take();
@@ -282,7 +290,7 @@ ObjectResult render_object(const InputItem& item, const fs::path& out, const std
       const auto t0 = std::chrono::steady_clock::now();
       const fs::path views = view_folder(partial, cameras[i].first, o);
       if (views != partial) fs::create_directories(views);
-      write_view(views.string(), cameras[i].first, cameras[i].second, *images, scene, o.render.preview, o.exr_half);
+      write_view(views.string(), cameras[i].first, cameras[i].second, *images, scene, files);
       times.encode_ns += elapsed_ns(t0);
       pool.give(std::move(images));
     });

@@ -17,15 +17,35 @@ void write_png(const std::string& path, int width, int height, const std::vector
   write_png_file(path, width, height, rgba.data());
 }
 
+// RGB x alpha of straight-alpha 8-bit RGBA (in the stored values: over black as an image
+// viewer composites); with `opaque`, alpha becomes 255.
+static std::vector<uint8_t> over_black(const std::vector<uint8_t>& rgba, bool opaque) {
+  std::vector<uint8_t> out(rgba);
+  for (size_t i = 0; i + 3 < out.size(); i += 4) {
+    const unsigned a = out[i + 3];
+    for (int k = 0; k < 3; ++k) out[i + size_t(k)] = uint8_t((out[i + size_t(k)] * a + 127) / 255);
+    if (opaque) out[i + 3] = 255;
+  }
+  return out;
+}
+
 void write_view(const std::string& folder, int index, const Camera& camera, const ViewImages& images,
-                const ObjectScene& scene, bool preview, bool exr_half) {
+                const ObjectScene& scene, const ViewFileOptions& files) {
   const std::string base = folder + "/" + view_name(index);
-  if (preview) {
+  if (files.preview) {
     write_png(base + "_preview.png", images.width, images.height, images.color);
   } else {
-    write_png(base + ".png", images.width, images.height, images.color);
-    write_png(base + "_albedo.png", images.width, images.height, images.albedo);
-    write_exr_file(base + "_nd.exr", images.width, images.height, images.normal_depth.data(), exr_half);
+    write_png(base + ".png", images.width, images.height, files.premultiplied_alpha ? over_black(images.color, false) : images.color);
+    write_png(base + "_albedo.png", images.width, images.height, files.opaque_albedo ? over_black(images.albedo, true) : images.albedo);
+    const float* n = files.background_normal;
+    if (n[0] != 0 || n[1] != 0 || n[2] != 0) {
+      std::vector<float> nd(images.normal_depth);
+      for (size_t i = 0; i + 3 < nd.size(); i += 4)
+        if (nd[i + 3] == 0) nd[i] = n[0], nd[i + 1] = n[1], nd[i + 2] = n[2];
+      write_exr_file(base + "_nd.exr", images.width, images.height, nd.data(), files.exr_half);
+    } else {
+      write_exr_file(base + "_nd.exr", images.width, images.height, images.normal_depth.data(), files.exr_half);
+    }
   }
   std::ofstream json(base + ".json");
   json << camera_to_json(camera, scene.bbox_min(), scene.bbox_max());

@@ -26,6 +26,9 @@ struct RenderBatchOptions {
   bool follow_symlinks = false;           // read symlinks in the input folder that lead out of it
   bool quiet = false;
   bool exr_half = false;                  // NNNNN_nd.exr as float16 (half the bytes; depth to ~1e-3 relative)
+  bool premultiplied_alpha = false;       // NNNNN.png: RGB x alpha (else straight alpha)
+  bool opaque_albedo = false;             // NNNNN_albedo.png over black, alpha 255 (else alpha = coverage)
+  float background_normal[3] = {0, 0, 0};  // NNNNN_nd.exr's RGB where nothing is hit
   std::string folder_layout = "edgebench";  // or "gobjaverse": <object>/campos_<res>_v4/NNNNN/NNNNN...
   bool tar = false;                       // one tar per object (OUT/<object>.tar) instead of a folder
   // > 0: each object's distance is set so that its bounding sphere (about the centre of its

@@ -44,6 +44,7 @@ struct ViewLayoutOptions {
   int resolution = 512;
   double distance_min = kDefaultDistance, distance_max = kDefaultDistance;  // equal: a fixed distance
   bool random_elevation = false;  // false: ring A at 20 degrees, ring B at 0
+  bool elevation_per_object = false;  // with random_elevation: one draw per object and ring (G-Objaverse's), not per view
   uint64_t seed = 0;
 };
 

@@ -97,11 +97,21 @@ class ObjectScene {
 // "00007" for view 7: G-Objaverse's five digits (indices are never negative).
 std::string view_name(int index);
 
+// How a view's images are stored (docs/RENDER.md, "Conventions"; `--style gobjaverse` sets
+// the G-Objaverse column).
+struct ViewFileOptions {
+  bool preview = false;              // only NNNNN_preview.png (and the JSON)
+  bool exr_half = false;             // the EXR as float16 (else float32)
+  bool premultiplied_alpha = false;  // colour PNG: RGB x alpha in the stored sRGB values (else straight)
+  bool opaque_albedo = false;        // albedo PNG: over black with alpha 255 (else straight, alpha = coverage)
+  float background_normal[3] = {0, 0, 0};  // the EXR's RGB where nothing is hit (depth stays 0)
+};
+
 // Writes `folder/NNNNN.png`, `NNNNN_albedo.png`, `NNNNN_nd.exr` and `NNNNN.json` for view
-// `index` (the preview writes only `NNNNN_preview.png` and the JSON); the EXR holds float32,
-// or float16 with `exr_half`. Throws std::runtime_error naming the file on a write failure.
+// `index` (the preview writes only `NNNNN_preview.png` and the JSON). Throws
+// std::runtime_error naming the file on a write failure.
 void write_view(const std::string& folder, int index, const Camera& camera, const ViewImages& images,
-                const ObjectScene& scene, bool preview, bool exr_half = false);
+                const ObjectScene& scene, const ViewFileOptions& files = {});
 
 // 8-bit RGBA PNG (straight alpha, sRGB chunk), framed here and deflated by libdeflate (image_files.h).
 void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba);
