@@ -43,6 +43,18 @@ void EmbreeScene::intersect16(const float org[3], Packet& p, int count) const {
   }
 }
 
+bool EmbreeScene::occluded1(const float org[3], const float dir[3]) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay ray;
+  ray.org_x = org[0], ray.org_y = org[1], ray.org_z = org[2];
+  ray.dir_x = dir[0], ray.dir_y = dir[1], ray.dir_z = dir[2];
+  ray.tnear = 0.0f, ray.time = 0.0f, ray.tfar = std::numeric_limits<float>::infinity();
+  ray.mask = ~0u, ray.id = 0, ray.flags = 0;
+  rtcOccluded1(triangles_.scene(), &context, &ray);
+  return ray.tfar < 0;  // Embree marks an occluded ray by setting its tfar to -inf
+}
+
 void EmbreeScene::occluded16(ShadowPacket& p, int count) const {
   alignas(64) RTCRay16 ray;
   alignas(64) int valid[16];

@@ -29,6 +29,8 @@ class EmbreeScene {
     uint8_t blocked[16];
   };
   void occluded16(ShadowPacket& p, int count) const;
+  // One occlusion ray (a packet with one lane costs about as much as a full one).
+  bool occluded1(const float org[3], const float dir[3]) const;
 
  private:
   EmbreeTriangles triangles_;

@@ -118,7 +118,7 @@ namespace {
 struct ExrWriter {
   exr_context_t ctx = nullptr;
   std::string error;
-  std::vector<uint8_t> zero_chunk;  // the bytes written for an all-zero full tile
+  std::vector<uint8_t> zero_chunk;  // the bytes written for a full tile of background pixels
   bool capture = false;
   std::vector<uint8_t> predicted, compressed;  // the compress step's buffers, reused per chunk
   std::vector<uint8_t>* file = nullptr;        // the whole file, written at once (a system call per tile cost more than the tiles saved)
@@ -182,12 +182,11 @@ void check_exr(exr_result_t r, const ExrWriter& w, const char* step) {
 
 constexpr int kExrTile = 32;
 
-// Whether `rows` rows of `bytes` bytes each, `row` bytes apart, are all zero.
-bool all_zero(const uint8_t* p, int rows, size_t bytes, size_t row) {
-  static const uint8_t zeros[4 * 4 * kExrTile] = {};
+// Whether `rows` rows of `bytes` bytes each, `row` bytes apart, all equal `pattern` (one row of
+// background pixels, `bytes` long).
+bool all_background(const uint8_t* p, int rows, size_t bytes, size_t row, const uint8_t* pattern) {
   for (int r = 0; r < rows; ++r, p += row)
-    for (size_t at = 0; at < bytes; at += sizeof zeros)
-      if (std::memcmp(p + at, zeros, std::min(sizeof zeros, bytes - at)) != 0) return false;
+    if (std::memcmp(p, pattern, bytes) != 0) return false;
   return true;
 }
 
@@ -217,7 +216,8 @@ void write_exr_tile(ExrWriter& w, int part, int tx, int ty, const uint8_t* first
   check_exr(r, w, "encode");
 }
 
-void write_exr_parts(ExrWriter& w, const std::string& partial, int width, int height, const uint8_t* pixels, bool half) {
+void write_exr_parts(ExrWriter& w, const std::string& partial, int width, int height, const uint8_t* pixels, bool half,
+                     const uint8_t* background_row) {
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
   init.error_handler_fn = &ExrWriter::on_error;
   init.user_data = &w;
@@ -235,7 +235,7 @@ void write_exr_parts(ExrWriter& w, const std::string& partial, int width, int he
     for (int tx = 0; tx * kExrTile < width; ++tx) {
       const int x0 = tx * kExrTile, y0 = ty * kExrTile;
       const uint8_t* first = pixels + size_t(y0) * row + size_t(x0) * pixel;
-      const bool zero = x0 + kExrTile <= width && y0 + kExrTile <= height && all_zero(first, kExrTile, kExrTile * pixel, row);
+      const bool zero = x0 + kExrTile <= width && y0 + kExrTile <= height && all_background(first, kExrTile, kExrTile * pixel, row, background_row);
       if (zero && !w.zero_chunk.empty())
         check_exr(exr_write_tile_chunk(w.ctx, part, tx, ty, 0, 0, w.zero_chunk.data(), w.zero_chunk.size()), w, "write");
       else
@@ -248,7 +248,7 @@ void write_exr_parts(ExrWriter& w, const std::string& partial, int width, int he
 
 }  // namespace
 
-void write_exr_file(const std::string& path, int width, int height, const float* rgba, bool half) {
+void write_exr_file(const std::string& path, int width, int height, const float* rgba, bool half, const float background[4]) {
   std::vector<uint16_t> halves;
   const auto* pixels = reinterpret_cast<const uint8_t*>(rgba);
   if (half) {
@@ -256,13 +256,25 @@ void write_exr_file(const std::string& path, int width, int height, const float*
     for (size_t i = 0; i < halves.size(); ++i) halves[i] = imath_float_to_half(rgba[i]);
     pixels = reinterpret_cast<const uint8_t*>(halves.data());
   }
+  // One tile row of the background pixel, as stored.
+  const float zero[4] = {0, 0, 0, 0};
+  const float* b = background ? background : zero;
+  uint8_t background_row[kExrTile * 16];
+  for (int x = 0; x < kExrTile; ++x)
+    for (int c = 0; c < 4; ++c)
+      if (half) {
+        const uint16_t h = imath_float_to_half(b[c]);
+        std::memcpy(background_row + (size_t(x) * 4 + size_t(c)) * 2, &h, 2);
+      } else {
+        std::memcpy(background_row + (size_t(x) * 4 + size_t(c)) * 4, &b[c], 4);
+      }
   const std::string partial = path + ".partial.exr";
   thread_local std::vector<uint8_t> file;
   file.clear();
   ExrWriter writer;
   writer.file = &file;
   try {
-    write_exr_parts(writer, partial, width, height, pixels, half);
+    write_exr_parts(writer, partial, width, height, pixels, half, background_row);
   } catch (const std::exception& e) {
     exr_context_t open = writer.ctx;
     writer.ctx = nullptr;

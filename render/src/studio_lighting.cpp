@@ -59,7 +59,7 @@ SurfaceLighting::SurfaceLighting(const Mesh& mesh, const EmbreeScene& bvh, const
     longest[f] = l;
   }
   // The spacing doubles until the lattice fits its cap (or every face has only its corners).
-  for (double spacing = cell > 0 ? cell : 1.0 / 256;; spacing *= 2) {
+  for (double spacing = cell > 0 ? cell : 1.0 / 192;; spacing *= 2) {
     uint64_t total = 0;
     bool finest = true;
     for (size_t f = 0; f < faces; ++f) {
@@ -135,12 +135,7 @@ SurfaceLighting::Point SurfaceLighting::compute(unsigned face, bool back, uint32
   for (int k = 0; k < kSkyRays; ++k) open += !below[k] && !packet.blocked[k];
   out.environment = uint16_t(std::lround(65535.0 * open / kSkyRays));
   const V3 key{lights_.key_direction[0], lights_.key_direction[1], lights_.key_direction[2]};
-  if (dot(ng, key) > 0) {
-    packet.org_x[0] = origin.x, packet.org_y[0] = origin.y, packet.org_z[0] = origin.z;
-    packet.dir_x[0] = key.x, packet.dir_y[0] = key.y, packet.dir_z[0] = key.z;
-    bvh_.occluded16(packet, 1);
-    out.key = !packet.blocked[0];
-  }
+  if (dot(ng, key) > 0) out.key = !bvh_.occluded1(&origin.x, &key.x);
   return out;
 }
 

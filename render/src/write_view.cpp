@@ -42,7 +42,8 @@ void write_view(const std::string& folder, int index, const Camera& camera, cons
       std::vector<float> nd(images.normal_depth);
       for (size_t i = 0; i + 3 < nd.size(); i += 4)
         if (nd[i + 3] == 0) nd[i] = n[0], nd[i + 1] = n[1], nd[i + 2] = n[2];
-      write_exr_file(base + "_nd.exr", images.width, images.height, nd.data(), files.exr_half);
+      const float background[4] = {n[0], n[1], n[2], 0};
+      write_exr_file(base + "_nd.exr", images.width, images.height, nd.data(), files.exr_half, background);
     } else {
       write_exr_file(base + "_nd.exr", images.width, images.height, images.normal_depth.data(), files.exr_half);
     }

@@ -53,7 +53,7 @@ struct RenderOptions {
   // studio: spacing of the lattice on which shadows and occlusion are computed once per object
   // (render frame units; 1/256 is about a pixel at 512 px and the default distance 2.6, 1.5
   // pixels at --fill 0.8). The first studio view of an ObjectScene fixes it.
-  double lighting_cell = 1.0 / 256;
+  double lighting_cell = 1.0 / 192;
 };
 
 // One view's images, row-major, top row first, 4 channels per pixel.
