@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -21,6 +22,7 @@
 #include "cli_runner.h"
 #include "edgebench/batch/inputs.h"
 #include "edgebench/load/load.h"
+#include "edgebench/load/load_isolated.h"
 #include "edgebench/core/text_file.h"
 #include "edgebench/core/quantize.h"
 #include "edgebench/core/similarity.h"
@@ -778,6 +780,34 @@ TEST(GltfFeatures, SpecularGlossinessDiffuseIsTheBaseColour) {
   const Material& used = m.materials.at(m.face_material[0]);
   EXPECT_FLOAT_EQ(used.base_color[0], 0.25f);
   EXPECT_FLOAT_EQ(used.base_color[2], 0.75f);
+}
+
+// The studio shading's material: glTF's factors, their defaults (1, 1) where left out.
+TEST(GltfFeatures, MetallicAndRoughnessFactorsAreKept) {
+  GltfBuilder g = quad();
+  json given, left_out;
+  given["pbrMetallicRoughness"] = {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}, {"metallicFactor", 0.25}, {"roughnessFactor", 0.75}};
+  left_out["pbrMetallicRoughness"] = {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}};
+  for (const auto& [material, metallic, roughness] : {std::tuple{given, 0.25f, 0.75f}, std::tuple{left_out, 1.0f, 1.0f}}) {
+    g.j["materials"] = json::array({material});
+    g.j["meshes"][0]["primitives"][0]["material"] = 0;
+    const std::string path = g.write("metal-rough.gltf");
+    IsolationOptions isolation;  // render loads in a helper process: the factors cross its socket
+    isolation.worker_command = {(std::filesystem::path(EDGEBENCH_CLI).parent_path() / "edgebench-load-worker").string()};
+    for (const Mesh& m : {load_mesh(path), MeshLoader(isolation).load(path)}) {
+      ASSERT_FALSE(m.face_material.empty());
+      EXPECT_FLOAT_EQ(m.materials.at(m.face_material[0]).metallic, metallic);
+      EXPECT_FLOAT_EQ(m.materials.at(m.face_material[0]).roughness, roughness);
+    }
+  }
+  // An OBJ has no such factors: Blender's Principled defaults.
+  const std::string dir = GltfBuilder::dir();
+  std::ofstream(dir + "/plain.mtl") << "newmtl red\nKd 1 0 0\n";
+  std::ofstream(dir + "/plain.obj") << "mtllib plain.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+  const Mesh obj = load_mesh(dir + "/plain.obj");
+  ASSERT_FALSE(obj.face_material.empty());
+  EXPECT_EQ(obj.materials.at(obj.face_material[0]).metallic, 0.0f);
+  EXPECT_EQ(obj.materials.at(obj.face_material[0]).roughness, 0.5f);
 }
 
 TEST(GltfFeatures, UnsupportedRequiredExtensionFailsByName) {

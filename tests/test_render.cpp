@@ -690,6 +690,91 @@ TEST(RenderBatch, FillFramesTheBoundingSphereAtTheGivenShare) {
 // A render split in three parts (as a job array runs it) and merged is one run, byte for byte:
 // every image, camera, tar, index.json and failures.jsonl; a uid listed in two parts and an
 // unreadable file end as the failure lines one run writes, in input order.
+// --style gobjaverse: each convention in the files, against a render with the default
+// conventions and the same lights and framing (so every difference is the convention's).
+TEST(RenderBatch, TheGobjaverseStyleWritesEachOfItsConventions) {
+  const fs::path dir = tmp_dir("style");
+  write_obj((dir / "ball.obj").string(), sphere(0.3f, 24, 24));
+  write_obj((dir / "cube.obj").string(), cube(0.4f));
+  const std::string common = "render --quiet --input " + dir.string() + " --res 96 --views 0,5,12,27,30,33";
+  const auto styled = testing::run_cli(common + " --out " + (dir / "styled").string() + " --style gobjaverse");
+  ASSERT_EQ(styled.code, 0) << styled.output;
+  const auto plain = testing::run_cli(common + " --out " + (dir / "plain").string() +
+                                      " --layout gobjaverse --shading studio --fill 0.8 --elevation object");
+  ASSERT_EQ(plain.code, 0) << plain.output;
+  const nlohmann::json options = nlohmann::json::parse(read_file(dir / "styled" / "index.json"))["options"];
+  EXPECT_EQ(options["layout"], "gobjaverse");
+  EXPECT_EQ(options["shading"], "studio");
+  EXPECT_EQ(options["fill"], 0.8);
+  EXPECT_EQ(options["elevation"], "object");
+  EXPECT_EQ(options["exr_half"], true);
+  EXPECT_EQ(options["alpha"], "premultiplied");
+  EXPECT_EQ(options["albedo_alpha"], "opaque");
+  EXPECT_EQ(options["background_normal"], nlohmann::json::array({0.0, 0.0, 1.0}));
+  auto read_rgba = [](const fs::path& path) {  // the stored bytes (OpenImageIO would premultiply on reading)
+    const std::string bytes = read_file(path);
+    std::vector<uint8_t> rgba;
+    int w = 0, h = 0;
+    std::string error;
+    EXPECT_TRUE(decode_png(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), rgba, w, h, error)) << path << ": " << error;
+    rgba.resize(size_t(96) * 96 * 4);
+    return rgba;
+  };
+  std::map<std::string, std::vector<double>> elevations;
+  for (const char* object : {"ball", "cube"})
+    for (const char* view : {"00000", "00005", "00012", "00027", "00030", "00033"}) {
+      const fs::path sv = dir / "styled" / object / "campos_96_v4" / view, pv = dir / "plain" / object / "campos_96_v4" / view;
+      const auto colour = read_rgba(sv / (std::string(view) + ".png")), straight = read_rgba(pv / (std::string(view) + ".png"));
+      const auto albedo = read_rgba(sv / (std::string(view) + "_albedo.png")), albedo_straight = read_rgba(pv / (std::string(view) + "_albedo.png"));
+      size_t partial = 0;
+      for (size_t i = 0; i < colour.size(); i += 4) {
+        const unsigned a = straight[i + 3];
+        partial += a > 0 && a < 255;
+        ASSERT_EQ(colour[i + 3], a);
+        EXPECT_EQ(albedo[i + 3], 255);
+        for (int k = 0; k < 3; ++k) {
+          ASSERT_EQ(colour[i + size_t(k)], (straight[i + size_t(k)] * a + 127) / 255) << object << " " << view;
+          ASSERT_EQ(albedo[i + size_t(k)], (albedo_straight[i + size_t(k)] * albedo_straight[i + 3] + 127) / 255);
+        }
+      }
+      EXPECT_GT(partial, 0u) << "edge pixels, where premultiplying changes the colour";
+      auto in = OIIO::ImageInput::open((sv / (std::string(view) + "_nd.exr")).string());
+      ASSERT_TRUE(in);
+      EXPECT_EQ(in->spec().format, OIIO::TypeDesc::HALF);
+      std::vector<float> nd(size_t(96) * 96 * 4);
+      ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, nd.data()));
+      size_t background = 0;
+      for (size_t i = 0; i < nd.size(); i += 4)
+        if (nd[i + 3] == 0) {
+          ++background;
+          ASSERT_EQ(nd[i], 0.0f);
+          ASSERT_EQ(nd[i + 1], 0.0f);
+          ASSERT_EQ(nd[i + 2], 1.0f);
+        }
+      EXPECT_GT(background, 1000u);
+      const nlohmann::json camera = nlohmann::json::parse(read_file(sv / (std::string(view) + ".json")));
+      elevations[std::string(object) + (std::atoi(view) < 24 ? "A" : "B")].push_back(camera["elevation"].get<double>());
+    }
+  for (const auto& [ring, values] : elevations) {
+    for (double e : values) EXPECT_EQ(e, values.front()) << ring << ": one elevation per object and ring";
+    const double low = ring.back() == 'A' ? 5 : -5, high = ring.back() == 'A' ? 30 : 5;
+    EXPECT_TRUE(values.front() >= low && values.front() <= high) << ring << " " << values.front();
+  }
+  EXPECT_NE(elevations["ballA"].front(), elevations["cubeA"].front()) << "drawn per object";
+  // The export composites either kind of alpha to the same opaque images.
+  const auto a = testing::run_cli("render --export-images " + (dir / "styled").string() + " --out " + (dir / "export-styled").string());
+  const auto b = testing::run_cli("render --export-images " + (dir / "plain").string() + " --out " + (dir / "export-plain").string());
+  ASSERT_EQ(a.code, 0) << a.output;
+  ASSERT_EQ(b.code, 0) << b.output;
+  const auto styled_export = testing::folder_contents(dir / "export-styled"), plain_export = testing::folder_contents(dir / "export-plain");
+  ASSERT_EQ(styled_export.size(), plain_export.size());
+  for (const auto& [name, bytes] : plain_export) {
+    const auto x = read_rgba(dir / "export-styled" / name), y = read_rgba(dir / "export-plain" / name);
+    for (size_t i = 0; i < x.size(); ++i) ASSERT_NEAR(int(x[i]), int(y[i]), 1) << name;
+  }
+  EXPECT_EQ(testing::run_cli(common + " --out " + (dir / "bad").string() + " --random-elevation --elevation object").code, 2);
+}
+
 TEST(RenderBatch, AThreePartSplitMergedEqualsOneRunByteForByte) {
   const std::vector<std::string> meshes = corpus_objs_below(40'000);
   ASSERT_GE(meshes.size(), 30u);
