@@ -685,6 +685,17 @@ TEST(RenderBatch, FillFramesTheBoundingSphereAtTheGivenShare) {
     }
   }
   EXPECT_NE(testing::run_cli("render --quiet --input " + (dir / "ball.obj").string() + " --out " + (dir / "bad").string() + " --fill 1.5").code, 0);
+  // A mesh whose vertices are one point has nothing to frame: a failure line, and the run goes on.
+  const fs::path mixed = dir / "mixed";
+  fs::create_directories(mixed);
+  write_obj((mixed / "ball.obj").string(), sphere(0.3f, 12, 12));
+  std::ofstream(mixed / "point.obj") << "v 1 1 1\nv 1 1 1\nv 1 1 1\nf 1 2 3\n";
+  const auto r = testing::run_cli("render --quiet --input " + mixed.string() + " --out " + (dir / "mixed-out").string() + " --res 64 --views 0 --fill 0.8");
+  EXPECT_EQ(r.code, 0) << r.output;
+  const std::string failures = read_file(dir / "mixed-out" / "failures.jsonl");
+  EXPECT_NE(failures.find("point.obj"), std::string::npos) << failures;
+  EXPECT_NE(failures.find("nothing to frame"), std::string::npos) << failures;
+  EXPECT_TRUE(fs::exists(dir / "mixed-out" / "ball.obj" / "00000.png"));
 }
 
 // A render split in three parts (as a job array runs it) and merged is one run, byte for byte:

@@ -265,7 +265,11 @@ ObjectResult render_object(const InputItem& item, const fs::path& out, const std
     const ObjectScene scene(std::move(mesh), &warnings);
     std::vector<std::pair<int, Camera>> cameras = fixed;
     ViewLayoutOptions layout = o.layout;
-    if (o.fill > 0) layout.distance_min = layout.distance_max = distance_to_fill(radius, o.fill, layout.resolution);
+    if (o.fill > 0) {
+      // A mesh whose vertices are all one point has no size to frame (its views would be empty).
+      if (!(radius > 0)) throw MeshError("nothing to frame with --fill: every vertex lies at one point");
+      layout.distance_min = layout.distance_max = distance_to_fill(radius, o.fill, layout.resolution);
+    }
     if (cameras.empty())
       for (const Camera& c : make_view_cameras(o.views, item.uid, layout)) cameras.emplace_back(c.view, c);
     stage = "write";
