@@ -395,6 +395,8 @@ RenderBatchSummary render_batch(const RenderBatchOptions& options) {
   RenderBatchOptions o = options;
   if (o.views.empty() && o.camera_files.empty()) o.views = parse_views("all");
   if (o.render.spp < 1 || o.render.spp > 1024) throw std::runtime_error("--spp must be 1..1024");
+  // The studio lattice's spacing is given for 512 px: as coarse in pixels at any resolution.
+  if (o.layout.resolution > 0) o.render.lighting_cell = options.render.lighting_cell * 512.0 / o.layout.resolution;
   if (o.sheet_resolution < 8 || o.sheet_resolution > 4096) throw std::runtime_error("--sheet-res must be 8..4096");
   if (o.folder_layout != "edgebench" && o.folder_layout != "gobjaverse")
     throw std::runtime_error("--layout must be edgebench or gobjaverse, not '" + o.folder_layout + "'");

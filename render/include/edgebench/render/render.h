@@ -51,8 +51,9 @@ struct RenderOptions {
   bool file_normals = true;  // studio: interpolate the file's vertex normals where it has them (false: each face's own)
   StudioLights lights{};     // studio only
   // studio: spacing of the lattice on which shadows and occlusion are computed once per object
-  // (render frame units; 1/256 is about a pixel at 512 px and the default distance 2.6, 1.5
-  // pixels at --fill 0.8). The first studio view of an ObjectScene fixes it.
+  // (render frame units; 1/192 is about 1.4 pixels at 512 px and the default distance 2.6, 2
+  // pixels at --fill 0.8; render_batch scales it by 512 / resolution, so a lower resolution
+  // pays for fewer rays). The first studio view of an ObjectScene fixes it.
   double lighting_cell = 1.0 / 192;
 };
 
