@@ -9,8 +9,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 
@@ -18,8 +18,8 @@
 #include "edgebench/core/random.h"
 #include "edgebench/render/render.h"
 #include "embree_scene.h"
-#include "sample_visibility.h"
 #include "microfacet.h"
+#include "sample_visibility.h"
 #include "studio_lighting.h"
 #include "textures.h"
 
@@ -211,7 +211,7 @@ struct ObjectScene::Impl {
     return back ? -1.0f * n : n;
   }
 
-  // Studio: linear radiance of one sample. Lambert with (1 - metallic) of the albedo plus
+  // Studio: the linear radiance at a hit. Lambert with (1 - metallic) of the albedo plus
   // Cycles' GGX with glTF's specular colour (0.04 for a dielectric, the albedo for a metal),
   // lit by the key sun (times its visibility), the fill sun and the sky: its diffuse light times
   // the share of it the point sees, and its reflection (the lobe's directional albedo) times the
@@ -268,7 +268,8 @@ struct ObjectScene::Impl {
   int shade_studio_pixel(const ViewShading& v, const Hit* hits, int spp, float color[3], float albedo[3]) const;
   void resolve(const ViewShading& v, const ViewVisibility& seen, const TileSamples& t, ViewImages& img) const;
 
-  // Two-sided shading of one sample: the albedo times the light its face gets (light_faces).
+  // Flat and preview: two-sided shading of one sample, the albedo times the light its face gets
+  // (light_faces). Studio pixels are shaded by shade_studio_pixel.
   void shade(const Hit& h, const ViewShading& v, float color[3], float albedo[3]) const {
     const RenderOptions& o = v.options;
     const bool back = v.back[h.face];
@@ -280,11 +281,6 @@ struct ObjectScene::Impl {
       albedo[0] = flat.x, albedo[1] = flat.y, albedo[2] = flat.z;
     else
       base_color(h, albedo);
-    if (o.shading == Shading::studio && !o.preview) {
-      const StudioLight l = studio_light(h, v);
-      for (int c = 0; c < 3; ++c) color[c] = albedo[c] * l.per_albedo + l.constant;
-      return;
-    }
     const float light = v.light[h.face];
     for (int c = 0; c < 3; ++c) color[c] = albedo[c] * light;
     if (o.preview && edge_distance(h) < 0.8f * h.t / float(v.cam.fx))  // h.t is the planar depth

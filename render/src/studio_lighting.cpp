@@ -120,7 +120,6 @@ SurfaceLighting::Point SurfaceLighting::compute(unsigned face, bool back, uint32
     }
   } spiral;
   const float rotation = 6.2831853f * rotation_of(p, back), cr = std::cos(rotation), sr = std::sin(rotation);
-  int lanes = 0;
   uint8_t below[kSkyRays] = {};
   for (int k = 0; k < kSkyRays; ++k) {
     const float x = cr * spiral.x[k] - sr * spiral.y[k], y = sr * spiral.x[k] + cr * spiral.y[k];
@@ -128,20 +127,23 @@ SurfaceLighting::Point SurfaceLighting::compute(unsigned face, bool back, uint32
     below[k] = dot(d, ng) <= 0;  // into the surface itself: the face occludes it
     packet.org_x[k] = origin.x, packet.org_y[k] = origin.y, packet.org_z[k] = origin.z;
     packet.dir_x[k] = d.x, packet.dir_y[k] = d.y, packet.dir_z[k] = d.z;
-    ++lanes;
   }
-  bvh_.occluded16(packet, lanes);
+  bvh_.occluded16(packet, kSkyRays);
   int open = 0;
   for (int k = 0; k < kSkyRays; ++k) open += !below[k] && !packet.blocked[k];
   out.environment = uint16_t(std::lround(65535.0 * open / kSkyRays));
   const V3 key{lights_.key_direction[0], lights_.key_direction[1], lights_.key_direction[2]};
-  if (dot(ng, key) > 0) out.key = !bvh_.occluded1(&origin.x, &key.x);
+  if (dot(ng, key) > 0) {
+    const float from[3] = {origin.x, origin.y, origin.z}, toward[3] = {key.x, key.y, key.z};
+    out.key = !bvh_.occluded1(from, toward);
+  }
   return out;
 }
 
 SurfaceLighting::Point SurfaceLighting::point(unsigned face, bool back, uint32_t i, uint32_t j) const {
   const uint32_t n = divisions_[face];
-  const uint64_t index = offset_[face] + (back ? points_of(n) : 0) + uint64_t(j) * (n + 1) - uint64_t(j) * (j - 1) / 2 + i;
+  // Row j starts after rows 0..j-1 of n + 1, n, ... points: j (2 n + 3 - j) / 2.
+  const uint64_t index = offset_[face] + (back ? points_of(n) : 0) + uint64_t(j) * (2 * uint64_t(n) + 3 - j) / 2 + i;
   uint8_t state = state_[index].load(std::memory_order_acquire);
   if (state == 2) return points_[index];
   const Point value = compute(face, back, i, j);
