@@ -249,16 +249,30 @@ void write_exr_parts(ExrWriter& w, const std::string& partial, int width, int he
 }  // namespace
 
 void write_exr_file(const std::string& path, int width, int height, const float* rgba, bool half, const float background[4]) {
-  std::vector<uint16_t> halves;
-  const auto* pixels = reinterpret_cast<const uint8_t*>(rgba);
-  if (half) {
-    halves.resize(size_t(width) * size_t(height) * 4);
-    for (size_t i = 0; i < halves.size(); ++i) halves[i] = imath_float_to_half(rgba[i]);
-    pixels = reinterpret_cast<const uint8_t*>(halves.data());
-  }
-  // One tile row of the background pixel, as stored.
   const float zero[4] = {0, 0, 0, 0};
   const float* b = background ? background : zero;
+  const bool substitute = std::memcmp(b, zero, sizeof zero) != 0;
+  const size_t values = size_t(width) * size_t(height) * 4;
+  thread_local std::vector<uint16_t> halves;
+  thread_local std::vector<float> floats;
+  const auto* pixels = reinterpret_cast<const uint8_t*>(rgba);
+  if (half) {  // one pass: all-zero pixels become the background, the rest is rounded to half
+    uint16_t b16[4];
+    for (int c = 0; c < 4; ++c) b16[c] = imath_float_to_half(b[c]);
+    halves.resize(values);
+    for (size_t i = 0; i < values; i += 4)
+      if (substitute && rgba[i] == 0 && rgba[i + 1] == 0 && rgba[i + 2] == 0 && rgba[i + 3] == 0)
+        std::memcpy(&halves[i], b16, sizeof b16);
+      else
+        for (size_t c = 0; c < 4; ++c) halves[i + c] = imath_float_to_half(rgba[i + c]);
+    pixels = reinterpret_cast<const uint8_t*>(halves.data());
+  } else if (substitute) {
+    floats.assign(rgba, rgba + values);
+    for (size_t i = 0; i < values; i += 4)
+      if (floats[i] == 0 && floats[i + 1] == 0 && floats[i + 2] == 0 && floats[i + 3] == 0) std::memcpy(&floats[i], b, 4 * sizeof(float));
+    pixels = reinterpret_cast<const uint8_t*>(floats.data());
+  }
+  // One tile row of the background pixel, as stored.
   uint8_t background_row[kExrTile * 16];
   for (int x = 0; x < kExrTile; ++x)
     for (int c = 0; c < 4; ++c)

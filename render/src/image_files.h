@@ -17,8 +17,9 @@ namespace edgebench::render {
 void write_png_file(const std::string& path, int width, int height, const uint8_t* rgba);
 
 // Four float channels R, G, B, A, row-major; stored as float32, or as float16 when `half`.
-// No time stamp or other run-dependent attribute: the bytes are a function of the pixels. A full
-// tile of `background` pixels (default zero) is compressed once per file and its bytes reused.
+// No time stamp or other run-dependent attribute: the bytes are a function of the pixels. An
+// all-zero pixel is stored as `background` (default zero), and a full tile of background pixels
+// is compressed once per file and its bytes reused.
 void write_exr_file(const std::string& path, int width, int height, const float* rgba, bool half, const float background[4] = nullptr);
 
 }  // namespace edgebench::render

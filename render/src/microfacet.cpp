@@ -8,7 +8,7 @@ namespace edgebench::render {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kTableSize = 32, kQuadrature = 64;
+constexpr int kTableSize = 32, kQuadrature = 32;
 
 double smith_g1(double c, double a2) { return 2 * c / (c + std::sqrt(a2 + (1 - a2) * c * c)); }
 

@@ -12,8 +12,8 @@ float ggx_reflection(float nl, float nv, float nh, float alpha);
 
 // The lobe's directional albedo: the integral of D G / (4 nl nv) x nl over the hemisphere, i.e.
 // what a uniform white sky of radiance 1 reflects toward the eye. From a 32 x 32 table over
-// (nv, alpha), built once by a stratified quadrature of 64 x 64 half vectors per entry
-// (~4 M evaluations on first use), interpolated bilinearly.
+// (nv, alpha), built once by a stratified quadrature of 32 x 32 half vectors per entry
+// (~1 M evaluations, a few milliseconds, on first use), interpolated bilinearly.
 float ggx_directional_albedo(float nv, float alpha);
 
 }  // namespace edgebench::render

@@ -18,14 +18,24 @@ void write_png(const std::string& path, int width, int height, const std::vector
 }
 
 // RGB x alpha of straight-alpha 8-bit RGBA (in the stored values: over black as an image
-// viewer composites); with `opaque`, alpha becomes 255.
-static std::vector<uint8_t> over_black(const std::vector<uint8_t>& rgba, bool opaque) {
-  std::vector<uint8_t> out(rgba);
-  for (size_t i = 0; i + 3 < out.size(); i += 4) {
-    const unsigned a = out[i + 3];
-    for (int k = 0; k < 3; ++k) out[i + size_t(k)] = uint8_t((out[i + size_t(k)] * a + 127) / 255);
-    if (opaque) out[i + 3] = 255;
+// viewer composites); with `opaque`, alpha becomes 255. Only the drawn tiles hold anything but
+// zeros, so only they are visited; outside them a pixel is (0, 0, 0, 0), or (0, 0, 0, 255) when opaque.
+static std::vector<uint8_t> over_black(const ViewImages& images, const std::vector<uint8_t>& rgba, bool opaque) {
+  std::vector<uint8_t> out;
+  if (opaque) {
+    out.resize(rgba.size());
+    for (size_t i = 3; i < out.size(); i += 4) out[i] = 255;
+  } else {
+    out.assign(rgba.size(), 0);
   }
+  const size_t width = size_t(images.width);
+  for (size_t t = 0; t + 3 < images.drawn.size(); t += 4)
+    for (int y = images.drawn[t + 1]; y < images.drawn[t + 3]; ++y)
+      for (size_t p = size_t(y) * width + size_t(images.drawn[t]); p < size_t(y) * width + size_t(images.drawn[t + 2]); ++p) {
+        const unsigned a = rgba[4 * p + 3];
+        for (size_t k = 0; k < 3; ++k) out[4 * p + k] = uint8_t((rgba[4 * p + k] * a + 127) / 255);
+        out[4 * p + 3] = opaque ? 255 : uint8_t(a);
+      }
   return out;
 }
 
@@ -35,18 +45,12 @@ void write_view(const std::string& folder, int index, const Camera& camera, cons
   if (files.preview) {
     write_png(base + "_preview.png", images.width, images.height, images.color);
   } else {
-    write_png(base + ".png", images.width, images.height, files.premultiplied_alpha ? over_black(images.color, false) : images.color);
-    write_png(base + "_albedo.png", images.width, images.height, files.opaque_albedo ? over_black(images.albedo, true) : images.albedo);
+    write_png(base + ".png", images.width, images.height, files.premultiplied_alpha ? over_black(images, images.color, false) : images.color);
+    write_png(base + "_albedo.png", images.width, images.height, files.opaque_albedo ? over_black(images, images.albedo, true) : images.albedo);
+    // A pixel nothing covers is all zero (render writes depth with every covered pixel's normal).
     const float* n = files.background_normal;
-    if (n[0] != 0 || n[1] != 0 || n[2] != 0) {
-      std::vector<float> nd(images.normal_depth);
-      for (size_t i = 0; i + 3 < nd.size(); i += 4)
-        if (nd[i + 3] == 0) nd[i] = n[0], nd[i + 1] = n[1], nd[i + 2] = n[2];
-      const float background[4] = {n[0], n[1], n[2], 0};
-      write_exr_file(base + "_nd.exr", images.width, images.height, nd.data(), files.exr_half, background);
-    } else {
-      write_exr_file(base + "_nd.exr", images.width, images.height, images.normal_depth.data(), files.exr_half);
-    }
+    const float background[4] = {n[0], n[1], n[2], 0};
+    write_exr_file(base + "_nd.exr", images.width, images.height, images.normal_depth.data(), files.exr_half, background);
   }
   std::ofstream json(base + ".json");
   json << camera_to_json(camera, scene.bbox_min(), scene.bbox_max());
