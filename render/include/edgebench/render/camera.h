@@ -54,8 +54,9 @@ struct ViewLayoutOptions {
 double view_azimuth(int index);
 
 // Cameras for `views` of object `uid`. The distance (one per object) and, with
-// random_elevation, each ring view's elevation are drawn from (seed, uid, view); view 24
-// repeats view 0 and 39 repeats 27 exactly. Throws std::invalid_argument for an index
+// random_elevation, each ring view's elevation are drawn from (seed, uid, view), or with
+// elevation_per_object one per ring from (seed, uid, ring); view 24 repeats view 0 and 39
+// repeats 27 exactly. Throws std::invalid_argument for an index
 // outside 0..39 or a bad option.
 std::vector<Camera> make_view_cameras(const std::vector<int>& views, const std::string& uid,
                                       const ViewLayoutOptions& options);
