@@ -80,7 +80,7 @@ StudioLights studio_lights_from_json(const std::string& text, const StudioLights
       const float x = number(v, key);
       if (!(x > 0)) throw std::invalid_argument("lights: " + key + " must be above 0");
       (key == "exposure" ? l.exposure : l.white) = x;
-    } else if (key != "lighting_cell") {  // index.json records the cell beside the lights
+    } else {
       throw std::invalid_argument("lights: unknown field " + key);
     }
   }
@@ -115,7 +115,8 @@ json options_json(const RenderBatchOptions& o) {
     j["lights"] = {{"key_direction", l.key_direction},   {"key_irradiance", l.key_irradiance},
                    {"fill_direction", l.fill_direction}, {"fill_irradiance", l.fill_irradiance},
                    {"environment", l.environment},       {"exposure", l.exposure},
-                   {"white", l.white},                   {"lighting_cell", o.render.lighting_cell}};
+                   {"white", l.white}};
+    j["lighting_cell"] = o.render.lighting_cell;
   }
   return j;
 }

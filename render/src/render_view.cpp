@@ -22,6 +22,7 @@
 #include "sample_visibility.h"
 #include "studio_lighting.h"
 #include "textures.h"
+#include "vec3f.h"
 
 namespace edgebench::render {
 namespace {
@@ -33,18 +34,7 @@ constexpr float kLights[2][4] = {{-0.45f, -0.55f, -0.70f, 0.65f}, {0.70f, -0.10f
 constexpr float kBackTint[3] = {0.90f, 0.15f, 0.35f};  // preview: back faces
 constexpr float kWire[3] = {0.02f, 0.02f, 0.02f};      // preview: edges
 
-struct Vec {
-  float x, y, z;
-};
-Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec operator+(Vec a, Vec b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-Vec operator*(float s, Vec a) { return {s * a.x, s * a.y, s * a.z}; }
-float dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-float length(Vec a) { return std::sqrt(dot(a, a)); }
-Vec unit(Vec a) {
-  const float l = length(a);
-  return l > 0 ? (1 / l) * a : Vec{0, 0, 0};
-}
+using Vec = Vec3f;
 
 constexpr float kPi = 3.14159265f;
 constexpr float kDielectricSpecular = 0.04f;  // a dielectric's reflectance at normal incidence (glTF's)
@@ -105,8 +95,7 @@ struct ObjectScene::Impl {
   Mesh mesh;
   EmbreeScene bvh;
   TextureSet textures;
-  std::vector<float> face_normal_floats;  // per face, by its winding, unit; zero for a face of zero area
-  std::vector<Vec> unit_normals;          // the same as vectors
+  std::vector<float> face_normals;    // 3 per face, by its winding, unit; zero for a face of zero area
   std::vector<float> vertex_normals;      // per vertex, unit: the file's normals (empty: it has none)
   // Studio shading's view-independent light, made by the first studio view (studio_lighting.h).
   mutable std::once_flag lighting_once;
@@ -123,11 +112,8 @@ struct ObjectScene::Impl {
     for (int i = 0; i < 3; ++i) bmin[i] = std::numeric_limits<double>::infinity(), bmax[i] = -bmin[i];
     for (size_t v = 0; v < mesh.vertex_count(); ++v)
       for (int i = 0; i < 3; ++i) bmin[i] = std::min(bmin[i], double(mesh.positions[3 * v + i])), bmax[i] = std::max(bmax[i], double(mesh.positions[3 * v + i]));
-    std::vector<float>& normals = face_normal_floats;
     const float zero[3] = {0, 0, 0};
-    edgebench::face_normals(mesh, zero, normals);  // in float, as the shading that reads them
-    unit_normals.resize(mesh.face_count());
-    for (size_t f = 0; f < mesh.face_count(); ++f) unit_normals[f] = {normals[3 * f], normals[3 * f + 1], normals[3 * f + 2]};
+    edgebench::face_normals(mesh, zero, face_normals);  // in float, as the shading that reads them
     if (mesh.normals.size() == mesh.positions.size()) {
       vertex_normals.resize(mesh.normals.size());
       for (size_t i = 0; i + 2 < mesh.normals.size(); i += 3) {
@@ -153,6 +139,8 @@ struct ObjectScene::Impl {
 
   // Face f's material index; materials.size() when it has none.
   size_t material_of(size_t f) const { return f < mesh.face_material.size() ? mesh.face_material[f] : mesh.materials.size(); }
+
+  Vec face_normal(size_t f) const { return {face_normals[3 * f], face_normals[3 * f + 1], face_normals[3 * f + 2]}; }
 
   Vec corner(size_t f, int k) const {
     const float* p = &mesh.positions[3 * size_t(mesh.faces[3 * f + k])];
@@ -185,7 +173,7 @@ struct ObjectScene::Impl {
   const SurfaceLighting& surface_lighting(const RenderOptions& o) const {
     std::call_once(lighting_once, [&] {
       static const std::vector<float> none;
-      lighting = std::make_unique<SurfaceLighting>(mesh, bvh, face_normal_floats.data(), o.file_normals ? vertex_normals : none, o.lights,
+      lighting = std::make_unique<SurfaceLighting>(mesh, bvh, face_normals.data(), o.file_normals ? vertex_normals : none, o.lights,
                                                    o.lighting_cell);
       lighting_options = o;
     });
@@ -200,7 +188,7 @@ struct ObjectScene::Impl {
   // interpolated (studio, where the file has them), else the face's own. Like Cycles, a hit on a
   // face's back turns both normals around.
   Vec shading_normal(const Hit& h, bool back, bool file_normals) const {
-    Vec n = unit_normals[h.face];
+    Vec n = face_normal(h.face);
     if (file_normals && !vertex_normals.empty()) {
       const uint32_t* tri = &mesh.faces[3 * size_t(h.face)];
       const float w[3] = {1 - h.u - h.v, h.u, h.v};
@@ -226,7 +214,7 @@ struct ObjectScene::Impl {
     const RenderOptions& o = v.options;
     const bool back = v.back[h.face];
     const Vec ns = shading_normal(h, back, o.file_normals);
-    const Vec ng = back ? -1.0f * unit_normals[h.face] : unit_normals[h.face];
+    const Vec ng = (back ? -1.0f : 1.0f) * face_normal(h.face);
     const float w0 = 1 - h.u - h.v;
     const Vec p = w0 * corner(h.face, 0) + h.u * corner(h.face, 1) + h.v * corner(h.face, 2);
     const Vec to_eye = unit(Vec{float(v.cam.origin[0]), float(v.cam.origin[1]), float(v.cam.origin[2])} - p);
@@ -248,6 +236,15 @@ struct ObjectScene::Impl {
       if (nv > 0) specular += irradiance[i] * ggx_reflection(nl, nv, std::max(dot(ns, unit(suns[i] + to_eye)), 0.0f), alpha);
     }
     return {(1 - metallic) * diffuse + metallic * specular, kDielectricSpecular * (1 - metallic) * specular};
+  }
+
+  // The albedo at a hit: the face's one colour where it does not vary, else base_color.
+  void albedo_at(const Hit& h, float out[3]) const {
+    const Vec& flat = flat_albedo[h.face];
+    if (flat.x >= 0)
+      out[0] = flat.x, out[1] = flat.y, out[2] = flat.z;
+    else
+      base_color(h, out);
   }
 
   // Distance from the hit to the face's nearest edge, in world units.
@@ -274,13 +271,10 @@ struct ObjectScene::Impl {
     const RenderOptions& o = v.options;
     const bool back = v.back[h.face];
     // The preview shows geometry and orientation: flat grey fronts, tinted backs, no texture.
-    const Vec& flat = flat_albedo[h.face];
     if (o.preview)
       for (int c = 0; c < 3; ++c) albedo[c] = back ? kBackTint[c] : 0.8f;
-    else if (flat.x >= 0)
-      albedo[0] = flat.x, albedo[1] = flat.y, albedo[2] = flat.z;
     else
-      base_color(h, albedo);
+      albedo_at(h, albedo);
     const float light = v.light[h.face];
     for (int c = 0; c < 3; ++c) color[c] = albedo[c] * light;
     if (o.preview && edge_distance(h) < 0.8f * h.t / float(v.cam.fx))  // h.t is the planar depth
@@ -304,7 +298,7 @@ void ObjectScene::Impl::light_faces(ViewShading& v) const {
   v.back.resize(mesh.face_count()), v.light.resize(mesh.face_count());
   for (size_t f = 0; f < mesh.face_count(); ++f) {
     const Vec a = corner(f, 0);
-    Vec n = unit_normals[f];
+    Vec n = face_normal(f);
     v.back[f] = n.x * (a.x - v.cam.origin[0]) + n.y * (a.y - v.cam.origin[1]) + n.z * (a.z - v.cam.origin[2]) > 0;
     if (v.back[f]) n = {-n.x, -n.y, -n.z};
     float light = kAmbient;
@@ -332,10 +326,7 @@ int ObjectScene::Impl::shade_studio_pixel(const ViewShading& v, const Hit* hits,
     if (h.t < 0) continue;
     ++covered;
     float a[3];
-    if (const Vec& flat = flat_albedo[h.face]; flat.x >= 0)
-      a[0] = flat.x, a[1] = flat.y, a[2] = flat.z;
-    else
-      base_color(h, a);
+    albedo_at(h, a);
     for (int k = 0; k < 3; ++k) albedo[k] += a[k];
     int g = 0;
     while (g < group_count && groups[g].face != h.face) ++g;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "vec3f.h"
+
 namespace edgebench::render {
 namespace {
 
@@ -11,16 +13,6 @@ constexpr int kSkyRays = 16;         // per lattice point and side: one Embree p
 constexpr uint32_t kMaxDivisions = 255;
 constexpr float kRayOffset = 2e-5f;  // along the side's normal, in render-frame units (the object is 1 across)
 
-struct V3 {
-  float x, y, z;
-};
-V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-V3 operator*(float s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
-float dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-V3 unit(V3 a) {
-  const float l = std::sqrt(dot(a, a));
-  return l > 0 ? (1 / l) * a : V3{0, 0, 0};
-}
 
 uint64_t mix64(uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -30,7 +22,7 @@ uint64_t mix64(uint64_t z) {
 
 // A rotation of the sky directions in [0, 1) from the point's position rounded to 1e-5, so
 // that the faces sharing an edge or corner draw the same directions there (no seam).
-float rotation_of(V3 p, bool back) {
+float rotation_of(Vec3f p, bool back) {
   uint64_t h = back ? 0x51ED27u : 0x2545F491u;
   for (float c : {p.x, p.y, p.z}) h = mix64(h ^ uint64_t(int64_t(std::llround(double(c) * 1e5))));
   return float(h >> 40) * (1.0f / 16777216.0f);
@@ -42,7 +34,8 @@ size_t points_of(uint32_t n) { return size_t(n + 1) * (n + 2) / 2; }
 
 SurfaceLighting::SurfaceLighting(const Mesh& mesh, const EmbreeScene& bvh, const float* unit_normals,
                                  const std::vector<float>& shading_normals, const StudioLights& lights, double cell)
-    : mesh_(mesh), bvh_(bvh), unit_normals_(unit_normals), shading_normals_(shading_normals), lights_(lights) {
+    : mesh_(mesh), bvh_(bvh), unit_normals_(unit_normals), shading_normals_(shading_normals),
+      key_(unit({lights.key_direction[0], lights.key_direction[1], lights.key_direction[2]})) {
   const size_t faces = mesh.face_count();
   divisions_.resize(faces);
   offset_.resize(faces + 1);
@@ -75,9 +68,6 @@ SurfaceLighting::SurfaceLighting(const Mesh& mesh, const EmbreeScene& bvh, const
   points_.resize(offset_[faces]);
   state_ = std::make_unique<std::atomic<uint8_t>[]>(offset_[faces]);
   for (uint64_t i = 0; i < offset_[faces]; ++i) state_[i].store(0, std::memory_order_relaxed);
-  // The directions toward the lights, unit.
-  V3 key = unit({lights.key_direction[0], lights.key_direction[1], lights.key_direction[2]});
-  std::memcpy(lights_.key_direction, &key, sizeof key);
 }
 
 SurfaceLighting::~SurfaceLighting() = default;
@@ -88,27 +78,27 @@ SurfaceLighting::~SurfaceLighting() = default;
 SurfaceLighting::Point SurfaceLighting::compute(unsigned face, bool back, uint32_t i, uint32_t j) const {
   const uint32_t n = divisions_[face];
   const uint32_t* tri = &mesh_.faces[3 * size_t(face)];
-  V3 c[3];
-  for (int k = 0; k < 3; ++k) std::memcpy(&c[k], &mesh_.positions[3 * size_t(tri[k])], sizeof(V3));
+  Vec3f c[3];
+  for (int k = 0; k < 3; ++k) std::memcpy(&c[k], &mesh_.positions[3 * size_t(tri[k])], sizeof(Vec3f));
   const float wu = float(i) / float(n), wv = float(j) / float(n), w0 = 1 - wu - wv;
-  const V3 p = w0 * c[0] + wu * c[1] + wv * c[2];
+  const Vec3f p = w0 * c[0] + wu * c[1] + wv * c[2];
   const float side = back ? -1.0f : 1.0f;
-  const V3 ng = side * V3{unit_normals_[3 * face], unit_normals_[3 * face + 1], unit_normals_[3 * face + 2]};
+  const Vec3f ng = side * Vec3f{unit_normals_[3 * face], unit_normals_[3 * face + 1], unit_normals_[3 * face + 2]};
   if (dot(ng, ng) == 0) return {65535, 1};  // zero area: nothing samples it
-  V3 ns = ng;
+  Vec3f ns = ng;
   if (!shading_normals_.empty()) {
-    V3 m[3];
-    for (int k = 0; k < 3; ++k) std::memcpy(&m[k], &shading_normals_[3 * size_t(tri[k])], sizeof(V3));
-    const V3 s = unit(side * (w0 * m[0] + wu * m[1] + wv * m[2]));
+    Vec3f m[3];
+    for (int k = 0; k < 3; ++k) std::memcpy(&m[k], &shading_normals_[3 * size_t(tri[k])], sizeof(Vec3f));
+    const Vec3f s = unit(side * (w0 * m[0] + wu * m[1] + wv * m[2]));
     if (dot(s, s) > 0) ns = s;
   }
-  const V3 origin = p + kRayOffset * ng;
+  const Vec3f origin = p + kRayOffset * ng;
   Point out{0, 0};
   EmbreeScene::ShadowPacket packet;
   // An orthonormal frame about ns (Duff et al. 2017).
   const float sign = std::copysign(1.0f, ns.z);
   const float a = -1.0f / (sign + ns.z), b = ns.x * ns.y * a;
-  const V3 t1{1 + sign * ns.x * ns.x * a, sign * b, -sign * ns.x}, t2{b, sign + ns.y * ns.y * a, -ns.y};
+  const Vec3f t1{1 + sign * ns.x * ns.x * a, sign * b, -sign * ns.x}, t2{b, sign + ns.y * ns.y * a, -ns.y};
   // The spiral's k-th direction in the frame, turned by the point's rotation (one sincos a point).
   static const struct Spiral {
     float x[kSkyRays], y[kSkyRays], z[kSkyRays];
@@ -123,7 +113,7 @@ SurfaceLighting::Point SurfaceLighting::compute(unsigned face, bool back, uint32
   uint8_t below[kSkyRays] = {};
   for (int k = 0; k < kSkyRays; ++k) {
     const float x = cr * spiral.x[k] - sr * spiral.y[k], y = sr * spiral.x[k] + cr * spiral.y[k];
-    const V3 d = x * t1 + y * t2 + spiral.z[k] * ns;
+    const Vec3f d = x * t1 + y * t2 + spiral.z[k] * ns;
     below[k] = dot(d, ng) <= 0;  // into the surface itself: the face occludes it
     packet.org_x[k] = origin.x, packet.org_y[k] = origin.y, packet.org_z[k] = origin.z;
     packet.dir_x[k] = d.x, packet.dir_y[k] = d.y, packet.dir_z[k] = d.z;
@@ -132,9 +122,8 @@ SurfaceLighting::Point SurfaceLighting::compute(unsigned face, bool back, uint32
   int open = 0;
   for (int k = 0; k < kSkyRays; ++k) open += !below[k] && !packet.blocked[k];
   out.environment = uint16_t(std::lround(65535.0 * open / kSkyRays));
-  const V3 key{lights_.key_direction[0], lights_.key_direction[1], lights_.key_direction[2]};
-  if (dot(ng, key) > 0) {
-    const float from[3] = {origin.x, origin.y, origin.z}, toward[3] = {key.x, key.y, key.z};
+  if (dot(ng, key_) > 0) {
+    const float from[3] = {origin.x, origin.y, origin.z}, toward[3] = {key_.x, key_.y, key_.z};
     out.key = !bvh_.occluded1(from, toward);
   }
   return out;

@@ -20,6 +20,7 @@
 #include "edgebench/core/mesh.h"
 #include "edgebench/render/render.h"
 #include "embree_scene.h"
+#include "vec3f.h"
 
 namespace edgebench::render {
 
@@ -52,7 +53,7 @@ class SurfaceLighting {
   const EmbreeScene& bvh_;
   const float* unit_normals_;
   const std::vector<float>& shading_normals_;
-  StudioLights lights_;
+  Vec3f key_;  // toward the key sun, unit (the only light the lattice needs)
   std::vector<uint16_t> divisions_;  // per face: lattice intervals along each edge (>= 1)
   std::vector<uint64_t> offset_;     // per face: its first lattice point; points of both sides follow
   mutable std::vector<Point> points_;
