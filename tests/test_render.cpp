@@ -48,26 +48,6 @@ Mesh cube(float h = 0.5f) {
   return m;
 }
 
-// UV sphere of radius r with its poles on the Y axis (one pole faces a camera on -Y).
-Mesh sphere(float r, int rings, int segments) {
-  Mesh m;
-  for (int i = 0; i <= rings; ++i) {
-    const double theta = kPi * i / rings;
-    for (int j = 0; j < segments; ++j) {
-      const double phi = 2 * kPi * j / segments;
-      m.positions.insert(m.positions.end(), {float(r * std::sin(theta) * std::cos(phi)), float(-r * std::cos(theta)),
-                                             float(r * std::sin(theta) * std::sin(phi))});
-    }
-  }
-  auto id = [&](int i, int j) { return uint32_t(i * segments + (j % segments)); };
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      m.faces.insert(m.faces.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.faces.insert(m.faces.end(), {id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return m;
-}
-
 Camera camera_at(double x, double y, double z, int res = 512) {
   const double origin[3] = {x, y, z}, target[3] = {0, 0, 0};
   const double up_z[3] = {0, 0, 1}, up_y[3] = {0, 1, 0};
@@ -174,7 +154,7 @@ TEST(RenderAnalytic, CubeFacesEncodeNormalsInTheDatasetAxisOrder) {
 TEST(RenderAnalytic, SphereSilhouetteAndDepthMatchTheSphere) {
   const float r = 0.5f;
   const double d = 2.5;
-  const ObjectScene scene(sphere(r, 128, 128), nullptr);
+  const ObjectScene scene(testing::uv_sphere(r, 128, 128), nullptr);
   const ViewImages v = scene.render(camera_at(0, -d, 0), {});
   const double rho = focal_pixels(512) * r / std::sqrt(d * d - r * r);  // image radius of the tangent cone
   // The tessellation is inscribed: its silhouette lies within 0.05% of the radius inside the circle.
@@ -194,7 +174,7 @@ TEST(RenderAnalytic, SphereSilhouetteAndDepthMatchTheSphere) {
 
 TEST(RenderCameraJson, WrittenCamerasProjectVerticesOntoTheSilhouette) {
   const fs::path dir = tmp_dir("json");
-  const ObjectScene scene(sphere(0.45f, 12, 16), nullptr);
+  const ObjectScene scene(testing::uv_sphere(0.45f, 12, 16), nullptr);
   ViewLayoutOptions layout;
   layout.random_elevation = true, layout.seed = 3, layout.resolution = 256;
   for (const Camera& cam : make_view_cameras(parse_views("0,7,25,26,33"), "x", layout)) {
@@ -214,7 +194,7 @@ TEST(RenderCameraJson, WrittenCamerasProjectVerticesOntoTheSilhouette) {
     ASSERT_TRUE(in);
     std::vector<uint8_t> png(size_t(256) * 256 * 4);
     ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, png.data()));
-    const Mesh s = sphere(0.45f, 12, 16);
+    const Mesh s = testing::uv_sphere(0.45f, 12, 16);
     for (size_t i = 0; i < s.vertex_count(); ++i) {
       double p[3], q[3] = {0, 0, 0};
       for (int k = 0; k < 3; ++k) p[k] = s.positions[3 * i + k] - back.origin[k];
@@ -661,7 +641,7 @@ TEST(RenderBatch, TheGobjaverseTarLayoutIsWhatEdgeRunnersLoaderReads) {
 // sphere: its width in pixels is F x the image width, on every view, and nothing is cropped.
 TEST(RenderBatch, FillFramesTheBoundingSphereAtTheGivenShare) {
   const fs::path dir = tmp_dir("fill");
-  write_obj((dir / "ball.obj").string(), sphere(0.3f, 96, 96));
+  write_obj((dir / "ball.obj").string(), testing::uv_sphere(0.3f, 96, 96));
   for (const double fill : {0.5, 0.9}) {
     const fs::path out = dir / ("out" + std::to_string(int(fill * 10)));
     const auto r = testing::run_cli("render --quiet --input " + (dir / "ball.obj").string() + " --out " + out.string() +
@@ -688,7 +668,7 @@ TEST(RenderBatch, FillFramesTheBoundingSphereAtTheGivenShare) {
   // A mesh whose vertices are one point has nothing to frame: a failure line, and the run goes on.
   const fs::path mixed = dir / "mixed";
   fs::create_directories(mixed);
-  write_obj((mixed / "ball.obj").string(), sphere(0.3f, 12, 12));
+  write_obj((mixed / "ball.obj").string(), testing::uv_sphere(0.3f, 12, 12));
   std::ofstream(mixed / "point.obj") << "v 1 1 1\nv 1 1 1\nv 1 1 1\nf 1 2 3\n";
   const auto r = testing::run_cli("render --quiet --input " + mixed.string() + " --out " + (dir / "mixed-out").string() + " --res 64 --views 0 --fill 0.8");
   EXPECT_EQ(r.code, 0) << r.output;
@@ -705,7 +685,7 @@ TEST(RenderBatch, FillFramesTheBoundingSphereAtTheGivenShare) {
 // conventions and the same lights and framing (so every difference is the convention's).
 TEST(RenderBatch, TheGobjaverseStyleWritesEachOfItsConventions) {
   const fs::path dir = tmp_dir("style");
-  write_obj((dir / "ball.obj").string(), sphere(0.3f, 24, 24));
+  write_obj((dir / "ball.obj").string(), testing::uv_sphere(0.3f, 24, 24));
   write_obj((dir / "cube.obj").string(), cube(0.4f));
   const std::string common = "render --quiet --input " + dir.string() + " --res 96 --views 0,5,12,27,30,33";
   const auto styled = testing::run_cli(common + " --out " + (dir / "styled").string() + " --style gobjaverse");
@@ -1372,7 +1352,7 @@ TEST(RenderRaster, EqualDepthsShowTheFirstFace) {
 // far-apart slivers leave most pixels of the object's box empty; the sample counts give
 // packets of 16, 5, 4 and 1 pixels.
 TEST(RenderTiles, SkippedPacketsChangeNoPixel) {
-  Mesh m = sphere(0.2f, 12, 16);
+  Mesh m = testing::uv_sphere(0.2f, 12, 16);
   const uint32_t n = uint32_t(m.vertex_count());
   m.positions.insert(m.positions.end(), {-0.5f, 0, -0.5f, -0.49f, 0, -0.5f, 0.5f, 0, 0.5f, 0.5f, 0, -0.5f, 0.5f, 0.01f, -0.49f, -0.5f, 0, 0.5f});
   m.faces.insert(m.faces.end(), {n, n + 1, n + 2, n + 3, n + 4, n + 5});

@@ -17,6 +17,7 @@
 #include "embree_scene.h"
 #include "microfacet.h"
 #include "studio_lighting.h"
+#include "test_meshes.h"
 
 namespace edgebench::render {
 namespace {
@@ -28,6 +29,13 @@ void add_floor(Mesh& m, float h, float z) {
   const uint32_t base = uint32_t(m.vertex_count());
   m.positions.insert(m.positions.end(), {-h, -h, z, h, -h, z, h, h, z, -h, h, z});
   m.faces.insert(m.faces.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+}
+
+// A wall in the plane x = 0.3, y in [-1, 1], z in [0, 2], facing -X (toward the floor's centre); appended to m.
+void add_wall(Mesh& m) {
+  const uint32_t b = uint32_t(m.vertex_count());
+  m.positions.insert(m.positions.end(), {0.3f, -1, 0, 0.3f, -1, 2, 0.3f, 1, 2, 0.3f, 1, 0});
+  m.faces.insert(m.faces.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
 }
 
 struct Lattice {
@@ -91,10 +99,7 @@ TEST(StudioLattice, APlateBetweenTheKeySunAndTheFloorCastsItsShadow) {
 TEST(StudioLattice, AFloorPointBesideATallWallSeesAboutHalfTheSky) {
   Mesh m;
   add_floor(m, 0.5f, 0);
-  // A wall in the plane x = 0.3, y in [-1, 1], z in [0, 2], facing -X (toward the floor's centre).
-  const uint32_t b = uint32_t(m.vertex_count());
-  m.positions.insert(m.positions.end(), {0.3f, -1, 0, 0.3f, -1, 2, 0.3f, 1, 2, 0.3f, 1, 0});
-  m.faces.insert(m.faces.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+  add_wall(m);
   const Lattice l(m);
   // Floor point (0.29, 0) in face 0 (corners (-.5,-.5), (.5,-.5), (.5,.5)): u = x - y, v = y + 0.5.
   const auto [key_near, sky_near] = l.at(0, false, 0.29f - 0.0f, 0.5f);
@@ -111,9 +116,7 @@ TEST(StudioLattice, AFloorPointBesideATallWallSeesAboutHalfTheSky) {
 TEST(StudioLattice, ValuesDoNotDependOnTheOrderPointsAreAskedFor) {
   Mesh m;
   add_floor(m, 0.5f, 0);
-  const uint32_t b = uint32_t(m.vertex_count());
-  m.positions.insert(m.positions.end(), {0.3f, -1, 0, 0.3f, -1, 2, 0.3f, 1, 2, 0.3f, 1, 0});
-  m.faces.insert(m.faces.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+  add_wall(m);
   const Lattice forward(m), backward(m);
   std::vector<std::pair<float, float>> a, z;
   for (int i = 0; i <= 20; ++i) a.push_back(forward.at(0, false, 0.02f * float(i), 0.5f * (1 - 0.04f * float(i))));
@@ -188,27 +191,6 @@ TEST(StudioShading, AFloorUnderTheSunsHasTheClosedFormRadiance) {
   EXPECT_THROW(scene.render(c, sky), std::invalid_argument);
 }
 
-// Sphere of radius 0.5 with analytic vertex normals (or none).
-Mesh sphere(bool with_normals) {
-  Mesh m;
-  const int rings = 12, segments = 24;
-  for (int i = 0; i <= rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      const double theta = kPi * i / rings, phi = 2 * kPi * j / segments;
-      const double n[3] = {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
-      for (int k = 0; k < 3; ++k) m.positions.push_back(float(0.5 * n[k]));
-      if (with_normals)
-        for (int k = 0; k < 3; ++k) m.normals.push_back(float(n[k]));
-    }
-  auto id = [&](int i, int j) { return uint32_t(i * segments + (j % segments)); };
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      m.faces.insert(m.faces.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.faces.insert(m.faces.end(), {id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return m;
-}
-
 // Mean angle (degrees) between the EXR's normals and the true sphere's normal where each pixel's
 // centre ray meets the sphere.
 double mean_normal_error(const ViewImages& v, const Camera& c) {
@@ -242,7 +224,8 @@ TEST(StudioShading, TheFilesNormalsAreInterpolatedAndFlatFacesKeepTheirOwn) {
   }();
   RenderOptions o;
   o.shading = Shading::studio;
-  ObjectScene smooth(sphere(true), nullptr), bare(sphere(false), nullptr), forced(sphere(true), nullptr);
+  const Mesh with_normals = testing::uv_sphere(0.5f, 12, 24, true), without = testing::uv_sphere(0.5f, 12, 24);
+  ObjectScene smooth(with_normals, nullptr), bare(without, nullptr), forced(with_normals, nullptr);
   const double smooth_error = mean_normal_error(smooth.render(c, o), c);
   const double bare_error = mean_normal_error(bare.render(c, o), c);
   RenderOptions flat = o;
@@ -257,7 +240,7 @@ TEST(StudioBatch, OutputsAreIdenticalForOneAndTwoThreads) {
   const fs::path in = testing::scratch("studio-det-in");
   {
     std::ofstream obj(in / "ball.obj");
-    const Mesh s = sphere(true);
+    const Mesh s = testing::uv_sphere(0.5f, 12, 24, true);
     for (size_t v = 0; v < s.vertex_count(); ++v)
       obj << "v " << s.positions[3 * v] << ' ' << s.positions[3 * v + 1] << ' ' << s.positions[3 * v + 2] << "\nvn " << s.normals[3 * v]
           << ' ' << s.normals[3 * v + 1] << ' ' << s.normals[3 * v + 2] << '\n';

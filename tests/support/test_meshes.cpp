@@ -149,4 +149,27 @@ std::string to_string(const QuantizedMesh& m) {
   return s.str();
 }
 
+Mesh uv_sphere(float r, int rings, int segments, bool normals) {
+  const double pi = 3.14159265358979323846;
+  Mesh m;
+  for (int i = 0; i <= rings; ++i) {
+    const double theta = pi * i / rings;
+    for (int j = 0; j < segments; ++j) {
+      const double phi = 2 * pi * j / segments;
+      m.positions.insert(m.positions.end(), {float(r * std::sin(theta) * std::cos(phi)), float(-r * std::cos(theta)),
+                                             float(r * std::sin(theta) * std::sin(phi))});
+      const double n[3] = {std::sin(theta) * std::cos(phi), -std::cos(theta), std::sin(theta) * std::sin(phi)};
+      if (normals)
+        for (int k = 0; k < 3; ++k) m.normals.push_back(float(n[k]));
+    }
+  }
+  auto id = [&](int i, int j) { return uint32_t(i * segments + (j % segments)); };
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      m.faces.insert(m.faces.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.faces.insert(m.faces.end(), {id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+
 }  // namespace edgebench::testing

@@ -26,6 +26,10 @@ QuantizedMesh single_triangle();
 // (non-manifold edges) or fans sharing a vertex (non-manifold vertices).
 QuantizedMesh random_mesh(std::mt19937& rng, int max_grid = 12);
 
+// UV sphere of radius r about the origin with its poles on the Y axis (one pole faces a camera
+// on -Y), rings + 1 rows of `segments` vertices; with `normals`, each vertex's outward unit normal.
+Mesh uv_sphere(float r, int rings, int segments, bool normals = false);
+
 // Appends `b` to `a` (separate component), offset by `dz` in z.
 void append(QuantizedMesh& a, const QuantizedMesh& b, int dz);
 
