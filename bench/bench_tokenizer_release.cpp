@@ -10,6 +10,8 @@
 // ours, are reported and left out of the timing).
 //
 // Usage: bench_tokenizer_release [CORPUS_DIR] [PASSES]   (default: the development corpus, 11)
+//        bench_tokenizer_release --ties N   (no timing: N generated meshes whose face centroids
+//        tie, within components and across them, checked against the release; exit 1 if any differ)
 // Times are the thread's CPU time per pass over the corpus: median (min - max) over the passes;
 // the ratio is of the medians, and its range pairs each pass's two sides.
 #include <sys/wait.h>
@@ -20,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <random>
 #include <meto/engine_lr_absco.h>
 #include <string>
 #include <vector>
@@ -85,9 +88,52 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// A mesh of 2-5 copies of one grid patch (3-8 cells a side, at most 4 bins a cell), each shifted
+// by 0-2 cells along x and y, some copies double-sided (every face again, reversed): face
+// centroids tie across copies (at their first faces too when two shifts are equal) and inside
+// a double-sided copy, the cases where the order among equal keys is meto's std::sort's own.
+eb::QuantizedMesh tie_mesh(std::mt19937& rng) {
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  const int nx = pick(3, 8), ny = pick(3, 8), step = pick(1, 4), copies = pick(2, 5);
+  eb::QuantizedMesh m;
+  m.bins = eb::token::kDefaultBins;
+  for (int k = 0; k < copies; ++k) {
+    const int dx = pick(0, 2) * step, dy = pick(0, 2) * step, z = pick(0, 1) * step;
+    const bool both_sides = pick(0, 3) == 0;
+    const uint32_t base = uint32_t(m.vertex_count());
+    for (int y = 0; y <= ny; ++y)
+      for (int x = 0; x <= nx; ++x) m.coords.insert(m.coords.end(), {uint16_t(x * step + dx), uint16_t(y * step + dy), uint16_t(z)});
+    auto id = [&](int x, int y) { return base + uint32_t(y * (nx + 1) + x); };
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        m.faces.insert(m.faces.end(), {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y), id(x + 1, y + 1), id(x, y + 1)});
+        if (both_sides)
+          m.faces.insert(m.faces.end(), {id(x, y), id(x + 1, y + 1), id(x + 1, y), id(x, y), id(x, y + 1), id(x + 1, y + 1)});
+      }
+  }
+  return m;
+}
+
+int check_ties(int count) {
+  std::mt19937 rng(2026);
+  eb::HalfEdgeEncoder meto(eb::TraversalPolicy::meto());
+  int differ = 0, hang = 0;
+  for (int i = 0; i < count; ++i) {
+    const eb::QuantizedMesh m = tie_mesh(rng);
+    eb::Tokens t;
+    meto.encode(m, t);
+    const int verdict = check_in_child(release_input(m), eb::to_raw_ids(eb::TokenizerKind::Meto, t));
+    differ += verdict == 1, hang += verdict == 2;
+    if (verdict == 1) std::fprintf(stderr, "tokens differ: generated mesh %d (%zu faces)\n", i, m.face_count());
+  }
+  std::printf("%d generated meshes with equal centroids: %d differ, %d do not finish in the release\n", count, differ, hang);
+  return differ == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 2 && std::string(argv[1]) == "--ties") return check_ties(std::max(1, std::atoi(argv[2])));
   const std::string dir = argc > 1 ? argv[1] : EDGEBENCH_CORPUS;
   const int passes = argc > 2 ? std::max(1, std::atoi(argv[2])) : 11;
   if (!std::filesystem::is_directory(dir)) {

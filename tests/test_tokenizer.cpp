@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <random>
 
 #include "edgebench/tokenizer/grammar.h"
 #include "edgebench/tokenizer/tokenizer.h"
@@ -148,6 +149,36 @@ TEST(Meto, TakesTheShorterLoopWhereEdgeRunnerTakesN) {
   // On a closed mesh the two policies differ only in S cases; the sphere has some.
   const QuantizedMesh sphere = lattice_sphere(9, 14);
   EXPECT_NE(encode(TraversalPolicy::meto(), sphere), encode(TraversalPolicy::edgerunner(), sphere));
+}
+
+// Copies of one grid shifted by whole cells: a face of each copy has the centroid of the next
+// cell's face in the copy before it, so centroid keys tie across components (never inside one,
+// never at two components' first faces). meto's order is then unique whatever the order
+// among equal keys: the encoder, which skips meto's own sort there, must give the same tokens
+// for every order of the faces.
+TEST(Meto, EqualCentroidsAcrossComponentsGiveTokensIndependentOfFaceOrder) {
+  const QuantizedMesh cell = grid(4, 3, 64);
+  const uint16_t step = cell.coords[3];  // vertex 1 is one cell along x
+  QuantizedMesh m;
+  m.bins = 512;
+  for (int k = 0; k < 4; ++k) {
+    const uint32_t base = uint32_t(m.vertex_count());
+    for (size_t v = 0; v < cell.vertex_count(); ++v)
+      m.coords.insert(m.coords.end(), {uint16_t(cell.coords[3 * v] + k * step), cell.coords[3 * v + 1], cell.coords[3 * v + 2]});
+    for (uint32_t i : cell.faces) m.faces.push_back(base + i);
+  }
+  const Tokens expected = encode(TraversalPolicy::meto(), m);
+  ASSERT_TRUE(same_triangles(decode_edgerunner(expected).mesh, m, false));
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<uint32_t> order(m.face_count());
+    for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;
+    std::shuffle(order.begin(), order.end(), rng);
+    QuantizedMesh shuffled = m;
+    for (size_t f = 0; f < order.size(); ++f)
+      std::copy_n(&m.faces[3 * size_t(order[f])], 3, &shuffled.faces[3 * f]);
+    EXPECT_EQ(encode(TraversalPolicy::meto(), shuffled), expected) << "trial " << trial;
+  }
 }
 
 TEST(Amt, TokenCountIs3FPlus7SMinus1AndRoundTrips) {

@@ -5,14 +5,15 @@
 
 namespace edgebench::detail {
 
-// The half-edges bucketed by their lower vertex (a counting sort), each bucket sorted by
-// (higher vertex, h): an edge's half-edges are then adjacent, by first sight, and its first two
-// are the first two of their run. A bucket holds one vertex's edges to higher vertices, a few.
+// The half-edges bucketed by their lower vertex (a counting sort, so each bucket holds its
+// half-edges by h), then each bucket scanned once: the first half-edge to each higher vertex
+// waits in first_seen[higher] = (lower + 1) << 32 | h, the second meets it (the edge's first
+// two by first sight), later ones find the slot closed. No bucket is sorted.
 void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule rule, std::vector<int32_t>& twin,
-                 EdgeGroups& edges) {
+                 TwinScratch& scratch) {
   const uint32_t n = uint32_t(faces.size() - faces.size() % 3);
-  std::vector<uint32_t>& start = edges.scratch;
-  std::vector<uint64_t>& bucket = edges.edge;  // higher << 32 | h
+  std::vector<uint32_t>& start = scratch.start;
+  std::vector<uint64_t>& bucket = scratch.bucket;  // higher << 32 | h
   start.assign(vertex_count + 1, 0);
   // Face by face: half-edge 3f runs b -> c, 3f + 1 c -> a, 3f + 2 a -> b (SPEC 3).
   const uint32_t* t = faces.data();
@@ -23,7 +24,7 @@ void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule 
   for (size_t v = 1; v <= vertex_count; ++v) start[v] += start[v - 1];
   bucket.resize(n);
   {
-    std::vector<uint32_t>& fill = edges.halfedges;
+    std::vector<uint32_t>& fill = scratch.fill;
     fill.assign(start.begin(), start.end() - 1);
     uint32_t* at = fill.data();
     uint64_t* out = bucket.data();
@@ -35,27 +36,26 @@ void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule 
     }
   }
   twin.assign(n, -1);
-  auto pair = [&](uint32_t a, uint32_t b) {  // a seen first; twins unless the rule wants opposite directions
-    if (rule == TwinRule::FirstTwoAnyWinding || faces[next_of(a)] == faces[prev_of(b)]) twin[a] = int32_t(b), twin[b] = int32_t(a);
-  };
+  constexpr uint32_t kClosed = 0xffffffffu;  // the edge's first two are seen (h < 2^32 - 1)
+  std::vector<uint64_t>& first_seen = scratch.first_seen;
+  first_seen.assign(vertex_count, 0);
+  uint64_t* seen = first_seen.data();
+  int32_t* tw = twin.data();
   for (size_t v = 0; v < vertex_count; ++v) {
-    uint64_t* first = bucket.data() + start[v];
-    uint64_t* last = bucket.data() + start[v + 1];
-    if (last - first < 2) continue;
-    // By (higher, h): one edge's half-edges adjacent, by first sight. Insertion sort: a bucket
-    // holds a few (std::sort above 16).
-    if (last - first > 16) {
-      std::sort(first, last);
-    } else {
-      for (uint64_t* i = first + 1; i < last; ++i) {
-        const uint64_t x = *i;
-        uint64_t* j = i;
-        for (; j > first && x < *(j - 1); --j) *j = *(j - 1);
-        *j = x;
+    const uint64_t stamp = uint64_t(v + 1) << 32;
+    for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
+      const uint32_t higher = uint32_t(bucket[i] >> 32), h = uint32_t(bucket[i]);
+      uint64_t& slot = seen[higher];
+      if ((slot & ~uint64_t(kClosed)) != stamp) {  // first of its edge in this bucket
+        slot = stamp | h;
+        continue;
       }
+      const uint32_t a = uint32_t(slot);
+      if (a == kClosed) continue;
+      slot = stamp | kClosed;
+      // a seen first; twins unless the rule wants opposite directions
+      if (rule == TwinRule::FirstTwoAnyWinding || faces[next_of(a)] == faces[prev_of(h)]) tw[a] = int32_t(h), tw[h] = int32_t(a);
     }
-    for (uint64_t* i = first; i + 1 < last; ++i)
-      if (*i >> 32 == *(i + 1) >> 32 && (i == first || *(i - 1) >> 32 != *i >> 32)) pair(uint32_t(*i), uint32_t(*(i + 1)));
   }
 }
 

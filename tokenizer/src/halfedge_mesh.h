@@ -6,7 +6,6 @@
 #include <span>
 #include <vector>
 
-#include "edgebench/core/edge_groups.h"
 #include "edgebench/tokenizer/tokenizer.h"
 
 namespace edgebench::detail {
@@ -18,12 +17,18 @@ inline uint32_t face_of(uint32_t h) { return h / 3; }
 inline uint32_t next_of(uint32_t h) { return h - h % 3 + kNextInFace[h % 3]; }
 inline uint32_t prev_of(uint32_t h) { return h - h % 3 + kPrevInFace[h % 3]; }
 
+// build_twins' buffers, kept between calls.
+struct TwinScratch {
+  std::vector<uint32_t> start, fill;
+  std::vector<uint64_t> bucket, first_seen;
+};
+
 // twin[h] = paired half-edge or -1 (border): of the half-edges on one edge, the first two seen
 // (and with TwinRule::OppositeDirectionOnly only when they run the edge in opposite directions).
-// Linear time: a counting sort of the half-edges by lower vertex, then a scan of each vertex's
-// few (halfedge_mesh.cpp). `edges` is scratch space (its arrays do not hold edge groups after).
+// O(V + F): a counting sort of the half-edges by lower vertex, then one scan of each vertex's
+// bucket (halfedge_mesh.cpp).
 void build_twins(std::span<const uint32_t> faces, size_t vertex_count, TwinRule rule, std::vector<int32_t>& twin,
-                 EdgeGroups& edges);
+                 TwinScratch& scratch);
 
 // HalfEdgeEncoder's buffers, kept between calls.
 struct FaceKey {
@@ -32,11 +37,12 @@ struct FaceKey {
 };
 struct TraversalScratch {
   std::vector<int32_t> twin;
-  EdgeGroups edges;
+  TwinScratch twin_scratch;
   std::vector<uint32_t> order, count;
   std::vector<uint64_t> packed, radix;
   std::vector<FaceKey> keyed;
   std::vector<int32_t> component;  // edge-connected component of each face (FaceOrder::MetoCentroid)
+  std::vector<uint32_t> component_start;  // each component's first face in centroid order
   uint32_t components = 0;
   std::vector<uint8_t> face_visited, vertex_visited, flipped;
   std::vector<int32_t> stack;

@@ -54,13 +54,15 @@ uint32_t meto_first_halfedge(const QuantizedMesh& m, const int32_t* twin, uint32
 }
 
 // s.component[f] = edge-connected component of f (across twins), numbered in the order of
-// s.keyed. Returns the number of components. O(F).
+// s.keyed; s.component_start[c] = c's first face there. Returns the number of components. O(F).
 uint32_t label_components(const int32_t* twin, TraversalScratch& s) {
   const size_t F = s.keyed.size();
   s.component.assign(F, -1);
+  s.component_start.clear();
   int32_t components = 0;
   for (const FaceKey& fk : s.keyed) {
     if (s.component[fk.face] >= 0) continue;
+    s.component_start.push_back(fk.face);
     s.stack.assign(1, int32_t(fk.face));
     s.component[fk.face] = components;
     while (!s.stack.empty()) {
@@ -144,26 +146,47 @@ void sort_packed(std::vector<uint64_t>& v, std::vector<uint64_t>& tmp) {
   radix_passes<12>(v, tmp);
 }
 
-// s.keyed = the faces sorted by centroid key as meto's std::sort of face pointers sorts them.
-// std::sort on (key, face) pairs sees the same comparisons, so equal keys end up where meto puts
-// them. Without equal keys the order is unique: then one sort of packed 64-bit integers (key,
-// face) finds it faster (bins <= 1024: each coordinate sum fits 12 bits).
-void sort_by_centroid(const QuantizedMesh& mesh, TraversalScratch& s) {
+// s.keyed = the faces sorted by centroid key, faces ascending within equal keys (`ties` set
+// when there are any). Packed in 64-bit integers (key << 28 | face) for counting passes when
+// bins <= 1024 (each coordinate sum fits 12 bits), else std::sort on (key, face).
+void sort_by_centroid(const QuantizedMesh& mesh, TraversalScratch& s, bool& ties) {
   const uint32_t F = uint32_t(mesh.face_count());
   s.keyed.resize(F);
+  ties = false;
   if (mesh.bins <= 1024 && F < (1u << 28)) {
     s.packed.resize(F);
     for (uint32_t f = 0; f < F; ++f) s.packed[f] = centroid_key(mesh, f, 12) << 28 | f;
     sort_packed(s.packed, s.radix);
-    bool ties = false;
-    for (uint32_t i = 1; i < F && !ties; ++i) ties = s.packed[i] >> 28 == s.packed[i - 1] >> 28;
-    if (!ties) {
-      for (uint32_t i = 0; i < F; ++i) s.keyed[i] = {s.packed[i] >> 28, uint32_t(s.packed[i] & ((1u << 28) - 1))};
-      return;
-    }
+    for (uint32_t i = 0; i < F; ++i) s.keyed[i] = {s.packed[i] >> 28, uint32_t(s.packed[i] & ((1u << 28) - 1))};
+  } else {
+    for (uint32_t f = 0; f < F; ++f) s.keyed[f] = {centroid_key(mesh, f, 18), f};
+    std::sort(s.keyed.begin(), s.keyed.end(), [](const FaceKey& a, const FaceKey& b) { return a.key != b.key ? a.key < b.key : a.face < b.face; });
   }
+  for (uint32_t i = 1; i < F && !ties; ++i) ties = s.keyed[i].key == s.keyed[i - 1].key;
+}
+
+// s.keyed = the faces sorted by centroid key as meto's std::sort of face pointers sorts them:
+// std::sort on the faces in face order comparing keys alone sees the same comparisons, so equal
+// keys end up where meto puts them.
+void sort_by_centroid_as_meto(const QuantizedMesh& mesh, TraversalScratch& s) {
+  const uint32_t F = uint32_t(mesh.face_count());
+  s.keyed.resize(F);
   for (uint32_t f = 0; f < F; ++f) s.keyed[f] = {centroid_key(mesh, f, 18), f};
   std::sort(s.keyed.begin(), s.keyed.end(), [](const FaceKey& a, const FaceKey& b) { return a.key < b.key; });
+}
+
+// Whether two faces with equal keys are each the first of their component in s.keyed: then
+// the order among equal keys decides which component is numbered first.
+bool component_starts_share_a_key(const TraversalScratch& s) {
+  const std::vector<FaceKey>& keyed = s.keyed;
+  const int32_t* comp = s.component.data();
+  for (size_t i = 0; i < keyed.size();) {
+    size_t j = i + 1, starts = s.component_start[uint32_t(comp[keyed[i].face])] == keyed[i].face;
+    for (; j < keyed.size() && keyed[j].key == keyed[i].key; ++j) starts += s.component_start[uint32_t(comp[keyed[j].face])] == keyed[j].face;
+    if (starts > 1) return true;
+    i = j;
+  }
+  return false;
 }
 
 // s.order = the order in which faces are tried as sub-sequence starts.
@@ -176,9 +199,16 @@ void order_faces(FaceOrder rule, const QuantizedMesh& mesh, const int32_t* twin,
     s.components = 1;
     return;
   }
-  // meto: by centroid, components labelled in that order, then by (component, centroid).
-  sort_by_centroid(mesh, s);
+  // meto: by centroid, components labelled in that order, then by (component, centroid). The
+  // order among equal keys matters only when two of them share a component or start two
+  // components; then meto's own sort decides it (rare: the counting passes serve the rest).
+  bool ties = false;
+  sort_by_centroid(mesh, s, ties);
   s.components = label_components(twin, s);
+  if (ties && (component_has_equal_keys(s) || component_starts_share_a_key(s))) {
+    sort_by_centroid_as_meto(mesh, s);
+    s.components = label_components(twin, s);
+  }
   order_by_component(s.components, s);
 }
 
@@ -229,7 +259,7 @@ bool HalfEdgeEncoder::prepare_walk(const QuantizedMesh& mesh) {
   TraversalScratch& s = *scratch_;
   s.flipped.clear();
   if (mesh.face_count() == 0) return false;
-  build_twins(mesh.faces, mesh.vertex_count(), policy_.twins, s.twin, s.edges);
+  build_twins(mesh.faces, mesh.vertex_count(), policy_.twins, s.twin, s.twin_scratch);
   order_faces(policy_.face_order, mesh, s.twin.data(), s);
   return true;
 }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 
+#include "edgebench/core/edge_groups.h"
 #include "halfedge_mesh.h"
 
 namespace edgebench {
