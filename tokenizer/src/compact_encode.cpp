@@ -12,56 +12,71 @@ namespace {
 
 using namespace detail::compact;
 
-// The walk's faces coded as they come. The current face is kept as vertex indices (the
-// decoder's v0, v1, v2), so a step moves indices, not coordinates.
+// Each vertex once, before the walk: its coordinates in 10-bit lanes (x << 20 | y << 10 | z)
+// in the low word, its block << 12 | offset in the high one. A step then reads one word for
+// its new corner and keeps the current face's three in registers.
+uint64_t coded_vertex(const uint16_t* c) {
+  const Vertex v{c[0], c[1], c[2]};
+  const uint64_t lanes = uint64_t(v[0]) << 20 | uint64_t(v[1]) << 10 | uint64_t(v[2]);
+  return uint64_t(uint32_t(block_of(v)) << 12 | uint32_t(offset_of(v))) << 32 | lanes;
+}
+int32_t block_part(uint64_t coded) { return int32_t(coded >> 44); }
+int32_t offset_part(uint64_t coded) { return int32_t(coded >> 32) & (kCells - 1); }
+
+// The residual cell of w against the parallelogram prediction a + b - o, or -1, lane-parallel:
+// per lane q = w + o - a - b + 8 + 256 lies in 10..518 (coordinates 0..127), so the word
+// arithmetic never carries or borrows across lanes, and the residual is in [-8, 7] on every axis
+// exactly when each lane's q is 256..271, i.e. its bits 4..9 read 0b010000.
+int32_t residual_cell(uint64_t w, uint64_t a, uint64_t b, uint64_t o) {
+  constexpr uint32_t kBias = 264u << 20 | 264u << 10 | 264u;
+  constexpr uint32_t kHigh = 0x3f0u << 20 | 0x3f0u << 10 | 0x3f0u, kInRange = 0x100u << 20 | 0x100u << 10 | 0x100u;
+  const uint32_t q = (uint32_t(w) + uint32_t(o) + kBias) - (uint32_t(a) + uint32_t(b));
+  if ((q & kHigh) != kInRange) return -1;
+  return int32_t((q >> 20 & 15) << 8 | (q >> 10 & 15) << 4 | (q & 15));
+}
+
+// The walk's faces coded as they come; the current face (the decoder's v0, v1, v2) as coded
+// vertices.
 class CompactSink {
  public:
-  CompactSink(const QuantizedMesh& mesh, Tokens& out) : coords_(mesh.coords.data()), out_(out) {
+  CompactSink(const QuantizedMesh& mesh, std::vector<uint64_t>& coded, Tokens& out) : out_(out) {
+    coded.resize(mesh.vertex_count());
+    for (size_t v = 0; v < coded.size(); ++v) coded[v] = coded_vertex(&mesh.coords[3 * v]);
+    coded_ = coded.data();
     out.reserve(mesh.face_count() * 3 / 2 + 16);
   }
   void begin(uint32_t a, uint32_t b, uint32_t c) {
-    const uint32_t v[3] = {a, b, c};
-    block_ = block_of(vertex(a));
+    v0_ = coded_[a], v1_ = coded_[b], v2_ = coded_[c];
+    block_ = block_part(v0_);
     out_.push_back(kStart + block_);
-    out_.push_back(kOffset + offset_of(vertex(a)));
-    for (int k = 1; k < 3; ++k) {
-      const Vertex p = vertex(v[k]);
-      const int32_t block = block_of(p);
-      if (block != block_) out_.push_back(kBlock + block), block_ = block;
-      out_.push_back(kOffset + offset_of(p));
+    out_.push_back(kOffset + offset_part(v0_));
+    for (const uint64_t p : {v1_, v2_}) {
+      if (block_part(p) != block_) out_.push_back(kBlock + block_part(p)), block_ = block_part(p);
+      out_.push_back(kOffset + offset_part(p));
     }
-    v0_ = a, v1_ = b, v2_ = c;
   }
   void step(bool n, uint32_t index) {
     const int control = n ? 0 : 1;
-    const Vertex w = vertex(index);
-    // Face::predicted on indices: the gate's ends (v0 and v2 for N, v1 and v0 for P) minus the
-    // corner opposite them.
-    const uint16_t *a = coords_ + 3 * size_t(v0_), *b = coords_ + 3 * size_t(n ? v2_ : v1_), *o = coords_ + 3 * size_t(n ? v1_ : v2_);
-    const Vertex predicted{a[0] + b[0] - o[0], a[1] + b[1] - o[1], a[2] + b[2] - o[2]};
-    const int32_t cell = residual_of(w, predicted);
-    const int32_t block = block_of(w);
-    if (cell >= 0) {
-      out_.push_back(kResidual + control * kCells + cell);
-    } else if (block == block_) {
-      out_.push_back(kStepOffset + control * kCells + offset_of(w));
-    } else {
-      out_.push_back(kStepBlock + control * kBlocks + block);
-      out_.push_back(kOffset + offset_of(w));
-    }
+    const uint64_t w = coded_[index];
+    // The gate's ends (v0 and v2 for N, v1 and v0 for P) minus the corner opposite them.
+    const int32_t cell = residual_cell(w, v0_, n ? v2_ : v1_, n ? v1_ : v2_);
+    const int32_t block = block_part(w), offset = offset_part(w);
+    // The first token chosen without a branch (which of the three a step takes is data, and
+    // mispredicted often); only a new block writes a second.
+    const int32_t first = cell >= 0 ? kResidual + control * kCells + cell
+                          : block == block_ ? kStepOffset + control * kCells + offset
+                                            : kStepBlock + control * kBlocks + block;
+    out_.push_back(first);
+    if (cell < 0 && block != block_) out_.push_back(kOffset + offset);
     block_ = block;
     (n ? v1_ : v2_) = v0_;
-    v0_ = index;
+    v0_ = w;
   }
 
  private:
-  Vertex vertex(uint32_t v) const {
-    const uint16_t* c = coords_ + 3 * size_t(v);
-    return {c[0], c[1], c[2]};
-  }
-  const uint16_t* coords_;
+  const uint64_t* coded_ = nullptr;
   Tokens& out_;
-  uint32_t v0_ = 0, v1_ = 0, v2_ = 0;
+  uint64_t v0_ = 0, v1_ = 0, v2_ = 0;
   int32_t block_ = -1;  // the current block: the last vertex's
 };
 
@@ -73,7 +88,7 @@ size_t CompactEncoder::encode(const QuantizedMesh& mesh, Tokens& out) {
   if (mesh.bins != kBins)
     throw MeshError("edgerunner-compact encodes meshes quantized to " + std::to_string(kBins) + " bins, got " + std::to_string(mesh.bins));
   out.clear();
-  CompactSink sink(mesh, out);
+  CompactSink sink(mesh, coded_, out);
   return walk_.walk(mesh, sink);
 }
 

@@ -230,7 +230,11 @@ class TokenSink {
  private:
   void vertex(uint32_t v) {
     const uint16_t* c = coords_ + 3 * size_t(v);
-    out_.insert(out_.end(), {token::kCoord0 + c[0], token::kCoord0 + c[1], token::kCoord0 + c[2]});
+    // One push_back each: a range insert from a temporary list goes through the stack, and
+    // its wide reload of three narrow stores stalled (12% of the walk).
+    out_.push_back(token::kCoord0 + c[0]);
+    out_.push_back(token::kCoord0 + c[1]);
+    out_.push_back(token::kCoord0 + c[2]);
   }
   const uint16_t* coords_;
   Tokens& out_;

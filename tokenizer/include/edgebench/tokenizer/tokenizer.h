@@ -157,6 +157,7 @@ class CompactEncoder {
 
  private:
   HalfEdgeEncoder walk_;
+  std::vector<uint64_t> coded_;  // each vertex's coordinates and block/offset, kept between calls
 };
 
 // --- decoding --------------------------------------------------------------------------------
