@@ -46,6 +46,10 @@ struct TraversalScratch {
   uint32_t components = 0;
   std::vector<uint8_t> face_visited, vertex_visited, flipped;
   std::vector<int32_t> stack;
+  // false: s.order has runs of equal (component, centroid) in face order, not meto's; tie_end
+  // marks them (traversal.cpp order_faces).
+  bool order_exact = true;
+  std::vector<uint32_t> tie_end;
 };
 
 // Throws MeshError unless every coordinate is below bins, every index is in range and no

@@ -23,6 +23,9 @@ struct HalfEdges {
   uint32_t prev(uint32_t h) const { return flipped[face_of(h)] ? next_of(h) : prev_of(h); }
 };
 
+// s.order = meto's own order of equal centroid keys inside components (traversal.cpp).
+void make_order_exact(const QuantizedMesh& mesh, TraversalScratch& s);
+
 // The half-edge a sub-sequence starting at face f begins with (traversal.cpp).
 uint32_t start_halfedge(StartEdge rule, const QuantizedMesh& m, const int32_t* twin, uint32_t f);
 
@@ -169,8 +172,18 @@ size_t Walk<Sink>::run() {
   for (uint32_t h = 0; h < 3 * F; ++h)  // border vertices count as visited (SPEC 3)
     if (twin_[h] < 0) s_.vertex_visited[he_.start(h)] = s_.vertex_visited[he_.end(h)] = 1;
   s_.stack.clear();
-  for (uint32_t f : s_.order)
+  for (size_t i = 0; i < F; ++i) {
+    // A run of equal keys with two unvisited faces: which starts first is meto's sort's
+    // choice. Up to here the two orders walked alike (every earlier run had at most one face
+    // left, started wherever it stood), so the walk goes on in meto's order from i.
+    if (!s_.order_exact && s_.tie_end[i] != 0) {
+      int unvisited = 0;
+      for (size_t j = i; j < s_.tie_end[i] && unvisited < 2; ++j) unvisited += !s_.face_visited[s_.order[j]];
+      if (unvisited == 2) make_order_exact(mesh_, s_);
+    }
+    const uint32_t f = s_.order[i];
     if (!s_.face_visited[f]) traverse_from(start_halfedge(policy_.start_edge, mesh_, twin_, f));
+  }
   return subsequences_;
 }
 

@@ -80,7 +80,8 @@ uint32_t label_components(const int32_t* twin, TraversalScratch& s) {
 }
 
 // Whether two faces of one component may have equal centroid keys (s.keyed is sorted by key,
-// so equal keys are neighbours). Runs of more than 16 equal keys answer yes unchecked: O(F).
+// so equal keys are neighbours). Runs of more than 16 equal keys answer yes unchecked (their
+// runs are marked, and only the walk decides): O(F).
 bool component_has_equal_keys(const TraversalScratch& s) {
   const std::vector<FaceKey>& keyed = s.keyed;
   for (size_t i = 1, run = 1; i < keyed.size(); ++i) {
@@ -93,22 +94,12 @@ bool component_has_equal_keys(const TraversalScratch& s) {
   return false;
 }
 
-// s.order = the faces by (component, centroid), from s.keyed sorted by centroid. Unless two
-// faces of one component have equal keys that order is unique, and a stable counting sort by
-// component finds it in O(F); otherwise std::sort decides, seeing the comparisons meto's
-// std::sort sees.
+// s.order = the faces by (component, centroid), from s.keyed sorted by centroid, in O(F): a
+// stable counting sort by component (equal keys of one component stay in s.keyed's order).
 void order_by_component(uint32_t components, TraversalScratch& s) {
-  std::vector<FaceKey>& keyed = s.keyed;
-  const bool ties = component_has_equal_keys(s);
+  const std::vector<FaceKey>& keyed = s.keyed;
   const int32_t* comp = s.component.data();
   s.order.resize(keyed.size());
-  if (ties) {
-    std::sort(keyed.begin(), keyed.end(), [comp](const FaceKey& a, const FaceKey& b) {
-      return comp[a.face] != comp[b.face] ? comp[a.face] < comp[b.face] : a.key < b.key;
-    });
-    for (size_t i = 0; i < keyed.size(); ++i) s.order[i] = keyed[i].face;
-    return;
-  }
   if (components == 1) {  // the centroid order as it is
     for (size_t i = 0; i < keyed.size(); ++i) s.order[i] = keyed[i].face;
     return;
@@ -117,6 +108,33 @@ void order_by_component(uint32_t components, TraversalScratch& s) {
   for (const FaceKey& fk : keyed) ++s.count[uint32_t(comp[fk.face]) + 1];
   for (uint32_t c = 1; c <= components; ++c) s.count[c] += s.count[c - 1];
   for (const FaceKey& fk : keyed) s.order[s.count[uint32_t(comp[fk.face])]++] = fk.face;
+}
+
+// s.order as meto's std::sort by (component, centroid) leaves it, from s.keyed in meto's
+// centroid order: the same comparisons, so equal keys of one component where meto puts them.
+void order_by_component_as_meto(TraversalScratch& s) {
+  std::vector<FaceKey>& keyed = s.keyed;
+  const int32_t* comp = s.component.data();
+  std::sort(keyed.begin(), keyed.end(), [comp](const FaceKey& a, const FaceKey& b) {
+    return comp[a.face] != comp[b.face] ? comp[a.face] < comp[b.face] : a.key < b.key;
+  });
+  s.order.resize(keyed.size());
+  for (size_t i = 0; i < keyed.size(); ++i) s.order[i] = keyed[i].face;
+}
+
+// s.tie_end[i] = the end of the run of equal (component, key) that begins at s.order[i] when it
+// holds two faces or more, else 0.
+void mark_ties(const QuantizedMesh& mesh, TraversalScratch& s) {
+  const size_t F = s.order.size();
+  s.tie_end.assign(F, 0);
+  const int32_t* comp = s.component.data();
+  for (size_t i = 0; i < F;) {
+    const uint64_t key = centroid_key(mesh, s.order[i], 18);
+    size_t j = i + 1;
+    while (j < F && comp[s.order[j]] == comp[s.order[i]] && centroid_key(mesh, s.order[j], 18) == key) ++j;
+    if (j - i > 1) s.tie_end[i] = uint32_t(j);
+    i = j;
+  }
 }
 
 // Sorts (36-bit key << 28 | face) integers, faces ascending within a key (they come in face
@@ -200,16 +218,27 @@ void order_faces(FaceOrder rule, const QuantizedMesh& mesh, const int32_t* twin,
     return;
   }
   // meto: by centroid, components labelled in that order, then by (component, centroid). The
-  // order among equal keys matters only when two of them share a component or start two
-  // components; then meto's own sort decides it (rare: the counting passes serve the rest).
+  // order among equal keys matters only where two of them start two components (which one is
+  // numbered first), or where two of one component are both unvisited when the walk reaches
+  // them (which one starts a sub-sequence). The first is known here: meto's own sorts decide
+  // then. The second is known only during the walk: the order stays the counting passes' with
+  // its runs of equal keys marked, and the walk asks for meto's order when it meets such a
+  // run (make_order_exact); before that point both orders walk alike.
   bool ties = false;
   sort_by_centroid(mesh, s, ties);
   s.components = label_components(twin, s);
-  if (ties && (component_has_equal_keys(s) || component_starts_share_a_key(s))) {
+  s.order_exact = true;
+  if (ties && component_starts_share_a_key(s)) {
     sort_by_centroid_as_meto(mesh, s);
     s.components = label_components(twin, s);
+    order_by_component_as_meto(s);
+    return;
   }
   order_by_component(s.components, s);
+  if (ties && component_has_equal_keys(s)) {
+    s.order_exact = false;
+    mark_ties(mesh, s);
+  }
 }
 
 // EdgeRunner's tokens (SPEC 3): B and the first face's corners, then N or P and each next corner.
@@ -243,6 +272,12 @@ class TokenSink {
 }  // namespace
 
 namespace detail {
+void make_order_exact(const QuantizedMesh& mesh, TraversalScratch& s) {
+  sort_by_centroid_as_meto(mesh, s);  // the components stay as they are: no two start on one key
+  order_by_component_as_meto(s);
+  s.order_exact = true;
+}
+
 uint32_t start_halfedge(StartEdge rule, const QuantizedMesh& m, const int32_t* twin, uint32_t f) {
   return rule == StartEdge::MetoBorderFirst ? meto_first_halfedge(m, twin, f) : 3 * f;
 }
