@@ -46,6 +46,7 @@ struct TraversalScratch {
   uint32_t components = 0;
   std::vector<uint8_t> face_visited, vertex_visited, flipped;
   std::vector<int32_t> stack;
+  std::vector<int32_t> next_across, prev_across;  // the loop walks' crossings (halfedge_walk.h)
   // false: s.order has runs of equal (component, centroid) in face order, not meto's; tie_end
   // marks them (traversal.cpp order_faces).
   bool order_exact = true;

@@ -45,9 +45,9 @@ class Walk {
   size_t run();
 
   bool done(int32_t h) const { return h < 0 || s_.face_visited[face_of(uint32_t(h))]; }
-  int32_t twin(uint32_t h) const { return twin_[h]; }
-  // Whether h's twin lies in a face not visited yet.
-  bool crossable(uint32_t h) const { return !done(twin_[h]); }
+  // next_of / prev_of of each half-edge's twin, -1 at a border: where a loop walk goes when it
+  // crosses (filled at the first S case that measures loops).
+  const int32_t* across(bool forward) const { return forward ? s_.next_across.data() : s_.prev_across.data(); }
   size_t step_limit() const { return step_limit_; }
 
  private:
@@ -63,7 +63,7 @@ class Walk {
     if (he_.start(c) != he_.end(o) || he_.end(c) != he_.start(o)) s_.flipped[face_of(c)] = 1;
     out_.step(went_n_, he_.opposite(c));
   }
-  bool right_loop_shorter(uint32_t right, uint32_t left) const;
+  bool right_loop_shorter(uint32_t right, uint32_t left);
   // The sub-sequence from start half-edge c, deferred S branches included.
   void traverse_from(uint32_t c);
 
@@ -75,6 +75,7 @@ class Walk {
   size_t step_limit_;
   HalfEdges he_{};
   size_t subsequences_ = 0;
+  bool across_filled_ = false;
   bool went_n_ = true;  // the last step's control: N (across the next half-edge's twin) or P
 };
 
@@ -84,13 +85,17 @@ class Walk {
 template <class Sink>
 class LoopWalker {
  public:
-  LoopWalker(const Walk<Sink>& walk, uint32_t start, bool forward) : w_(walk), start_(start), cur_(start), forward_(forward) {}
+  LoopWalker(const Walk<Sink>& walk, uint32_t start, bool forward)
+      : w_(walk), across_(walk.across(forward)), start_(start), cur_(start), forward_(forward) {}
   bool closed() const { return closed_; }
   bool at(uint32_t h) const { return cur_ == h; }
+  // Crossing y's twin goes to across_[y], which lies in the twin's face: it is crossed when
+  // that face is unvisited. One load a crossing on the chain from one step to the next (the
+  // walk is latency-bound: 88% of a long strip's encode).
   void advance() {
     cur_ = step(cur_);
-    while (w_.crossable(cur_)) {
-      cur_ = step(uint32_t(w_.twin(cur_)));
+    for (int32_t to; (to = across_[cur_]) >= 0 && !w_.done(to);) {
+      cur_ = uint32_t(to);
       if (++steps_ > w_.step_limit()) throw std::logic_error("meto loop walk did not close: twins are not symmetric");
     }
     closed_ = cur_ == start_;
@@ -99,6 +104,7 @@ class LoopWalker {
  private:
   uint32_t step(uint32_t h) const { return forward_ ? next_of(h) : prev_of(h); }
   const Walk<Sink>& w_;
+  const int32_t* across_;
   uint32_t start_, cur_;
   bool forward_;
   bool closed_ = false;
@@ -121,7 +127,17 @@ class LoopWalker {
 // Cost: three times the shorter of the way between the starts and the shorter loop; meto's is
 // the sum of both loops.
 template <class Sink>
-bool Walk<Sink>::right_loop_shorter(uint32_t right, uint32_t left) const {
+bool Walk<Sink>::right_loop_shorter(uint32_t right, uint32_t left) {
+  if (!across_filled_) {
+    const uint32_t n = uint32_t(3 * mesh_.face_count());
+    s_.next_across.resize(n), s_.prev_across.resize(n);
+    for (uint32_t h = 0; h < n; ++h) {
+      const int32_t t = twin_[h];
+      s_.next_across[h] = t < 0 ? -1 : int32_t(next_of(uint32_t(t)));
+      s_.prev_across[h] = t < 0 ? -1 : int32_t(prev_of(uint32_t(t)));
+    }
+    across_filled_ = true;
+  }
   LoopWalker<Sink> r(*this, right, true), r_back(*this, right, false), l(*this, left, false);
   for (;;) {
     r.advance();
