@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <ctime>
 #include <cmath>
 #include <map>
 #include <cstdlib>
@@ -232,6 +233,44 @@ void BM_DeepMeshEncodeCorpus(benchmark::State& state) {
   encode_inputs(state, TokenizerKind::DeepMesh, [](const QuantizedMesh& m, Tokens& t) { patch_encode(deepmesh_code(), m, t); });
 }
 
+// edgerunner-compact's encoder against edgerunner's, passes over the corpus interleaved (a
+// drifting machine slows both alike; this VM drifts by 40% within minutes): the counters are
+// the median, min and max over 21 pairs of edgerunner's pass time over compact's (above 1:
+// compact is faster). Twice: edgerunner on the same 128-bin meshes compact walks, and on its
+// own 512-bin input (what each tokenizer encodes in use). Thread CPU time.
+template <typename Encode>
+double pass_seconds(const std::vector<const QuantizedMesh*>& meshes, Encode encode) {
+  timespec t0{}, t1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+  for (const QuantizedMesh* m : meshes) encode(*m);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+  return double(t1.tv_sec - t0.tv_sec) + 1e-9 * double(t1.tv_nsec - t0.tv_nsec);
+}
+void BM_CompactOverEdgeRunnerPaired(benchmark::State& state) {
+  if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
+  std::vector<const QuantizedMesh*> at128, own;
+  for (const auto& m : inputs_of(TokenizerKind::EdgeRunnerCompact)) at128.push_back(&m);
+  for (const auto& m : corpus().meshes) own.push_back(&m.mesh.quantized);
+  CompactEncoder compact;
+  HalfEdgeEncoder edgerunner;
+  Tokens tokens;
+  std::vector<double> same, each;
+  for (auto _ : state)
+    for (int pair = 0; pair < 21; ++pair) {
+      const double c = pass_seconds(at128, [&](const QuantizedMesh& m) { compact.encode(m, tokens); });
+      const double e128 = pass_seconds(at128, [&](const QuantizedMesh& m) { edgerunner.encode(m, tokens); });
+      const double e512 = pass_seconds(own, [&](const QuantizedMesh& m) { edgerunner.encode(m, tokens); });
+      same.push_back(e128 / c), each.push_back(e512 / c);
+    }
+  for (auto* v : {&same, &each}) std::sort(v->begin(), v->end());
+  state.counters["same_meshes_median"] = same[same.size() / 2];
+  state.counters["same_meshes_min"] = same.front();
+  state.counters["same_meshes_max"] = same.back();
+  state.counters["own_inputs_median"] = each[each.size() / 2];
+  state.counters["own_inputs_min"] = each.front();
+  state.counters["own_inputs_max"] = each.back();
+}
+
 void BM_CompactDecodeCorpus(benchmark::State& state) {
   if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");
   CompactEncoder encoder;
@@ -256,6 +295,7 @@ void eleven_passes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_EdgeRunnerEncodeCorpusAt128)->Apply(eleven_passes);
 BENCHMARK(BM_CompactEncodeCorpus)->Apply(eleven_passes);
+BENCHMARK(BM_CompactOverEdgeRunnerPaired)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_BptEncodeCorpus)->Apply(eleven_passes);
 BENCHMARK(BM_DeepMeshEncodeCorpus)->Apply(eleven_passes);
 BENCHMARK(BM_CompactDecodeCorpus)->Apply(eleven_passes);
