@@ -114,12 +114,42 @@ eb::QuantizedMesh tie_mesh(std::mt19937& rng) {
   return m;
 }
 
+// A flat pillow: a grid's top sheet and a bottom sheet at the same positions (other interior
+// vertices, reversed faces) joined at the border: closed, manifold, and every top face ties
+// with the bottom face under it in one component.
+eb::QuantizedMesh pillow_mesh(std::mt19937& rng) {
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  const int n = pick(3, 8), step = pick(5, 8);
+  eb::QuantizedMesh m;
+  m.bins = eb::token::kDefaultBins;
+  std::vector<uint32_t> top((n + 1) * (n + 1)), bottom((n + 1) * (n + 1));
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x) {
+      const int i = y * (n + 1) + x;
+      top[i] = uint32_t(m.vertex_count());
+      m.coords.insert(m.coords.end(), {uint16_t(x * step), uint16_t(y * step), uint16_t(7)});
+      bottom[i] = top[i];
+      if (x > 0 && y > 0 && x < n && y < n) {
+        bottom[i] = uint32_t(m.vertex_count());
+        m.coords.insert(m.coords.end(), {uint16_t(x * step), uint16_t(y * step), uint16_t(7)});
+      }
+    }
+  auto t = [&](int x, int y) { return top[y * (n + 1) + x]; };
+  auto b = [&](int x, int y) { return bottom[y * (n + 1) + x]; };
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      m.faces.insert(m.faces.end(), {t(x, y), t(x + 1, y), t(x + 1, y + 1), t(x, y), t(x + 1, y + 1), t(x, y + 1)});
+      m.faces.insert(m.faces.end(), {b(x, y), b(x + 1, y + 1), b(x + 1, y), b(x, y), b(x, y + 1), b(x + 1, y + 1)});
+    }
+  return m;
+}
+
 int check_ties(int count) {
   std::mt19937 rng(2026);
   eb::HalfEdgeEncoder meto(eb::TraversalPolicy::meto());
   int differ = 0, hang = 0;
   for (int i = 0; i < count; ++i) {
-    const eb::QuantizedMesh m = tie_mesh(rng);
+    const eb::QuantizedMesh m = i % 2 ? pillow_mesh(rng) : tie_mesh(rng);
     eb::Tokens t;
     meto.encode(m, t);
     const int verdict = check_in_child(release_input(m), eb::to_raw_ids(eb::TokenizerKind::Meto, t));

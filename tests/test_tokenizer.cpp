@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <array>
 #include <random>
 
 #include "edgebench/tokenizer/grammar.h"
@@ -178,6 +180,106 @@ TEST(Meto, EqualCentroidsAcrossComponentsGiveTokensIndependentOfFaceOrder) {
     for (size_t f = 0; f < order.size(); ++f)
       std::copy_n(&m.faces[3 * size_t(order[f])], 3, &shuffled.faces[3 * f]);
     EXPECT_EQ(encode(TraversalPolicy::meto(), shuffled), expected) << "trial " << trial;
+  }
+}
+
+// meto's face order written out from its definition: faces by centroid (y, z, x sums) with
+// std::sort on the face indices, components numbered in that order across shared edges, then
+// std::sort by (component, centroid). Manifold meshes only (an edge's two faces are neighbours).
+std::vector<uint32_t> meto_face_order(const QuantizedMesh& m) {
+  const size_t F = m.face_count();
+  std::vector<std::array<uint32_t, 3>> key(F, {0, 0, 0});
+  for (size_t f = 0; f < F; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint16_t* c = &m.coords[3 * size_t(m.faces[3 * f + k])];
+      key[f][0] += c[1], key[f][1] += c[2], key[f][2] += c[0];
+    }
+  std::vector<uint32_t> order(F);
+  for (uint32_t f = 0; f < F; ++f) order[f] = f;
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key[a] < key[b]; });
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> faces_of_edge;
+  for (uint32_t f = 0; f < F; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = m.faces[3 * f + k], b = m.faces[3 * f + (k + 1) % 3];
+      faces_of_edge[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  std::vector<int> component(F, -1);
+  int components = 0;
+  for (uint32_t start : order) {
+    if (component[start] >= 0) continue;
+    std::vector<uint32_t> stack = {start};
+    component[start] = components;
+    while (!stack.empty()) {
+      const uint32_t f = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = m.faces[3 * f + k], b = m.faces[3 * f + (k + 1) % 3];
+        for (uint32_t g : faces_of_edge[{std::min(a, b), std::max(a, b)}])
+          if (component[g] < 0) component[g] = components, stack.push_back(g);
+      }
+    }
+    ++components;
+  }
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return component[a] != component[b] ? component[a] < component[b] : key[a] < key[b];
+  });
+  return order;
+}
+
+// Flat pillows: a grid's top sheet and its bottom sheet (the same interior positions, other
+// vertices, reversed) joined at the border: manifold and closed, and every top face has the
+// centroid of the bottom face under it, in the same component. The encoder keeps the counting
+// passes' order for such runs of equal keys until the walk meets one with two faces unvisited,
+// then takes meto's order (and takes it from the start when two components' first faces tie):
+// its tokens must equal a walk in meto's order from the start (the faces put in that order,
+// walked as given). Manifold, so the twins do not depend on the faces' order. Fails with
+// either of the two checks disabled.
+TEST(Meto, EqualCentroidsInsideAComponentFollowMetosOwnSort) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 24; ++trial) {
+    QuantizedMesh m;
+    m.bins = 512;
+    // Up to three pillows of one cell size at a shift of 0 or 1 cell: pillows at one shift
+    // overlap, their first faces tie too (which component meto numbers first).
+    const int pillows = 1 + trial % 3, step = 5 + int(rng() % 4);
+    for (int p = 0; p < pillows; ++p) {
+      const int n = 3 + int(rng() % 6), dx = int(rng() % 2) * step;
+      std::vector<uint32_t> top((n + 1) * (n + 1)), bottom((n + 1) * (n + 1));
+      for (int y = 0; y <= n; ++y)
+        for (int x = 0; x <= n; ++x) {
+          const bool border = x == 0 || y == 0 || x == n || y == n;
+          top[y * (n + 1) + x] = uint32_t(m.vertex_count());
+          m.coords.insert(m.coords.end(), {uint16_t(x * step + dx), uint16_t(y * step), uint16_t(7)});
+          if (border) {
+            bottom[y * (n + 1) + x] = top[y * (n + 1) + x];
+          } else {
+            bottom[y * (n + 1) + x] = uint32_t(m.vertex_count());
+            m.coords.insert(m.coords.end(), {uint16_t(x * step + dx), uint16_t(y * step), uint16_t(7)});
+          }
+        }
+      auto t = [&](int x, int y) { return top[y * (n + 1) + x]; };
+      auto b = [&](int x, int y) { return bottom[y * (n + 1) + x]; };
+      // Two corner cells take the other diagonal: one between two border vertices would be an
+      // edge of four faces, whose twins depend on the faces' order.
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x)
+          if ((x == n - 1 && y == 0) || (x == 0 && y == n - 1)) {
+            m.faces.insert(m.faces.end(), {t(x, y), t(x + 1, y), t(x, y + 1), t(x + 1, y), t(x + 1, y + 1), t(x, y + 1)});
+            m.faces.insert(m.faces.end(), {b(x, y), b(x, y + 1), b(x + 1, y), b(x + 1, y), b(x, y + 1), b(x + 1, y + 1)});
+          } else {
+            m.faces.insert(m.faces.end(), {t(x, y), t(x + 1, y), t(x + 1, y + 1), t(x, y), t(x + 1, y + 1), t(x, y + 1)});
+            m.faces.insert(m.faces.end(), {b(x, y), b(x + 1, y + 1), b(x + 1, y), b(x, y), b(x, y + 1), b(x + 1, y + 1)});
+          }
+    }
+    // Some faces' corners rotated, so the border-first start edge is not always corner 0.
+    for (size_t f = 0; f < m.face_count(); ++f)
+      if (rng() % 3 == 0) std::rotate(&m.faces[3 * f], &m.faces[3 * f + 1], &m.faces[3 * f + 3]);
+    QuantizedMesh in_order = m;
+    const std::vector<uint32_t> order = meto_face_order(m);
+    for (size_t i = 0; i < order.size(); ++i) std::copy_n(&m.faces[3 * size_t(order[i])], 3, &in_order.faces[3 * i]);
+    TraversalPolicy as_given = TraversalPolicy::meto();
+    as_given.face_order = FaceOrder::AsGiven;
+    EXPECT_EQ(encode(TraversalPolicy::meto(), m), encode(as_given, in_order)) << "trial " << trial;
   }
 }
 

@@ -215,6 +215,7 @@ void order_faces(FaceOrder rule, const QuantizedMesh& mesh, const int32_t* twin,
     for (uint32_t f = 0; f < F; ++f) s.order[f] = f;
     s.component.assign(F, 0);  // not needed for this order: one label for all faces
     s.components = 1;
+    s.order_exact = true;
     return;
   }
   // meto: by centroid, components labelled in that order, then by (component, centroid). The
