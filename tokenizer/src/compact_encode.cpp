@@ -1,8 +1,8 @@
 // edgerunner-compact's encoder (SPEC-NOTES "edgerunner-compact"): the edgerunner walk (every
 // face keeps its winding), each vertex it reports coded as one token when the parallelogram
 // rule predicts it within 8 bins, else as its offset in the current block, else as its block
-// and offset. Cost: the walk's; the coding is O(1) a face and writes about 1.3 tokens a face
-// where the walk's own tokens are 4.3.
+// and offset. Cost: the walk's, one pass over the vertices (each coded once), and O(1) a face
+// for about 1.3 tokens a face where the walk's own tokens are 4.3.
 #include "compact_code.h"
 #include "edgebench/tokenizer/tokenizer.h"
 #include "halfedge_walk.h"
