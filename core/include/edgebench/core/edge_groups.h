@@ -1,5 +1,5 @@
-// Half-edges grouped by undirected edge: the one adjacency builder behind topology (mesh_quality),
-// the tokenizer's twins and AMT's strips.
+// Half-edges grouped by undirected edge: the adjacency behind topology (mesh_quality), AMT's
+// strips and edgerunner-opt's (the walk's twins need only an edge's first two: halfedge_mesh.cpp).
 //
 // Half-edge h = 3f + j of face f lies opposite corner j: it runs from faces[3f + (j+1)%3] to
 // faces[3f + (j+2)%3] (SPEC 3), so faces[h] is the corner it does not touch.
