@@ -260,8 +260,8 @@ class TokenSink {
  private:
   void vertex(uint32_t v) {
     const uint16_t* c = coords_ + 3 * size_t(v);
-    // One push_back each: a range insert from a temporary list goes through the stack, and
-    // its wide reload of three narrow stores stalled (12% of the walk).
+    // One push_back each: a range insert from a temporary list goes through the stack (perf
+    // put 12% of the walk on its reload; a whole pass got no measurably faster).
     out_.push_back(token::kCoord0 + c[0]);
     out_.push_back(token::kCoord0 + c[1]);
     out_.push_back(token::kCoord0 + c[2]);
