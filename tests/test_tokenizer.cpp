@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <map>
 #include <array>
+#include <map>
 #include <random>
 
 #include "edgebench/tokenizer/grammar.h"
