@@ -256,10 +256,13 @@ void BM_CompactOverEdgeRunnerPaired(benchmark::State& state) {
   Tokens tokens;
   std::vector<double> same, each;
   for (auto _ : state)
-    for (int pair = 0; pair < 21; ++pair) {
-      const double c = pass_seconds(at128, [&](const QuantizedMesh& m) { compact.encode(m, tokens); });
+    for (int pair = 0; pair < 21; ++pair) {  // compact first in even pairs, last in odd ones
+      double c = 0;
+      auto run_compact = [&] { c = pass_seconds(at128, [&](const QuantizedMesh& m) { compact.encode(m, tokens); }); };
+      if (pair % 2 == 0) run_compact();
       const double e128 = pass_seconds(at128, [&](const QuantizedMesh& m) { edgerunner.encode(m, tokens); });
       const double e512 = pass_seconds(own, [&](const QuantizedMesh& m) { edgerunner.encode(m, tokens); });
+      if (pair % 2 == 1) run_compact();
       same.push_back(e128 / c), each.push_back(e512 / c);
     }
   for (auto* v : {&same, &each}) std::sort(v->begin(), v->end());
