@@ -19,7 +19,7 @@ if(EDGEBENCH_METO_RELEASE)
   endif()
   add_executable(bench_tokenizer_release bench_tokenizer_release.cpp)
   target_include_directories(bench_tokenizer_release SYSTEM PRIVATE "${EDGEBENCH_METO_RELEASE}/meto/include")
-  target_link_libraries(bench_tokenizer_release PRIVATE edgebench_metrics)
+  target_link_libraries(bench_tokenizer_release PRIVATE edgebench_metrics edgebench_testing)
   target_compile_definitions(bench_tokenizer_release PRIVATE EDGEBENCH_CORPUS="${PROJECT_SOURCE_DIR}/.cache/corpus")
   target_compile_options(bench_tokenizer_release PRIVATE -w)  # the release's header is not ours to warn about
   add_dependencies(bench_tokenizer_release edgebench-load-worker)

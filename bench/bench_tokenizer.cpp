@@ -5,7 +5,6 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <ctime>
 #include <cmath>
 #include <map>
 #include <cstdlib>
@@ -18,6 +17,7 @@
 #include "edgebench/metrics/corpus.h"
 #include "edgebench/tokenizer/tokenizer.h"
 #include "test_meshes.h"
+#include "thread_cpu_time.h"
 
 namespace edgebench {
 namespace {
@@ -240,11 +240,9 @@ void BM_DeepMeshEncodeCorpus(benchmark::State& state) {
 // own 512-bin input (what each tokenizer encodes in use). Thread CPU time.
 template <typename Encode>
 double pass_seconds(const std::vector<const QuantizedMesh*>& meshes, Encode encode) {
-  timespec t0{}, t1{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
-  for (const QuantizedMesh* m : meshes) encode(*m);
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
-  return double(t1.tv_sec - t0.tv_sec) + 1e-9 * double(t1.tv_nsec - t0.tv_nsec);
+  return bench::thread_cpu_seconds([&] {
+    for (const QuantizedMesh* m : meshes) encode(*m);
+  });
 }
 void BM_CompactOverEdgeRunnerPaired(benchmark::State& state) {
   if (corpus().meshes.empty()) return state.SkipWithError("corpus missing: run scripts/fetch-corpus.sh");

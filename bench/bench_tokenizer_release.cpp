@@ -18,7 +18,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -31,6 +30,8 @@
 #include "edgebench/metrics/corpus.h"
 #include "edgebench/tokenizer/token_file.h"
 #include "edgebench/tokenizer/tokenizer.h"
+#include "test_meshes.h"
+#include "thread_cpu_time.h"
 
 namespace eb = edgebench;
 
@@ -72,16 +73,7 @@ int check_in_child(const ReleaseInput& in, const eb::Tokens& expected) {
   return 2;
 }
 
-// CPU time of this thread (one thread runs everything), so a loaded machine's waiting is not
-// counted for either side.
-template <typename Fn>
-double seconds(Fn&& fn) {
-  timespec t0{}, t1{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
-  fn();
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
-  return double(t1.tv_sec - t0.tv_sec) + 1e-9 * double(t1.tv_nsec - t0.tv_nsec);
-}
+using edgebench::bench::thread_cpu_seconds;  // one thread runs everything
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -114,34 +106,12 @@ eb::QuantizedMesh tie_mesh(std::mt19937& rng) {
   return m;
 }
 
-// A flat pillow: a grid's top sheet and a bottom sheet at the same positions (other interior
-// vertices, reversed faces) joined at the border: closed, manifold, and every top face ties
-// with the bottom face under it in one component.
+// A flat pillow (testing::flat_pillow): closed, manifold, and every top face ties with the
+// bottom face under it in one component.
 eb::QuantizedMesh pillow_mesh(std::mt19937& rng) {
   auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
   const int n = pick(3, 8), step = pick(5, 8);
-  eb::QuantizedMesh m;
-  m.bins = eb::token::kDefaultBins;
-  std::vector<uint32_t> top((n + 1) * (n + 1)), bottom((n + 1) * (n + 1));
-  for (int y = 0; y <= n; ++y)
-    for (int x = 0; x <= n; ++x) {
-      const int i = y * (n + 1) + x;
-      top[i] = uint32_t(m.vertex_count());
-      m.coords.insert(m.coords.end(), {uint16_t(x * step), uint16_t(y * step), uint16_t(7)});
-      bottom[i] = top[i];
-      if (x > 0 && y > 0 && x < n && y < n) {
-        bottom[i] = uint32_t(m.vertex_count());
-        m.coords.insert(m.coords.end(), {uint16_t(x * step), uint16_t(y * step), uint16_t(7)});
-      }
-    }
-  auto t = [&](int x, int y) { return top[y * (n + 1) + x]; };
-  auto b = [&](int x, int y) { return bottom[y * (n + 1) + x]; };
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      m.faces.insert(m.faces.end(), {t(x, y), t(x + 1, y), t(x + 1, y + 1), t(x, y), t(x + 1, y + 1), t(x, y + 1)});
-      m.faces.insert(m.faces.end(), {b(x, y), b(x + 1, y + 1), b(x + 1, y), b(x, y), b(x, y + 1), b(x + 1, y + 1)});
-    }
-  return m;
+  return eb::testing::flat_pillow(n, step, 0, eb::token::kDefaultBins);
 }
 
 int check_ties(int count) {
@@ -210,16 +180,16 @@ int main(int argc, char** argv) {
   eb::Tokens scratch;
   size_t sink = 0;
   for (int p = 0; p < passes; ++p) {  // interleaved, so drifts of a shared machine hit both
-    our_enc.push_back(seconds([&] {
+    our_enc.push_back(thread_cpu_seconds([&] {
       for (const auto* m : meshes) sink += meto.encode(*m, scratch);
     }));
-    rel_enc.push_back(seconds([&] {
+    rel_enc.push_back(thread_cpu_seconds([&] {
       for (const auto& in : inputs) sink += std::get<0>(engine.encode(in.vertices, in.triangles)).size();
     }));
-    our_dec.push_back(seconds([&] {
+    our_dec.push_back(thread_cpu_seconds([&] {
       for (const auto& t : ours) sink += eb::decode_edgerunner(t).mesh.faces.size();
     }));
-    rel_dec.push_back(seconds([&] {
+    rel_dec.push_back(thread_cpu_seconds([&] {
       for (const auto& t : release_tokens)
         sink += std::get<1>(engine.decode(t)).size();  // by value, as the release takes it
     }));
@@ -233,8 +203,8 @@ int main(int argc, char** argv) {
   for (size_t i = 0; i < meshes.size(); ++i) {
     double ours_s = 1e9, release_s = 1e9;
     for (int k = 0; k < 3; ++k) {
-      ours_s = std::min(ours_s, seconds([&] { sink += meto.encode(*meshes[i], scratch); }));
-      release_s = std::min(release_s, seconds([&] {
+      ours_s = std::min(ours_s, thread_cpu_seconds([&] { sink += meto.encode(*meshes[i], scratch); }));
+      release_s = std::min(release_s, thread_cpu_seconds([&] {
         sink += std::get<0>(engine.encode(inputs[i].vertices, inputs[i].triangles)).size();
       }));
     }

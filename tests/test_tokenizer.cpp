@@ -226,14 +226,12 @@ std::vector<uint32_t> meto_face_order(const QuantizedMesh& m) {
   return order;
 }
 
-// Flat pillows: a grid's top sheet and its bottom sheet (the same interior positions, other
-// vertices, reversed) joined at the border: manifold and closed, and every top face has the
-// centroid of the bottom face under it, in the same component. The encoder keeps the counting
-// passes' order for such runs of equal keys until the walk meets one with two faces unvisited,
-// then takes meto's order (and takes it from the start when two components' first faces tie):
-// its tokens must equal a walk in meto's order from the start (the faces put in that order,
-// walked as given). Manifold, so the twins do not depend on the faces' order. Fails with
-// either of the two checks disabled.
+// Flat pillows (testing::flat_pillow): every top face has the centroid of the bottom face
+// under it, in the same component. The encoder keeps the counting passes' order for such runs
+// of equal keys until the walk meets one with two faces unvisited, then takes meto's order (and
+// takes it from the start when two components' first faces tie): its tokens must equal a walk
+// in meto's order from the start (the faces put in that order, walked as given). Manifold, so
+// the twins do not depend on the faces' order. Fails with either of the two checks disabled.
 TEST(Meto, EqualCentroidsInsideAComponentFollowMetosOwnSort) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 24; ++trial) {
@@ -244,32 +242,7 @@ TEST(Meto, EqualCentroidsInsideAComponentFollowMetosOwnSort) {
     const int pillows = 1 + trial % 3, step = 5 + int(rng() % 4);
     for (int p = 0; p < pillows; ++p) {
       const int n = 3 + int(rng() % 6), dx = int(rng() % 2) * step;
-      std::vector<uint32_t> top((n + 1) * (n + 1)), bottom((n + 1) * (n + 1));
-      for (int y = 0; y <= n; ++y)
-        for (int x = 0; x <= n; ++x) {
-          const bool border = x == 0 || y == 0 || x == n || y == n;
-          top[y * (n + 1) + x] = uint32_t(m.vertex_count());
-          m.coords.insert(m.coords.end(), {uint16_t(x * step + dx), uint16_t(y * step), uint16_t(7)});
-          if (border) {
-            bottom[y * (n + 1) + x] = top[y * (n + 1) + x];
-          } else {
-            bottom[y * (n + 1) + x] = uint32_t(m.vertex_count());
-            m.coords.insert(m.coords.end(), {uint16_t(x * step + dx), uint16_t(y * step), uint16_t(7)});
-          }
-        }
-      auto t = [&](int x, int y) { return top[y * (n + 1) + x]; };
-      auto b = [&](int x, int y) { return bottom[y * (n + 1) + x]; };
-      // Two corner cells take the other diagonal: one between two border vertices would be an
-      // edge of four faces, whose twins depend on the faces' order.
-      for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x)
-          if ((x == n - 1 && y == 0) || (x == 0 && y == n - 1)) {
-            m.faces.insert(m.faces.end(), {t(x, y), t(x + 1, y), t(x, y + 1), t(x + 1, y), t(x + 1, y + 1), t(x, y + 1)});
-            m.faces.insert(m.faces.end(), {b(x, y), b(x, y + 1), b(x + 1, y), b(x + 1, y), b(x, y + 1), b(x + 1, y + 1)});
-          } else {
-            m.faces.insert(m.faces.end(), {t(x, y), t(x + 1, y), t(x + 1, y + 1), t(x, y), t(x + 1, y + 1), t(x, y + 1)});
-            m.faces.insert(m.faces.end(), {b(x, y), b(x + 1, y + 1), b(x + 1, y), b(x, y), b(x, y + 1), b(x + 1, y + 1)});
-          }
+      append(m, flat_pillow(n, step, dx), 0);
     }
     // Some faces' corners rotated, so the border-first start edge is not always corner 0.
     for (size_t f = 0; f < m.face_count(); ++f)

@@ -13,7 +13,6 @@ constexpr int kSkyRays = 16;         // per lattice point and side: one Embree p
 constexpr uint32_t kMaxDivisions = 255;
 constexpr float kRayOffset = 2e-5f;  // along the side's normal, in render-frame units (the object is 1 across)
 
-
 uint64_t mix64(uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;

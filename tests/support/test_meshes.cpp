@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "edgebench/core/clean.h"
 #include "edgebench/core/quantize.h"
@@ -78,6 +79,34 @@ QuantizedMesh single_triangle() {
   QuantizedMesh m;
   m.coords = {10, 20, 30, 400, 20, 30, 10, 300, 31};
   m.faces = {0, 1, 2};
+  return m;
+}
+
+QuantizedMesh flat_pillow(int n, int step, int dx, int bins) {
+  QuantizedMesh m;
+  m.bins = bins;
+  std::vector<uint32_t> top((n + 1) * (n + 1)), bottom((n + 1) * (n + 1));
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x) {
+      auto add = [&] {
+        m.coords.insert(m.coords.end(), {uint16_t(x * step + dx), uint16_t(y * step), uint16_t(7)});
+        return uint32_t(m.vertex_count() - 1);
+      };
+      const int i = y * (n + 1) + x;
+      top[i] = add();
+      bottom[i] = x == 0 || y == 0 || x == n || y == n ? top[i] : add();
+    }
+  auto t = [&](int x, int y) { return top[y * (n + 1) + x]; };
+  auto b = [&](int x, int y) { return bottom[y * (n + 1) + x]; };
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      if ((x == n - 1 && y == 0) || (x == 0 && y == n - 1)) {
+        m.faces.insert(m.faces.end(), {t(x, y), t(x + 1, y), t(x, y + 1), t(x + 1, y), t(x + 1, y + 1), t(x, y + 1)});
+        m.faces.insert(m.faces.end(), {b(x, y), b(x, y + 1), b(x + 1, y), b(x + 1, y), b(x, y + 1), b(x + 1, y + 1)});
+      } else {
+        m.faces.insert(m.faces.end(), {t(x, y), t(x + 1, y), t(x + 1, y + 1), t(x, y), t(x + 1, y + 1), t(x, y + 1)});
+        m.faces.insert(m.faces.end(), {b(x, y), b(x + 1, y + 1), b(x + 1, y), b(x, y), b(x, y + 1), b(x + 1, y + 1)});
+      }
   return m;
 }
 

@@ -30,6 +30,13 @@ QuantizedMesh random_mesh(std::mt19937& rng, int max_grid = 12);
 // on -Y), rings + 1 rows of `segments` vertices; with `normals`, each vertex's outward unit normal.
 Mesh uv_sphere(float r, int rings, int segments, bool normals = false);
 
+// A flat pillow: an n x n grid's top sheet at z = 7 and a bottom sheet at the same positions
+// (other interior vertices, reversed faces) joined at the border, x shifted by dx: closed and
+// manifold (the two corner cells whose diagonal would join two border vertices, an edge of four
+// faces, take the other diagonal), and every top face has the centroid of the bottom face under
+// it. The case where meto's order among equal centroids is its std::sort's own.
+QuantizedMesh flat_pillow(int n, int step, int dx, int bins = 512);
+
 // Appends `b` to `a` (separate component), offset by `dz` in z.
 void append(QuantizedMesh& a, const QuantizedMesh& b, int dz);
 

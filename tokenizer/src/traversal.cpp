@@ -210,12 +210,12 @@ bool component_starts_share_a_key(const TraversalScratch& s) {
 // s.order = the order in which faces are tried as sub-sequence starts.
 void order_faces(FaceOrder rule, const QuantizedMesh& mesh, const int32_t* twin, TraversalScratch& s) {
   const uint32_t F = uint32_t(mesh.face_count());
+  s.order_exact = true;
   if (rule == FaceOrder::AsGiven) {
     s.order.resize(F);
     for (uint32_t f = 0; f < F; ++f) s.order[f] = f;
     s.component.assign(F, 0);  // not needed for this order: one label for all faces
     s.components = 1;
-    s.order_exact = true;
     return;
   }
   // meto: by centroid, components labelled in that order, then by (component, centroid). The
@@ -228,7 +228,6 @@ void order_faces(FaceOrder rule, const QuantizedMesh& mesh, const int32_t* twin,
   bool ties = false;
   sort_by_centroid(mesh, s, ties);
   s.components = label_components(twin, s);
-  s.order_exact = true;
   if (ties && component_starts_share_a_key(s)) {
     sort_by_centroid_as_meto(mesh, s);
     s.components = label_components(twin, s);
